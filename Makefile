@@ -1,0 +1,45 @@
+# Two commands do everything on a fresh machine (README):
+#   make demo   set up (venv, pinned packages, plugin build), then run the demo
+#   make test   set up, then run the test suite
+# Set-up steps are stamped in the venv: a rerun with nothing changed redoes nothing.
+
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+PIP := $(PY) -m pip --disable-pip-version-check --quiet
+
+BUILD_DEPS := $(VENV)/.build-deps
+INSTALLED := $(VENV)/.installed
+PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h) pair_style/CMakeLists.txt
+
+.PHONY: demo test test-slow setup clean
+
+demo: $(INSTALLED)
+	$(VENV)/bin/granacoustics info
+	$(VENV)/bin/granacoustics verify
+
+test: $(INSTALLED)
+	$(PY) -m pytest
+
+test-slow: $(INSTALLED)
+	$(PY) -m pytest -m slow
+
+setup: $(INSTALLED)
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+# the plugin is compiled against the lammps wheel, so the build runs in the venv
+# (no build isolation) with the build requirements that pyproject.toml names
+$(BUILD_DEPS): pyproject.toml | $(PY)
+	$(PY) -c "import subprocess, sys, tomllib; \
+	requires = tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']; \
+	subprocess.check_call([sys.executable, '-m', 'pip', 'install', '--quiet', '--disable-pip-version-check', 'cmake', 'ninja', *requires])"
+	touch $@
+
+$(INSTALLED): $(BUILD_DEPS) $(PLUGIN_SOURCES) pyproject.toml
+	$(PIP) install --no-build-isolation -e ".[test]"
+	touch $@
+
+clean:
+	rm -rf build $(VENV)

@@ -1,0 +1,162 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   Counts sliding contacts (the paper's M_s, Eq. 5 at equality) from the
+   pair style's single(), which for LAMMPS granular styles returns F_n / r
+   (damping included) in fforce and the capped |F_t| in svector[3].
+
+   Why a fix and not a compute: single() re-evaluates the tangential force
+   from the stored spring with the velocities it finds. Right after the pair
+   style ran (post_force) these are the half-step velocities the pair style
+   used, so a sliding contact gives |F_t| = mu F_n to rounding. At the end of
+   a step (where computes run) the velocities have moved on by half a step,
+   and a decelerating sliding contact reads gamma_t |dv| / 2 below its cap.
+------------------------------------------------------------------------- */
+
+#include "fix_sliding_contacts.h"
+
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "pair.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+// index of |F_t| in the svector of LAMMPS granular pair styles
+static constexpr int SVECTOR_TANGENTIAL_MAGNITUDE = 3;
+
+/* ---------------------------------------------------------------------- */
+
+FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}
+{
+  if (narg < 4) utils::missing_cmd_args(FLERR, "fix sliding/contacts", error);
+  if (!atom->radius_flag) error->all(FLERR, "Fix sliding/contacts requires atom attribute radius");
+
+  nevery = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (nevery <= 0) error->all(FLERR, "Fix sliding/contacts N must be >= 1, got {}", nevery);
+
+  int iarg = 4;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "mu") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sliding/contacts mu", error);
+      mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (mu < 0.0) error->all(FLERR, "Fix sliding/contacts mu must be >= 0, got {}", mu);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "tolerance") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sliding/contacts tolerance", error);
+      tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (tolerance < 0.0 || tolerance >= 1.0)
+        error->all(FLERR, "Fix sliding/contacts tolerance must be in [0, 1), got {}", tolerance);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Unknown fix sliding/contacts keyword: {}", arg[iarg]);
+    }
+  }
+  if (mu < 0.0) error->all(FLERR, "Fix sliding/contacts requires the keyword mu");
+
+  vector_flag = 1;
+  size_vector = 2;
+  global_freq = nevery;
+  extvector = 0;    // counts, not divided by the atom count when thermo normalizes
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSlidingContacts::setmask()
+{
+  return POST_FORCE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSlidingContacts::init()
+{
+  Pair *pair = force->pair;
+  if (pair == nullptr) error->all(FLERR, "Fix sliding/contacts requires a pair style");
+  if (pair->single_enable == 0 || pair->single_extra <= SVECTOR_TANGENTIAL_MAGNITUDE)
+    error->all(FLERR, "Fix sliding/contacts requires a granular pair style with single()");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSlidingContacts::setup(int /*vflag*/)
+{
+  count();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSlidingContacts::post_force(int /*vflag*/)
+{
+  if (update->ntimestep % nevery == 0) count();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSlidingContacts::compute_vector(int n)
+{
+  return counts[n];
+}
+
+/* ----------------------------------------------------------------------
+   loop over the pair style's own half list: the pairs it just computed,
+   and the list single() looks the contact history up in
+------------------------------------------------------------------------- */
+
+void FixSlidingContacts::count()
+{
+  Pair *pair = force->pair;
+  NeighList *list = pair->list;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  tagint *tag = atom->tag;
+  int *type = atom->type;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+
+  double local_counts[2] = {0.0, 0.0};
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit)) continue;
+
+      // with newton off, a pair with a ghost atom is in the lists of two ranks: keep one
+      if (newton_pair == 0 && j >= nlocal) {
+        const tagint itag = tag[i], jtag = tag[j];
+        if (itag > jtag) {
+          if ((itag + jtag) % 2 == 0) continue;
+        } else if ((itag + jtag) % 2 == 1) continue;
+      }
+
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = radius[i] + radius[j];
+      if (rsq >= radsum * radsum) continue;
+
+      double fpair = 0.0;
+      pair->single(i, j, type[i], type[j], rsq, 1.0, 1.0, fpair);
+      const double normal = std::fabs(fpair * std::sqrt(rsq));
+      const double tangential = pair->svector[SVECTOR_TANGENTIAL_MAGNITUDE];
+      local_counts[0] += 1.0;
+      // Eq. 5 at equality; with mu = 0 there is no friction and nothing slides
+      if (mu > 0.0 && tangential >= mu * normal * (1.0 - tolerance)) local_counts[1] += 1.0;
+    }
+  }
+
+  // each contact is counted on exactly one rank, so the sum over ranks is the total
+  MPI_Allreduce(local_counts, counts, 2, MPI_DOUBLE, MPI_SUM, world);
+}

@@ -1,0 +1,36 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_SLIDING_CONTACTS_H
+#define LMP_FIX_SLIDING_CONTACTS_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// fix ID group sliding/contacts N mu <mu> [tolerance <tol>]
+// Every N steps, right after the forces are computed, counts the grain-grain
+// contacts (overlap > 0) and the sliding ones, |F_t| >= mu |F_n| (1 - tol)
+// (the paper's M_s), among pairs with both atoms in the group.
+// Global vector: [1] contacts, [2] sliding contacts.
+class FixSlidingContacts : public Fix {
+ public:
+  FixSlidingContacts(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+
+ private:
+  double mu;           // the friction coefficient the pair style caps F_t with
+  double tolerance;    // relative tolerance of the sliding test
+  double counts[2];    // contacts, sliding contacts at the last counted step
+
+  void count();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,80 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   Registration of the plugin's styles. The wheel ships no lammpsplugin.h,
+   so the registration record (the layout of LAMMPS's lammpsplugin_t since
+   2021) is declared here. Nothing in LAMMPS checks that a plugin matches the
+   ABI of the library it is loaded into, so the plugin refuses to register
+   anything into a LAMMPS whose version differs from the one it was built
+   against (GRANACOUSTICS_LAMMPS_VERSION, read from the wheel by CMake).
+------------------------------------------------------------------------- */
+
+#include "fix_sliding_contacts.h"
+
+#include "comm.h"
+#include "lammps.h"
+#include "utils.h"
+
+#include <string>
+
+#ifndef GRANACOUSTICS_LAMMPS_VERSION
+#error "GRANACOUSTICS_LAMMPS_VERSION (numeric LAMMPS version, e.g. 20250722) must be defined"
+#endif
+#ifndef GRANACOUSTICS_VERSION
+#define GRANACOUSTICS_VERSION "unknown"
+#endif
+
+extern "C" {
+typedef void *(lammpsplugin_factory1)(void *);
+typedef void *(lammpsplugin_factory2)(void *, int, char **);
+
+typedef struct {
+  const char *version;
+  const char *style;
+  const char *name;
+  const char *info;
+  const char *author;
+  union {
+    lammpsplugin_factory1 *v1;
+    lammpsplugin_factory2 *v2;
+  } creator;
+  void *handle;
+} lammpsplugin_t;
+
+typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
+void lammpsplugin_init(void *lmp, void *handle, void *regfunc);
+}
+
+using namespace LAMMPS_NS;
+
+static Fix *sliding_contacts_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSlidingContacts(lmp, argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
+{
+  auto lmp = static_cast<LAMMPS *>(ptr);
+  if (lmp->num_ver != GRANACOUSTICS_LAMMPS_VERSION) {
+    if (lmp->comm->me == 0)
+      utils::logmesg(lmp,
+                     "ERROR: granacoustics plugin {} was built for LAMMPS version {} and refuses "
+                     "to load into LAMMPS version {} ({}): no styles registered. Rebuild the "
+                     "plugin against this LAMMPS (pip install granacoustics).\n",
+                     GRANACOUSTICS_VERSION, GRANACOUSTICS_LAMMPS_VERSION, lmp->num_ver,
+                     lmp->version);
+    return;
+  }
+
+  auto register_plugin = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  lammpsplugin_t plugin;
+  plugin.version = lmp->version;
+  plugin.author = "granacoustics developers";
+  plugin.handle = handle;
+
+  plugin.style = "fix";
+  plugin.name = "sliding/contacts";
+  plugin.info = "granacoustics sliding contact count (M_s) " GRANACOUSTICS_VERSION;
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&sliding_contacts_creator);
+  (*register_plugin)(&plugin, lmp);
+}

@@ -1,0 +1,180 @@
+"""The one place that opens LAMMPS.
+
+A Session preloads the MPI library, opens a LAMMPS instance with the
+granacoustics plugin, and issues commands assembled only from checked tokens:
+numbers (finite, written exactly), words from a safe alphabet and paths
+without spaces or LAMMPS's special characters. A LAMMPS error becomes a
+LammpsError carrying LAMMPS's own message and the command that raised it.
+"""
+
+import math
+import numbers
+import re
+from pathlib import Path
+
+# lammps.core needs libmpi.so.12 loaded first (SPEC section 4); mpi4py loads the
+# mpich wheel's library, which is also what lammps links to
+from mpi4py import MPI  # noqa: F401  (imported for its side effect)
+
+import lammps  # noqa: E402
+import numpy as np  # noqa: E402
+from lammps import LMP_SIZE_COLS, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR  # noqa: E402
+
+from ._plugin import plugin_path  # noqa: E402
+
+# words: style names, IDs, group names, keywords, v_/c_/f_ references, "*"
+_WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
+# paths: the same alphabet, so nothing a LAMMPS input line would expand or cut
+_PATH = re.compile(r"^[A-Za-z0-9_.:/+\-=,@]+$")
+
+PLUGIN_STYLES = (("fix", "sliding/contacts"),)
+
+# pair styles whose history fix takes its ID from a process-wide counter: in the
+# second LAMMPS instance of a process, read_restart silently drops their contact
+# history (SPEC section 4). pair_style granular has a fixed ID and is safe.
+_COUNTER_HISTORY_STYLES = re.compile(r"^gran/(hooke|hertz)/history$")
+
+
+class LammpsError(RuntimeError):
+    """LAMMPS refused a command; the message is LAMMPS's own."""
+
+    def __init__(self, message, command=None):
+        self.lammps_message = message
+        self.command = command
+        super().__init__(f"{message}\n  in LAMMPS command: {command}" if command else message)
+
+
+class PluginError(RuntimeError):
+    """The granacoustics plugin is missing or refused to load into this LAMMPS."""
+
+
+def token(value):
+    """One LAMMPS command token from a checked value."""
+    if isinstance(value, bool):
+        raise TypeError(f"LAMMPS token {value!r}: booleans are ambiguous, use a word or 0/1")
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"LAMMPS token {value!r}: numbers must be finite")
+        return repr(value)  # round-trips exactly
+    if isinstance(value, Path):
+        text = str(value)
+        if not _PATH.match(text):
+            raise ValueError(
+                f"LAMMPS path {text!r}: may only hold letters, digits and _ . : / + - = , @"
+            )
+        return text
+    if isinstance(value, str):
+        if not _WORD.match(value):
+            raise ValueError(
+                f"LAMMPS word {value!r}: may only hold letters, digits and _ . : / * + - [ ] = , @"
+            )
+        return value
+    raise TypeError(f"LAMMPS token {value!r}: must be a number, a word or a pathlib.Path")
+
+
+class Session:
+    """A LAMMPS instance with the plugin loaded; use as a context manager."""
+
+    instances_opened = 0  # in this process: the history-ID guard needs it
+
+    def __init__(self, comm=None, log=None, screen=False, plugin=True):
+        args = ["-nocite", "-log", token(Path(log)) if log else "none"]
+        if not screen:
+            args += ["-screen", "none"]
+        try:
+            self.lmp = lammps.lammps(cmdargs=args, comm=comm)
+        except Exception as err:  # lammps raises bare Exception
+            raise LammpsError(str(err)) from err
+        if not self.lmp.has_exceptions:
+            raise LammpsError("this LAMMPS library was built without C++ exceptions")
+        Session.instances_opened += 1
+        self.instance_number = Session.instances_opened
+        if plugin:
+            self._require_plugin()
+
+    def _require_plugin(self):
+        if not self.has_plugin():
+            # not auto-loaded: granacoustics is not installed as a package (entry point)
+            self.command("plugin", "load", plugin_path())
+        if not self.has_plugin():
+            raise PluginError(
+                f"the granacoustics plugin {plugin_path()} registered no styles in LAMMPS "
+                f"{self.lmp.version()}: it was built for another LAMMPS version and refuses to "
+                "load. Rebuild it against this one (make install)."
+            )
+
+    def has_plugin(self):
+        return all(self.lmp.has_style(kind, name) for kind, name in PLUGIN_STYLES)
+
+    def command(self, *tokens):
+        """Issue one command built from checked tokens."""
+        words = [token(t) for t in tokens]
+        if (
+            len(words) >= 2
+            and words[0] == "pair_style"
+            and _COUNTER_HISTORY_STYLES.match(words[1])
+            and self.instance_number > 1
+        ):
+            raise LammpsError(
+                f"pair_style {words[1]} in LAMMPS instance {self.instance_number} of this process: "
+                "its contact history would be dropped by read_restart (history fix ID from a "
+                "process-wide counter). Use pair_style granular, or one instance per process.",
+                " ".join(words),
+            )
+        line = " ".join(words)
+        try:
+            self.lmp.command(line)
+        except Exception as err:  # lammps raises bare Exception with LAMMPS's message
+            raise LammpsError(str(err), line) from err
+
+    def commands(self, *lines):
+        """Issue several commands, each a tuple of tokens."""
+        for line in lines:
+            self.command(*line)
+
+    def run(self, steps, pre=True, post=False):
+        """`run N` without LAMMPS's set-up and timing summary where they are not needed."""
+        self.command("run", int(steps), "pre", "yes" if pre else "no", "post", "yes" if post else "no")
+
+    def gather(self, name, count=1):
+        """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
+        data = self.lmp.gather_atoms(name, 1, count)
+        return np.ctypeslib.as_array(data).reshape(-1, count).copy()
+
+    def scatter(self, name, values):
+        """Set a per-atom double quantity of all atoms, ordered by atom ID, from an (N, count) array."""
+        values = np.ascontiguousarray(values, dtype=float)
+        count = 1 if values.ndim == 1 else values.shape[1]
+        self.lmp.scatter_atoms(name, 1, count, np.ctypeslib.as_ctypes(values.ravel()))
+
+    def local_array(self, compute_id):
+        """The local data of a compute on this rank as an (rows, columns) array;
+        a compute of one value has one column."""
+        columns = self.lmp.extract_compute(compute_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
+        kind = LMP_TYPE_ARRAY if columns else LMP_TYPE_VECTOR
+        data = self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_LOCAL, kind)
+        if data is None:
+            return np.empty((0, max(columns, 1)))
+        return np.array(data).reshape(len(data), max(columns, 1))
+
+    @property
+    def numpy(self):
+        return self.lmp.numpy
+
+    @property
+    def version(self):
+        return self.lmp.version()
+
+    def close(self):
+        if self.lmp is not None:
+            self.lmp.close()
+            self.lmp = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -1,0 +1,54 @@
+"""Bad input is refused before LAMMPS runs, with the parameter and its range named."""
+
+import pytest
+
+from granacoustics import units
+from granacoustics.params import ContactParameters, GrainParameters, ParameterError
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("kn_over_p", -2000.0, r"kn_over_p = -2000.0: must be in \(0, inf\)"),
+        ("kn_over_p", 0.0, r"kn_over_p = 0.0: must be in \(0, inf\)"),
+        ("restitution", 0.0, r"restitution = 0.0: must be in \(0, 1\]"),
+        ("restitution", 1.01, r"restitution = 1.01: must be in \(0, 1\]"),
+        ("mu", -0.1, r"mu = -0.1: must be in \[0, inf\)"),
+        ("kt_over_kn", -1.0, r"kt_over_kn = -1.0: must be in \[0, inf\)"),
+        ("timestep_fraction", 0.0, r"timestep_fraction = 0.0: must be in \(0, inf\)"),
+        ("restitution", float("nan"), r"restitution = nan: must be in \(0, 1\]"),
+        ("mu", "0.2", r"mu = '0.2': must be a number"),
+    ],
+)
+def test_contact_parameter_errors_name_the_parameter_and_range(field, value, message):
+    with pytest.raises(ParameterError, match=message):
+        ContactParameters(**{field: value})
+
+
+@pytest.mark.parametrize("value", [0, -5, 2.5, "16", True])
+def test_grain_count_must_be_a_positive_integer(value):
+    with pytest.raises(ParameterError, match=r"n_grains = .*: must be an integer >= 1"):
+        GrainParameters(n_grains=value)
+
+
+def test_polydispersity_range():
+    with pytest.raises(ParameterError, match=r"polydispersity = 1.0: must be in \[0, 1\)"):
+        GrainParameters(polydispersity=1.0)
+
+
+def test_timestep_beyond_the_stiffest_contact_is_refused():
+    masses = units.disk_masses(units.grain_diameters(GrainParameters()))
+    with pytest.raises(ParameterError, match=r"timestep_fraction = 0.6: must be in \(0, 0\.\d+\]"):
+        units.contact_law(ContactParameters(timestep_fraction=0.6), masses)
+    # the tangential mode, with the rotation it drives, is the stiffest for Kt = Kn/2
+    law = units.contact_law(ContactParameters(), masses)
+    limit = law.stable_timestep / law.contact_time
+    units.contact_law(ContactParameters(timestep_fraction=0.999 * limit), masses)
+    with pytest.raises(ParameterError, match="timestep_fraction"):
+        units.contact_law(ContactParameters(timestep_fraction=1.001 * limit), masses)
+
+
+def test_restitution_too_low_for_the_lightest_pair_is_refused():
+    masses = units.disk_masses(units.grain_diameters(GrainParameters(polydispersity=0.5)))
+    with pytest.raises(ParameterError, match=r"restitution = 0.001: must be in \(0\.\d+, 1\]"):
+        units.contact_law(ContactParameters(restitution=0.001), masses)

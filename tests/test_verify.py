@@ -1,0 +1,99 @@
+"""The verification suite: each check of `granacoustics verify` as a test.
+
+Every check compares a LAMMPS run with an analytic result (SPEC section 6):
+the binary collision, Coulomb sliding, the slip-rule difference from the
+paper, disk inertia, wave speeds in a chain and a triangular lattice, and
+energy conservation.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from granacoustics import verify
+
+GRANACOUSTICS = str(Path(sys.executable).parent / "granacoustics")
+
+
+def assert_passed(checks):
+    failed = [c for c in checks if not c.passed]
+    assert checks and not failed, "\n" + verify.format_table(failed)
+
+
+@pytest.mark.parametrize("restitution", [0.05, 0.5, 0.92, 1.0])
+def test_binary_collision(restitution):
+    assert_passed(verify.check_collision(restitution))
+
+
+def test_coulomb_sliding_and_sticking():
+    assert_passed(verify.check_coulomb())
+
+
+def test_slip_rule_difference_from_the_paper_is_measured():
+    (check,) = verify.check_slip_rule()
+    assert check.passed, verify.format_table([check])
+    # the paper's rule would give 0: the difference is real, not rounding
+    assert check.measured > 0.5
+
+
+def test_disks_have_disk_inertia():
+    assert_passed(verify.check_disk_inertia())
+
+
+def test_the_inertia_check_tells_a_sphere_from_a_disk():
+    # LAMMPS's default 2/5 m r^2 rolls at 2/7: 14 % from the disk's 1/3
+    (sphere,) = verify.check_disk_inertia(disc=False)
+    assert sphere.passed, verify.format_table([sphere])
+    assert abs(sphere.measured - 1.0 / 3.0) > 0.1 / 3.0
+
+
+def test_chain_pulse_speed():
+    assert_passed(verify.check_chain())
+
+
+@pytest.mark.parametrize("kt_over_kn", [0.0, 0.5, 1.0])
+def test_triangular_lattice_speeds(kt_over_kn):
+    assert_passed(verify.check_lattice(kt_over_kn))
+
+
+def test_energy_is_conserved():
+    assert_passed(verify.check_energy())
+
+
+def test_verify_command_prints_json_within_two_minutes():
+    run = subprocess.run([GRANACOUSTICS, "verify", "--json", "--restitution", "0.8", "--kt-over-kn", "0.3"],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
+    result = json.loads(run.stdout)
+    assert result["seconds"] < 120
+    names = [c["name"] for c in result["checks"]]
+    assert any("e = 0.8" in n for n in names) and any("Kt/Kn = 0.3" in n for n in names)
+    assert all(c["passed"] for c in result["checks"])
+    assert {"measured", "expected", "error", "tolerance"} <= set(result["checks"][0])
+
+
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        (["--restitution", "0"], r"restitution = 0.0: must be in (0, 1]"),
+        (["--kt-over-kn", "-1"], r"kt_over_kn = -1.0: must be in [0, inf)"),
+        (["--mu", "0"], r"mu = 0.0: must be in (0, inf)"),
+    ],
+)
+def test_verify_command_refuses_bad_input(arguments, message):
+    run = subprocess.run([GRANACOUSTICS, "verify", *arguments], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    assert message in run.stderr
+
+
+def test_info_command():
+    run = subprocess.run([GRANACOUSTICS, "info", "--json"], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    info = json.loads(run.stdout)
+    assert info["lammps"].startswith("20250722")
+    assert "MPICH" in info["mpi"]
+    assert Path(info["plugin"]).is_file()
+    assert "fix sliding/contacts" in info["styles"]
