@@ -235,9 +235,9 @@ def check_coulomb(mu=0.2, push_ratio=2.0):
     return [
         Check("Coulomb: |F_t| / (mu F_n) while sliding (worst sample)",
               float(cap_ratio[np.argmax(np.abs(cap_ratio - 1.0))]), 1.0, 1e-9),
-        Check("Coulomb: sliding acceleration / Newton's (F_push - mu F_n) / m",
+        Check("Coulomb: sliding acceleration (Newton: (F_push - mu F_n) / m)",
               acceleration, (push - mu * load) / m, 1e-3),
-        Check("Coulomb: time to stop after the push / v1 m / (mu F_n)",
+        Check("Coulomb: time to stop after the push (v1 m / (mu F_n))",
               t[stopped_at] - t[len(pushed) - 1], v1 * m / (mu * load), 1e-2),
         Check("Coulomb: sliding samples after it stopped", float(np.count_nonzero(sliding[stuck])), 0.0, 0.0,
               "absolute"),
