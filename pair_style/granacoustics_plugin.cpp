@@ -10,6 +10,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_sliding_contacts.h"
+#include "fix_wall_biaxial.h"
 
 #include "comm.h"
 #include "lammps.h"
@@ -47,9 +48,9 @@ void lammpsplugin_init(void *lmp, void *handle, void *regfunc);
 
 using namespace LAMMPS_NS;
 
-static Fix *sliding_contacts_creator(LAMMPS *lmp, int argc, char **argv)
+template <class Style> static Fix *fix_creator(LAMMPS *lmp, int argc, char **argv)
 {
-  return new FixSlidingContacts(lmp, argc, argv);
+  return new Style(lmp, argc, argv);
 }
 
 extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
@@ -72,9 +73,20 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
   plugin.author = "granacoustics developers";
   plugin.handle = handle;
 
+  struct {
+    const char *name, *info;
+    lammpsplugin_factory2 *creator;
+  } const fixes[] = {
+      {"sliding/contacts", "granacoustics sliding contact count (M_s) " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixSlidingContacts>)},
+      {"wall/biaxial", "granacoustics Newtonian and absorbing walls " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixWallBiaxial>)},
+  };
   plugin.style = "fix";
-  plugin.name = "sliding/contacts";
-  plugin.info = "granacoustics sliding contact count (M_s) " GRANACOUSTICS_VERSION;
-  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&sliding_contacts_creator);
-  (*register_plugin)(&plugin, lmp);
+  for (const auto &fix : fixes) {
+    plugin.name = fix.name;
+    plugin.info = fix.info;
+    plugin.creator.v2 = fix.creator;
+    (*register_plugin)(&plugin, lmp);
+  }
 }

@@ -5,11 +5,14 @@ set with `density/disc` (area density) and the integrator must be
 `nve/sphere disc` for the moment of inertia m r^2 / 2 (SPEC section 3).
 """
 
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from .contact import pair_commands
+from .session import Session
 from .units import ContactLaw
 
 
@@ -87,3 +90,26 @@ def integrate_commands(group="all", rotation=True, disc=True):
         ("fix", "integrate", group, *style),
         ("fix", "plane", group, "enforce2d"),
     )
+
+
+@contextmanager
+def disk_scene(positions, diameters, box, law, periodic=(True, True), velocities=None, omegas=None,
+               binned=True):
+    """A Session holding the given disks with the contact law, not yet integrated."""
+    with tempfile.TemporaryDirectory(prefix="granacoustics-") as tmp:
+        data = Path(tmp) / "disks.data"
+        write_data(data, box, positions, diameters, velocities=velocities, omegas=omegas)
+        with Session() as session:
+            skin = 0.3 * float(np.min(diameters))
+            session.commands(*disk_commands(data, law, skin, periodic=periodic, binned=binned))
+            yield session
+
+
+def sample(session, n_samples, every, read):
+    """Run `every` steps n_samples times; after each run, `read(session)`; stack the results."""
+    rows = []
+    session.run(0)  # set up forces and neighbour lists once
+    for _ in range(n_samples):
+        session.run(every, pre=False)
+        rows.append(read(session))
+    return np.array(rows)

@@ -27,7 +27,7 @@ _WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
 # paths: the same alphabet, so nothing a LAMMPS input line would expand or cut
 _PATH = re.compile(r"^[A-Za-z0-9_.:/+\-=,@]+$")
 
-PLUGIN_STYLES = (("fix", "sliding/contacts"),)
+PLUGIN_STYLES = (("fix", "sliding/contacts"), ("fix", "wall/biaxial"))
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
 # second LAMMPS instance of a process, read_restart silently drops their contact

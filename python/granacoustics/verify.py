@@ -7,17 +7,13 @@ same functions are the pytest suite (tests/test_verify.py) and the command
 """
 
 import math
-import tempfile
-from contextlib import contextmanager
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 
 from .contact import pair_commands
-from .disks import disk_commands, integrate_commands, write_data
+from .disks import disk_scene, integrate_commands, sample
 from .params import ContactParameters, check_number
-from .session import Session
 from .signals import front_speed, peak_times
 from .units import contact_law, contact_time, damping_ratio, restitution
 
@@ -55,29 +51,6 @@ class Check:
 
     def as_dict(self):
         return {**asdict(self), "error": self.error, "passed": self.passed}
-
-
-@contextmanager
-def disk_scene(positions, diameters, box, law, periodic=(True, True), velocities=None, omegas=None,
-               binned=True):
-    """A Session holding the given disks with the contact law, not yet integrated."""
-    with tempfile.TemporaryDirectory(prefix="granacoustics-") as tmp:
-        data = Path(tmp) / "disks.data"
-        write_data(data, box, positions, diameters, velocities=velocities, omegas=omegas)
-        with Session() as session:
-            skin = 0.3 * float(np.min(diameters))
-            session.commands(*disk_commands(data, law, skin, periodic=periodic, binned=binned))
-            yield session
-
-
-def sample(session, n_samples, every, read):
-    """Run `every` steps n_samples times; after each run, `read(session)`; stack the results."""
-    rows = []
-    session.run(0)  # set up forces and neighbour lists once
-    for _ in range(n_samples):
-        session.run(every, pre=False)
-        rows.append(read(session))
-    return np.array(rows)
 
 
 def disk_mass(diameter, density=1.0):

@@ -1,0 +1,434 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   Four planar walls bounding a 2D packing (paper Sec. 2.1, 2.7). A wall is
+   fixed, moves at an imposed velocity, or moves by Newton's law under a
+   pressure times its current length plus the force of the grains. Each
+   wall has its own linear spring-dashpot contact law with the grains:
+     F_n = kn delta + gamman d(delta)/dt      (gamman absolute, force/velocity)
+   and, when mu > 0, a tangential spring with history, capped at mu |F_n|,
+   with LAMMPS's slip rule (the spring keeps the dashpot's share, as in
+   pair granular's linear_history). Walls do not move along themselves.
+
+   Time integration is velocity Verlet, in step with the grains: half kick
+   and drift in initial_integrate, contact forces in post_force (with the
+   half-step velocities the pair style used), half kick in final_integrate.
+------------------------------------------------------------------------- */
+
+#include "fix_wall_biaxial.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static const char *const SIDE_NAMES[FixWallBiaxial::NWALL] = {"left", "right", "bottom", "top"};
+
+static int side_index(const char *name)
+{
+  for (int k = 0; k < FixWallBiaxial::NWALL; k++)
+    if (strcmp(name, SIDE_NAMES[k]) == 0) return k;
+  return -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), tangential(nullptr)
+{
+  if (domain->dimension != 2) error->all(FLERR, "Fix wall/biaxial requires a 2d simulation");
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Fix wall/biaxial requires atom style sphere");
+
+  int iarg = 3;
+  while (iarg < narg) {
+    const int k = side_index(arg[iarg]);
+    if (k < 0) error->all(FLERR, "Fix wall/biaxial expected left, right, bottom or top, got {}", arg[iarg]);
+    Wall &w = walls[k];
+    if (w.defined) error->all(FLERR, "Fix wall/biaxial wall {} given twice", SIDE_NAMES[k]);
+    w.defined = 1;
+    w.axis = (k < 2) ? 0 : 1;
+    w.inward = (k % 2 == 0) ? 1.0 : -1.0;
+    if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {}", SIDE_NAMES[k]), error);
+    w.position = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    iarg += 2;
+
+    const std::string motion = arg[iarg];
+    auto value_or_variable = [&](const char *keyword) {
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], keyword), error);
+      if (utils::strmatch(arg[iarg + 1], "^v_")) {
+        w.variable = arg[iarg + 1] + 2;
+      } else {
+        w.value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      }
+      iarg += 2;
+    };
+    if (motion == "fixed") {
+      w.motion = FIXED;
+      iarg += 1;
+    } else if (motion == "velocity") {
+      w.motion = VELOCITY;
+      value_or_variable("velocity");
+    } else if (motion == "pressure") {
+      w.motion = PRESSURE;
+      value_or_variable("pressure");
+      if (iarg + 2 > narg || strcmp(arg[iarg], "mass") != 0)
+        error->all(FLERR, "Fix wall/biaxial {} pressure needs the keyword mass after the pressure",
+                   SIDE_NAMES[k]);
+      w.mass = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (w.mass <= 0.0)
+        error->all(FLERR, "Fix wall/biaxial {} mass must be > 0, got {}", SIDE_NAMES[k], w.mass);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Fix wall/biaxial {} motion must be fixed, velocity or pressure, got {}",
+                 SIDE_NAMES[k], motion);
+    }
+
+    // contact law of this wall, up to the next side name
+    while (iarg < narg && side_index(arg[iarg]) < 0) {
+      const std::string key = arg[iarg];
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], key), error);
+      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (value < 0.0)
+        error->all(FLERR, "Fix wall/biaxial {} {} must be >= 0, got {}", SIDE_NAMES[k], key, value);
+      if (key == "kn") w.kn = value;
+      else if (key == "gamman") w.gamman = value;
+      else if (key == "mu") w.mu = value;
+      else if (key == "kt") w.kt = value;
+      else if (key == "gammat") w.gammat = value;
+      else error->all(FLERR, "Unknown fix wall/biaxial {} keyword: {}", SIDE_NAMES[k], key);
+      iarg += 2;
+    }
+    if (w.kn <= 0.0) error->all(FLERR, "Fix wall/biaxial {} requires kn > 0", SIDE_NAMES[k]);
+    if (w.mu > 0.0 && w.kt <= 0.0)
+      error->all(FLERR, "Fix wall/biaxial {} with mu > 0 requires kt > 0", SIDE_NAMES[k]);
+  }
+  for (int k = 0; k < NWALL; k++)
+    if (!walls[k].defined) error->all(FLERR, "Fix wall/biaxial needs all four walls, {} is missing", SIDE_NAMES[k]);
+  if (walls[0].position >= walls[1].position || walls[2].position >= walls[3].position)
+    error->all(FLERR, "Fix wall/biaxial needs left < right and bottom < top");
+  for (auto &w : walls)
+    if (w.motion == VELOCITY && w.variable.empty()) w.velocity = w.value;
+
+  vector_flag = 1;
+  size_vector = 4 * NWALL;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;    // the tangential springs, one column per wall
+  size_peratom_cols = NWALL;
+  peratom_freq = 1;
+  time_integrate = 1;
+  restart_global = 1;
+  restart_peratom = 1;
+
+  FixWallBiaxial::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < NWALL; k++) tangential[i][k] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixWallBiaxial::~FixWallBiaxial()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(tangential);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::setmask()
+{
+  return INITIAL_INTEGRATE | POST_FORCE | FINAL_INTEGRATE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::init()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt;
+  for (int k = 0; k < NWALL; k++) {
+    Wall &w = walls[k];
+    if (w.variable.empty()) continue;
+    w.ivariable = input->variable->find(w.variable.c_str());
+    if (w.ivariable < 0)
+      error->all(FLERR, "Variable {} for fix wall/biaxial {} does not exist", w.variable, SIDE_NAMES[k]);
+    if (!input->variable->equalstyle(w.ivariable))
+      error->all(FLERR, "Variable {} for fix wall/biaxial {} must be equal-style", w.variable, SIDE_NAMES[k]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixWallBiaxial::current_value(Wall &w)
+{
+  if (w.ivariable < 0) return w.value;
+  modify->clearstep_compute();
+  const double value = input->variable->compute_equal(w.ivariable);
+  modify->addstep_compute(update->ntimestep + 1);
+  return value;
+}
+
+/* ----------------------------------------------------------------------
+   a side wall spans the perpendicular walls: its length follows them
+------------------------------------------------------------------------- */
+
+double FixWallBiaxial::length(int k) const
+{
+  return (k < 2) ? walls[3].position - walls[2].position : walls[1].position - walls[0].position;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::setup(int /*vflag*/)
+{
+  // like pair granular, set-up recomputes forces without advancing the springs
+  contact_forces(false);
+  pressure_forces();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::initial_integrate(int /*vflag*/)
+{
+  for (auto &w : walls) {
+    if (w.motion == PRESSURE) {
+      w.velocity += dtf * w.total_force / w.mass;
+      w.position += dtv * w.velocity;
+    } else if (w.motion == VELOCITY) {
+      if (w.ivariable >= 0) w.velocity = current_value(w);
+      w.position += dtv * w.velocity;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::post_force(int /*vflag*/)
+{
+  contact_forces(true);
+  pressure_forces();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::pressure_forces()
+{
+  for (int k = 0; k < NWALL; k++) {
+    Wall &w = walls[k];
+    if (w.motion != PRESSURE) continue;
+    // the pressure pushes the wall into the box
+    w.total_force = w.grain_force + w.inward * current_value(w) * length(k);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::final_integrate()
+{
+  for (auto &w : walls)
+    if (w.motion == PRESSURE) w.velocity += dtf * w.total_force / w.mass;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::contact_forces(bool advance_springs)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+
+  double local[2 * NWALL] = {0.0};    // force on each wall, contacts of each wall
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < NWALL; k++) {
+      const Wall &w = walls[k];
+      const int a = w.axis, b = 1 - w.axis;
+      const double overlap = radius[i] - w.inward * (x[i][a] - w.position);
+      if (overlap <= 0.0) {
+        if (advance_springs) tangential[i][k] = 0.0;
+        continue;
+      }
+      // normal n = inward along axis a; tangent t = z x n, along axis b
+      const double tangent_sign = (a == 0) ? w.inward : -w.inward;
+      const double overlap_rate = -w.inward * (v[i][a] - w.velocity);
+      const double normal_force = w.kn * overlap + w.gamman * overlap_rate;
+      double tangential_force = 0.0;
+      if (w.mu > 0.0) {
+        // velocity of the grain's contact point along t: v.t - r omega_z
+        const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
+        double spring = tangential[i][k];
+        if (advance_springs) spring += slip_rate * dtv;
+        tangential_force = -w.kt * spring - w.gammat * slip_rate;
+        const double cap = w.mu * std::fabs(normal_force);
+        if (std::fabs(tangential_force) > cap) {
+          tangential_force = std::copysign(cap, tangential_force);
+          spring = -(tangential_force + w.gammat * slip_rate) / w.kt;
+        }
+        if (advance_springs) tangential[i][k] = spring;
+      }
+      f[i][a] += w.inward * normal_force;
+      f[i][b] += tangent_sign * tangential_force;
+      // the force acts at the contact point, -r n from the centre: torque -r F_t z
+      torque[i][2] -= radius[i] * tangential_force;
+      local[k] -= w.inward * normal_force;
+      local[NWALL + k] += 1.0;
+    }
+  }
+
+  // every rank integrates the walls: all need the total force of all grains
+  double total[2 * NWALL];
+  MPI_Allreduce(local, total, 2 * NWALL, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < NWALL; k++) {
+    walls[k].grain_force = total[k];
+    walls[k].contacts = total[NWALL + k];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixWallBiaxial::compute_vector(int n)
+{
+  const Wall &w = walls[n / 4];
+  switch (n % 4) {
+    case 0:
+      return w.position;
+    case 1:
+      return w.velocity;
+    case 2:
+      return w.grain_force;
+    default:
+      return w.contacts;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   global restart: position, velocity and total force of every wall (the
+   force carries the first half kick of a pressure wall after a restart)
+------------------------------------------------------------------------- */
+
+void FixWallBiaxial::write_restart(FILE *fp)
+{
+  double list[1 + 3 * NWALL];
+  list[0] = NWALL;
+  for (int k = 0; k < NWALL; k++) {
+    list[1 + 3 * k] = walls[k].position;
+    list[2 + 3 * k] = walls[k].velocity;
+    list[3 + 3 * k] = walls[k].total_force;
+  }
+  if (comm->me == 0) {
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 1 + 3 * NWALL, fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::restart(char *buf)
+{
+  auto list = reinterpret_cast<double *>(buf);
+  if (static_cast<int>(list[0]) != NWALL)
+    error->all(FLERR, "Fix wall/biaxial restart data holds {} walls, expected {}", list[0], NWALL);
+  for (int k = 0; k < NWALL; k++) {
+    walls[k].position = list[1 + 3 * k];
+    walls[k].velocity = list[2 + 3 * k];
+    walls[k].total_force = list[3 + 3 * k];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::grow_arrays(int nmax)
+{
+  memory->grow(tangential, nmax, NWALL, "wall/biaxial:tangential");
+  array_atom = tangential;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < NWALL; k++) tangential[j][k] = tangential[i][k];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < NWALL; k++) buf[k] = tangential[i][k];
+  return NWALL;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < NWALL; k++) tangential[nlocal][k] = buf[k];
+  return NWALL;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::pack_restart(int i, double *buf)
+{
+  // LAMMPS convention: the first value is the length of this fix's record
+  buf[0] = NWALL + 1;
+  for (int k = 0; k < NWALL; k++) buf[k + 1] = tangential[i][k];
+  return NWALL + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int k = 0; k < NWALL; k++) tangential[nlocal][k] = extra[nlocal][m++];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::size_restart(int /*i*/)
+{
+  return NWALL + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallBiaxial::maxsize_restart()
+{
+  return NWALL + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixWallBiaxial::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * NWALL * sizeof(double);
+}

@@ -1,0 +1,79 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_WALL_BIAXIAL_H
+#define LMP_FIX_WALL_BIAXIAL_H
+
+#include "fix.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+// fix ID group wall/biaxial  side coord motion [contact keywords]  (x4, one per side)
+//   side     = left | right | bottom | top
+//   motion   = fixed | velocity V | pressure P mass M   (V, P: number or v_name, equal-style)
+//   contact  = kn K  gamman G  mu MU  kt KT  gammat GT   (kn required)
+// Global vector, 4 values per wall in the order left, right, bottom, top:
+//   [4k+1] position, [4k+2] velocity, [4k+3] force of the grains on the wall
+//   (along its axis), [4k+4] number of grains touching it.
+// Per-atom array, one column per wall: the tangential spring displacement.
+class FixWallBiaxial : public Fix {
+ public:
+  FixWallBiaxial(class LAMMPS *, int, char **);
+  ~FixWallBiaxial() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void post_force(int) override;
+  void final_integrate() override;
+  double compute_vector(int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  static constexpr int NWALL = 4;
+
+ private:
+  enum Motion { FIXED, VELOCITY, PRESSURE };
+
+  struct Wall {
+    int defined = 0;
+    int axis = 0;         // 0: x (left, right), 1: y (bottom, top)
+    double inward = 1;    // direction of the box interior along the axis
+    Motion motion = FIXED;
+    double position = 0.0, velocity = 0.0;
+    double mass = 0.0;
+    double value = 0.0;      // velocity or pressure, when constant
+    std::string variable;    // equal-style variable name, or empty
+    int ivariable = -1;
+    double kn = -1.0, gamman = 0.0, mu = 0.0, kt = 0.0, gammat = 0.0;
+    double grain_force = 0.0;    // force of the grains on the wall, along the axis
+    double total_force = 0.0;    // grains + pressure, what moves a pressure wall
+    double contacts = 0.0;
+  };
+
+  Wall walls[NWALL];
+  double dtv, dtf;
+  double **tangential;    // per atom, per wall: tangential spring displacement
+
+  double current_value(Wall &);
+  double length(int) const;
+  void contact_forces(bool advance_springs);
+  void pressure_forces();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,118 @@
+"""The walls of the biaxial box (`fix wall/biaxial`) from Python.
+
+A Wall holds one side's motion and contact law; `wall_fix_command` turns
+four of them into the fix command; `wall_state` reads the fix's global
+vector by name. `absorbing_wall` gives the paper's soft, damped wall.
+"""
+
+import math
+import re
+from dataclasses import dataclass
+
+from .params import ParameterError, check_number
+
+SIDES = ("left", "right", "bottom", "top")
+# the fix's global vector: 4 values per wall, walls in SIDES order
+QUANTITIES = ("position", "velocity", "force", "contacts")
+MOTIONS = ("fixed", "velocity", "pressure")
+_VARIABLE = re.compile(r"^v_[A-Za-z0-9_]+$")
+
+
+@dataclass(frozen=True)
+class Wall:
+    """One wall: where it is, how it moves, how it touches the grains.
+
+    value: the velocity (motion "velocity", along the axis) or the pressure
+    (motion "pressure", force per length pushing into the box), a number or
+    an equal-style variable reference "v_name".
+    """
+
+    side: str
+    position: float
+    kn: float
+    gamman: float = 0.0
+    motion: str = "fixed"
+    value: float | str = 0.0
+    mass: float = 0.0
+    mu: float = 0.0
+    kt: float = 0.0
+    gammat: float = 0.0
+
+    def __post_init__(self):
+        if self.side not in SIDES:
+            raise ParameterError(f"side = {self.side!r}: must be one of {', '.join(SIDES)}")
+        if self.motion not in MOTIONS:
+            raise ParameterError(f"{self.side} motion = {self.motion!r}: must be one of {', '.join(MOTIONS)}")
+        check_number(f"{self.side} position", self.position)
+        check_number(f"{self.side} kn", self.kn, low=0.0, low_open=True)
+        for name in ("gamman", "mu", "kt", "gammat"):
+            check_number(f"{self.side} {name}", getattr(self, name), low=0.0)
+        if self.mu > 0.0:
+            check_number(f"{self.side} kt (with mu > 0)", self.kt, low=0.0, low_open=True)
+        if isinstance(self.value, str):
+            if not _VARIABLE.match(self.value):
+                raise ParameterError(f"{self.side} value = {self.value!r}: must be a number or 'v_name'")
+        else:
+            check_number(f"{self.side} value", self.value)
+        if self.motion == "pressure":
+            check_number(f"{self.side} mass", self.mass, low=0.0, low_open=True)
+
+    def tokens(self):
+        motion = {"fixed": ("fixed",), "velocity": ("velocity", self.value),
+                  "pressure": ("pressure", self.value, "mass", self.mass)}[self.motion]
+        contact = ("kn", self.kn, "gamman", self.gamman)
+        if self.mu > 0.0:
+            contact += ("mu", self.mu, "kt", self.kt, "gammat", self.gammat)
+        return (self.side, self.position, *motion, *contact)
+
+
+def wall_fix_command(fix_id, group, walls):
+    """`fix ID group wall/biaxial ...` as tokens, from one Wall per side."""
+    by_side = {w.side: w for w in walls}
+    missing = [s for s in SIDES if s not in by_side]
+    if missing or len(walls) != len(SIDES):
+        raise ParameterError(f"walls: need exactly one per side ({', '.join(SIDES)}), missing {missing}")
+    return ("fix", fix_id, group, "wall/biaxial", *(t for side in SIDES for t in by_side[side].tokens()))
+
+
+def wall_index(side, quantity):
+    """1-based index of a wall quantity in the fix's global vector (f_ID[k] in a deck)."""
+    return 4 * SIDES.index(side) + QUANTITIES.index(quantity) + 1
+
+
+def wall_state(session, fix_id):
+    """{side: {quantity: value}} read from the fix's global vector."""
+    lmp = session.lmp
+    return {
+        side: {q: lmp.extract_fix(fix_id, 0, 1, wall_index(side, q) - 1) for q in QUANTITIES}
+        for side in SIDES
+    }
+
+
+ABSORBING_RULES = ("longest_mode", "grain", "chain_impedance")
+
+
+def absorbing_wall(kn, n_grains, mean_mass, rule="longest_mode"):
+    """(stiffness, damping) of a soft absorbing wall (paper Sec. 2.7): stiffness Kn/sqrt(N).
+
+    rule "longest_mode" (the default, the paper's): the packing's longest mode is
+    its whole mass M = N m bouncing on the sqrt(N) grain-wall springs of one side;
+    critical damping of that mode spread over those contacts is
+    2 sqrt(k_w M / sqrt(N)) = 2 sqrt(Kn m) per contact.
+    "grain": each grain-wall contact alone critically damped, 2 sqrt(k_w m).
+    "chain_impedance": the impedance of a chain of grains, sqrt(Kn m), which
+    absorbs a long wave arriving through a chain on a rigid dashpot.
+    """
+    check_number("kn", kn, low=0.0, low_open=True)
+    check_number("mean_mass", mean_mass, low=0.0, low_open=True)
+    if not isinstance(n_grains, int) or n_grains < 1:
+        raise ParameterError(f"n_grains = {n_grains!r}: must be an integer >= 1")
+    stiffness = kn / math.sqrt(n_grains)
+    damping = {
+        "longest_mode": 2.0 * math.sqrt(kn * mean_mass),
+        "grain": 2.0 * math.sqrt(stiffness * mean_mass),
+        "chain_impedance": math.sqrt(kn * mean_mass),
+    }
+    if rule not in damping:
+        raise ParameterError(f"rule = {rule!r}: must be one of {', '.join(ABSORBING_RULES)}")
+    return stiffness, damping[rule]
