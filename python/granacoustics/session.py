@@ -26,6 +26,13 @@ from ._plugin import plugin_path  # noqa: E402
 _WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
 # paths: the same alphabet, so nothing a LAMMPS input line would expand or cut
 _PATH = re.compile(r"^[A-Za-z0-9_.:/+\-=,@]+$")
+# equal-style expressions: arithmetic, comparisons, functions, v_/c_/f_ references
+_EXPRESSION = re.compile(r"^[A-Za-z0-9_.+\-*/^()<>=!&|,\[\]]+$")
+
+
+class Expression(str):
+    """A LAMMPS variable expression, e.g. Expression("1.0+(step==50)*2.0"): no
+    spaces, no $ or # or quotes, so LAMMPS reads it as one word and expands nothing."""
 
 PLUGIN_STYLES = (("fix", "sliding/contacts"), ("fix", "wall/biaxial"))
 
@@ -59,6 +66,10 @@ def token(value):
         if not math.isfinite(value):
             raise ValueError(f"LAMMPS token {value!r}: numbers must be finite")
         return repr(value)  # round-trips exactly
+    if isinstance(value, Expression):
+        if not _EXPRESSION.match(value) or value.endswith("&"):
+            raise ValueError(f"LAMMPS expression {str(value)!r}: may only hold letters, digits and _ . + - * / ^ ( ) < > = ! & | , [ ]")
+        return str(value)
     if isinstance(value, Path):
         text = str(value)
         if not _PATH.match(text):
