@@ -34,7 +34,7 @@ class Expression(str):
     """A LAMMPS variable expression, e.g. Expression("1.0+(step==50)*2.0"): no
     spaces, no $ or # or quotes, so LAMMPS reads it as one word and expands nothing."""
 
-PLUGIN_STYLES = (("fix", "sliding/contacts"), ("fix", "wall/biaxial"))
+PLUGIN_STYLES = (("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"))
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
 # second LAMMPS instance of a process, read_restart silently drops their contact
