@@ -27,6 +27,7 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "peratom_restart.h"
 #include "update.h"
 
 #include <cmath>
@@ -313,11 +314,7 @@ int FixRollingResistance::pack_restart(int i, double *buf)
 
 void FixRollingResistance::unpack_restart(int nlocal, int nth)
 {
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  unpack_exchange(nlocal, &extra[nlocal][m]);
+  unpack_exchange(nlocal, peratom_restart_values(atom, nlocal, nth));
 }
 
 /* ---------------------------------------------------------------------- */

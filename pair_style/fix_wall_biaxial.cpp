@@ -25,6 +25,7 @@
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
+#include "peratom_restart.h"
 #include "update.h"
 #include "variable.h"
 
@@ -397,19 +398,14 @@ int FixWallBiaxial::pack_restart(int i, double *buf)
 {
   // LAMMPS convention: the first value is the length of this fix's record
   buf[0] = NWALL + 1;
-  for (int k = 0; k < NWALL; k++) buf[k + 1] = tangential[i][k];
-  return NWALL + 1;
+  return pack_exchange(i, &buf[1]) + 1;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixWallBiaxial::unpack_restart(int nlocal, int nth)
 {
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  for (int k = 0; k < NWALL; k++) tangential[nlocal][k] = extra[nlocal][m++];
+  unpack_exchange(nlocal, peratom_restart_values(atom, nlocal, nth));
 }
 
 /* ---------------------------------------------------------------------- */

@@ -1,19 +1,11 @@
 """The LAMMPS session wrapper: safe commands, LAMMPS errors, several instances, MPI."""
 
-import json
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
+from conftest import run_on_ranks
 
 import lammps
 from granacoustics.session import LammpsError, Session, token
-
-HERE = Path(__file__).parent
 
 
 def test_numbers_are_written_exactly():
@@ -132,15 +124,6 @@ def test_several_instances_in_one_process_give_the_same_result():
 
 def test_session_runs_under_mpirun_np_2():
     """The same lattice pulse on one and on two ranks: the same speed to rounding."""
-    mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable))
-    assert mpiexec, "the mpich wheel's mpiexec is not in the venv"
-    script = HERE / "mpi_lattice_pulse.py"
-    results = {}
-    for ranks in (1, 2):
-        out = subprocess.run([mpiexec, "-n", str(ranks), sys.executable, str(script)],
-                             capture_output=True, text=True, timeout=300, check=True)
-        results[ranks] = json.loads(out.stdout.strip().splitlines()[-1])
-    assert results[2]["ranks"] == 2
-    assert results[1]["ranks"] == 1
+    results = {ranks: run_on_ranks("mpi_lattice_pulse.py", ranks) for ranks in (1, 2)}
     assert results[2]["speed"] == pytest.approx(results[1]["speed"], rel=1e-9)
     assert results[2]["speed"] == pytest.approx(1.0, rel=2e-2)  # and it is the right speed

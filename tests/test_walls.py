@@ -1,15 +1,10 @@
 """fix wall/biaxial against Newton's law, static equilibrium, restarts and MPI."""
 
-import json
 import math
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import run_on_ranks
 
 from granacoustics.disks import disk_scene, integrate_commands
 from granacoustics.params import ContactParameters, ParameterError
@@ -17,7 +12,6 @@ from granacoustics.session import Expression, LammpsError
 from granacoustics.units import contact_law, disk_masses
 from granacoustics.walls import SIDES, Wall, absorbing_wall, wall_fix_command, wall_index, wall_state
 
-HERE = Path(__file__).parent
 KN = 2000.0
 LAW = contact_law(ContactParameters(), disk_masses([1.0, 1.0]))
 
@@ -188,15 +182,7 @@ def test_restart_keeps_walls_and_their_springs(tmp_path):
 
 
 def test_wall_trajectory_is_the_same_on_two_ranks():
-    mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable))
-    assert mpiexec, "the mpich wheel's mpiexec is not in the venv"
-    script = HERE / "mpi_wall_trajectory.py"
-    runs = {}
-    for ranks in (1, 2):
-        out = subprocess.run([mpiexec, "-n", str(ranks), sys.executable, str(script)],
-                             capture_output=True, text=True, timeout=300, check=True)
-        runs[ranks] = json.loads(out.stdout.strip().splitlines()[-1])
-    assert runs[2]["ranks"] == 2
+    runs = {ranks: run_on_ranks("mpi_wall_trajectory.py", ranks) for ranks in (1, 2)}
     assert np.allclose(runs[2]["trajectory"], runs[1]["trajectory"], rtol=1e-10, atol=0.0)
     assert runs[1]["trajectory"][0] != runs[1]["trajectory"][-1]  # the wall moved
 
