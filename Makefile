@@ -10,7 +10,7 @@ PIP := $(PY) -m pip --disable-pip-version-check --quiet
 
 BUILD_DEPS := $(VENV)/.build-deps
 INSTALLED := $(VENV)/.installed
-PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h) pair_style/CMakeLists.txt
+PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h lammps_inputs/*) pair_style/CMakeLists.txt
 
 .PHONY: demo test test-slow setup clean
 

@@ -72,3 +72,5 @@ target_compile_options(granacousticsplugin PRIVATE -Wall -Wextra)
 target_link_libraries(granacousticsplugin PRIVATE "${LAMMPS_PACKAGE_DIR}/liblammps.so.0" "${MPI_LIBRARY}")
 
 install(TARGETS granacousticsplugin LIBRARY DESTINATION granacoustics/lib)
+# the plain decks travel with the package, for a regular (non-editable) install
+install(DIRECTORY ../lammps_inputs/ DESTINATION granacoustics/lammps_inputs)

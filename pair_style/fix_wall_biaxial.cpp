@@ -122,11 +122,9 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
     if (!walls[k].defined) error->all(FLERR, "Fix wall/biaxial needs all four walls, {} is missing", SIDE_NAMES[k]);
   if (walls[0].position >= walls[1].position || walls[2].position >= walls[3].position)
     error->all(FLERR, "Fix wall/biaxial needs left < right and bottom < top");
-  for (auto &w : walls)
-    if (w.motion == VELOCITY && w.variable.empty()) w.velocity = w.value;
 
   vector_flag = 1;
-  size_vector = 4 * NWALL;
+  size_vector = NOUTPUT * NWALL;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;    // the tangential springs, one column per wall
@@ -215,7 +213,8 @@ void FixWallBiaxial::initial_integrate(int /*vflag*/)
       w.velocity += dtf * w.total_force / w.mass;
       w.position += dtv * w.velocity;
     } else if (w.motion == VELOCITY) {
-      if (w.ivariable >= 0) w.velocity = current_value(w);
+      // imposed: whatever a restart file says the velocity was
+      w.velocity = current_value(w);
       w.position += dtv * w.velocity;
     }
   }
@@ -262,7 +261,7 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
 
-  double local[2 * NWALL] = {0.0};    // force on each wall, contacts of each wall
+  double local[3 * NWALL] = {0.0};    // force, contacts, lever sum of each wall
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     for (int k = 0; k < NWALL; k++) {
@@ -297,15 +296,18 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
       torque[i][2] -= radius[i] * tangential_force;
       local[k] -= w.inward * normal_force;
       local[NWALL + k] += 1.0;
+      // centre-to-wall distance times F_n: the wall contacts' share of the contact stress
+      local[2 * NWALL + k] += (radius[i] - overlap) * normal_force;
     }
   }
 
   // every rank integrates the walls: all need the total force of all grains
-  double total[2 * NWALL];
-  MPI_Allreduce(local, total, 2 * NWALL, MPI_DOUBLE, MPI_SUM, world);
+  double total[3 * NWALL];
+  MPI_Allreduce(local, total, 3 * NWALL, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < NWALL; k++) {
     walls[k].grain_force = total[k];
     walls[k].contacts = total[NWALL + k];
+    walls[k].lever = total[2 * NWALL + k];
   }
 }
 
@@ -313,16 +315,18 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
 
 double FixWallBiaxial::compute_vector(int n)
 {
-  const Wall &w = walls[n / 4];
-  switch (n % 4) {
+  const Wall &w = walls[n / NOUTPUT];
+  switch (n % NOUTPUT) {
     case 0:
       return w.position;
     case 1:
       return w.velocity;
     case 2:
       return w.grain_force;
-    default:
+    case 3:
       return w.contacts;
+    default:
+      return w.lever;
   }
 }
 

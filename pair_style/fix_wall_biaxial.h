@@ -15,9 +15,10 @@ namespace LAMMPS_NS {
 //   side     = left | right | bottom | top
 //   motion   = fixed | velocity V | pressure P mass M   (V, P: number or v_name, equal-style)
 //   contact  = kn K  gamman G  mu MU  kt KT  gammat GT   (kn required)
-// Global vector, 4 values per wall in the order left, right, bottom, top:
-//   [4k+1] position, [4k+2] velocity, [4k+3] force of the grains on the wall
-//   (along its axis), [4k+4] number of grains touching it.
+// Global vector, 5 values per wall in the order left, right, bottom, top:
+//   [5k+1] position, [5k+2] velocity, [5k+3] force of the grains on the wall
+//   (along its axis), [5k+4] number of grains touching it, [5k+5] the sum over
+//   them of (distance from the grain's centre to the wall) x F_n.
 // Per-atom array, one column per wall: the tangential spring displacement.
 class FixWallBiaxial : public Fix {
  public:
@@ -44,6 +45,7 @@ class FixWallBiaxial : public Fix {
   double memory_usage() override;
 
   static constexpr int NWALL = 4;
+  static constexpr int NOUTPUT = 5;    // values per wall in the global vector
 
  private:
   enum Motion { FIXED, VELOCITY, PRESSURE };
@@ -62,6 +64,7 @@ class FixWallBiaxial : public Fix {
     double grain_force = 0.0;    // force of the grains on the wall, along the axis
     double total_force = 0.0;    // grains + pressure, what moves a pressure wall
     double contacts = 0.0;
+    double lever = 0.0;    // sum of centre-to-wall distance x F_n over the contacts
   };
 
   Wall walls[NWALL];

@@ -29,8 +29,8 @@ def test_walls_example_runs_with_plain_lmp(tmp_path):
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr
     header, rows = thermo_table(run.stdout)
     column = {name: rows[:, k] for k, name in enumerate(header)}
-    right_position, right_contacts = column["f_walls[5]"], column["f_walls[8]"]
-    top_position = column["f_walls[13]"]
+    right_position, right_contacts = column["f_walls[6]"], column["f_walls[9]"]
+    top_position = column["f_walls[16]"]
     assert right_position[-1] < right_position[0]  # the pressure pushes the right wall in
     assert right_contacts[-1] > 0
     assert top_position[-1] < top_position[0]  # the top wall moved down, then stopped

@@ -39,7 +39,7 @@ def test_outputs_are_read_by_name():
         state = wall_state(session, "walls")
         assert [state[s]["position"] for s in SIDES] == [0.5, 8.5, 1.5, 9.5]
         assert state["right"]["velocity"] == -0.25
-        # a deck names the same value f_walls[6]
+        # a deck names the same value f_walls[7]
         session.command("variable", "v_right", "equal", f"f_walls[{wall_index('right', 'velocity')}]")
         assert session.lmp.extract_variable("v_right") == -0.25
 

@@ -18,7 +18,9 @@ from mpi4py import MPI  # noqa: F401  (imported for its side effect)
 
 import lammps  # noqa: E402
 import numpy as np  # noqa: E402
-from lammps import LMP_SIZE_COLS, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR  # noqa: E402
+from lammps import (  # noqa: E402
+    LMP_SIZE_COLS, LMP_STYLE_GLOBAL, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR,
+)
 
 from ._plugin import plugin_path  # noqa: E402
 
@@ -146,6 +148,12 @@ class Session:
         for line in lines:
             self.command(*line)
 
+    def include(self, deck, **variables):
+        """Define variables as `lmp -var name value` would (index style), then include a deck."""
+        for name, value in variables.items():
+            self.command("variable", name, "index", value)
+        self.command("include", Path(deck))
+
     def run(self, steps, pre=True, post=False):
         """`run N` without LAMMPS's set-up and timing summary where they are not needed."""
         self.command("run", int(steps), "pre", "yes" if pre else "no", "post", "yes" if post else "no")
@@ -160,6 +168,18 @@ class Session:
         values = np.ascontiguousarray(values, dtype=float)
         count = 1 if values.ndim == 1 else values.shape[1]
         self.lmp.scatter_atoms(name, 1, count, np.ctypeslib.as_ctypes(values.ravel()))
+
+    def compute_scalar(self, compute_id):
+        """A compute's global scalar (get_thermo knows only thermo keywords, not c_ID)."""
+        return self.lmp.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
+
+    def compute_vector(self, compute_id):
+        """A compute's global vector as a numpy array."""
+        return np.array(self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
+
+    def fix_value(self, fix_id, index):
+        """Element `index` (0-based) of a fix's global vector."""
+        return self.lmp.extract_fix(fix_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, index)
 
     def local_array(self, compute_id):
         """The local data of a compute on this rank as an (rows, columns) array;

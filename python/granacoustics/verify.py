@@ -158,7 +158,7 @@ def _contact_forces(session, external):
 
 
 def _sliding_contacts(session):
-    return session.lmp.extract_fix("sliding", 0, 1, 1)
+    return session.fix_value("sliding", 1)
 
 
 def check_coulomb(mu=0.2, push_ratio=2.0):

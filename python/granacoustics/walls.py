@@ -12,8 +12,9 @@ from dataclasses import dataclass
 from .params import ParameterError, check_number
 
 SIDES = ("left", "right", "bottom", "top")
-# the fix's global vector: 4 values per wall, walls in SIDES order
-QUANTITIES = ("position", "velocity", "force", "contacts")
+# the fix's global vector: these values for each wall, walls in SIDES order; "lever"
+# is the sum over the wall's contacts of (centre-to-wall distance) x F_n
+QUANTITIES = ("position", "velocity", "force", "contacts", "lever")
 MOTIONS = ("fixed", "velocity", "pressure")
 _VARIABLE = re.compile(r"^v_[A-Za-z0-9_]+$")
 
@@ -77,16 +78,12 @@ def wall_fix_command(fix_id, group, walls):
 
 def wall_index(side, quantity):
     """1-based index of a wall quantity in the fix's global vector (f_ID[k] in a deck)."""
-    return 4 * SIDES.index(side) + QUANTITIES.index(quantity) + 1
+    return len(QUANTITIES) * SIDES.index(side) + QUANTITIES.index(quantity) + 1
 
 
 def wall_state(session, fix_id):
     """{side: {quantity: value}} read from the fix's global vector."""
-    lmp = session.lmp
-    return {
-        side: {q: lmp.extract_fix(fix_id, 0, 1, wall_index(side, q) - 1) for q in QUANTITIES}
-        for side in SIDES
-    }
+    return {side: {q: session.fix_value(fix_id, wall_index(side, q) - 1) for q in QUANTITIES} for side in SIDES}
 
 
 ABSORBING_RULES = ("longest_mode", "grain", "chain_impedance")

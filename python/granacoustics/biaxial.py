@@ -1,0 +1,157 @@
+"""The biaxial test (paper Sec. 2.1) with strain-indexed checkpoints.
+
+LAMMPS steps (lammps_inputs/biaxial_setup.lmp, shared with the plain deck
+in.biaxial); Python acts between `run` chunks of `every` steps: it measures the
+strain by regression of the grains' displacements (strain.py), appends a row
+of the time series, and every checkpoint_strain writes a checkpoint
+atomically and enters it in the run's catalog.
+"""
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from .catalog import Catalog, sha256, write_atomically
+from .decks import deck_path
+from .prepare import SUMMARY
+from .progress import Progress
+from .series import Series
+from .session import Session
+from .strain import strain_increment
+from .walls import wall_state
+
+SERIES = "series.h5"
+COLUMNS = (
+    "step", "time", "strain_yy", "strain_xx",
+    "stress_xx_walls", "stress_yy_walls", "stress_xx_contacts", "stress_yy_contacts", "stress_xy_contacts",
+    "contacts", "sliding_contacts", "kinetic_translation", "kinetic_rotation",
+    "width", "height",
+)
+UNITS = {
+    "time": "t*", "strain_yy": "1 (compression > 0)", "strain_xx": "1 (compression > 0)",
+    "stress_xx_walls": "p*", "stress_yy_walls": "p*", "stress_xx_contacts": "p*",
+    "stress_yy_contacts": "p*", "stress_xy_contacts": "p*",
+    "kinetic_translation": "E*", "kinetic_rotation": "E*", "width": "L*", "height": "L*",
+}
+
+
+def record_steps(scene):
+    """Steps between two rows of the time series."""
+    checkpoint_time = scene.biaxial.checkpoint_strain / scene.biaxial.strain_rate
+    return max(1, round(checkpoint_time / scene.biaxial.samples_per_checkpoint / scene.law.timestep))
+
+
+def setup_variables(scene, packing, walls, mode):
+    """The variables of biaxial_setup.lmp for a scene, a packing file and its walls."""
+    law = scene.law
+    soft = scene.absorbing_wall()
+    height = walls["top"] - walls["bottom"]
+    sign = -1.0 if mode == "compression" else 1.0
+    variables = dict(
+        packing=Path(packing), dt=law.timestep, skin=0.3 * float(scene.diameters.mean()), every=record_steps(scene),
+        kn=law.kn, gamman=law.gamma_n, kt=law.kt, xgammat=law.xgammat, mu=law.mu,
+        pressure=scene.units.p_star, wall_mass=scene.wall_mass, top_velocity=sign * scene.biaxial.strain_rate * height,
+        x_left=walls["left"], x_right=walls["right"], y_bottom=walls["bottom"], y_top=walls["top"],
+        rolling=int(scene.rolling.enabled), rolling_k=scene.rolling.k_over_kn * law.kn,
+        rolling_gamma=scene.rolling.gamma_over_gamman * law.gamma_n, rolling_mu=scene.rolling.mu,
+    )
+    for side in ("left", "right", "bottom", "top"):
+        kn, gamman = soft if side in scene.absorbing_sides else (law.kn, law.gamma_n)
+        variables[f"{side}_kn"], variables[f"{side}_gamman"] = kn, gamman
+    return variables
+
+
+def record(session, reference, strain):
+    """One row of the time series, and the current positions."""
+    lmp = session.lmp
+    x = session.gather("x", 3)[:, :2]
+    increment = strain_increment(reference, x)
+    walls = wall_state(session, "walls")
+    width = walls["right"]["position"] - walls["left"]["position"]
+    height = walls["top"]["position"] - walls["bottom"]["position"]
+    low, high = lmp.extract_box()[:2]
+    # compute pressure divides the sum of r_ij f_ij by the box area
+    virial = session.compute_vector("virial")[[0, 1, 3]] * (high[0] - low[0]) * (high[1] - low[1])
+    area = width * height
+    row = {
+        "step": lmp.get_thermo("step"),
+        "time": lmp.get_thermo("time"),
+        "strain_yy": strain[1] + increment[1],
+        "strain_xx": strain[0] + increment[0],
+        # the grains push the right and top walls outwards, the left and bottom ones inwards
+        "stress_xx_walls": (walls["right"]["force"] - walls["left"]["force"]) / (2 * height),
+        "stress_yy_walls": (walls["top"]["force"] - walls["bottom"]["force"]) / (2 * width),
+        # Love-Weber: grain pairs, plus each wall contact's lever times its normal force
+        "stress_xx_contacts": (virial[0] + walls["left"]["lever"] + walls["right"]["lever"]) / area,
+        "stress_yy_contacts": (virial[1] + walls["bottom"]["lever"] + walls["top"]["lever"]) / area,
+        "stress_xy_contacts": virial[2] / area,
+        "contacts": session.fix_value("sliding", 0),
+        "sliding_contacts": session.fix_value("sliding", 1),
+        "kinetic_translation": session.compute_scalar("ke"),
+        "kinetic_rotation": session.compute_scalar("erot"),
+        "width": width,
+        "height": height,
+    }
+    return row, x, increment
+
+
+def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None):
+    """Run the biaxial test from the packing in `prepared` into `directory`."""
+    mode = mode or scene.biaxial.mode
+    max_strain = max_strain or scene.biaxial.max_strain
+    prepared, directory = Path(prepared), Path(directory)
+    checkpoints = directory / "checkpoints"
+    if directory.exists() and not resume:
+        if (directory / "catalog.json").exists():
+            raise FileExistsError(f"{directory} holds a run: pass resume=True (--resume) or remove it")
+    checkpoints.mkdir(parents=True, exist_ok=True)
+    for stale in checkpoints.glob("*.tmp"):
+        stale.unlink()  # a checkpoint a crash left half-written
+    catalog = Catalog(directory)
+    packing = json.loads((prepared / SUMMARY).read_text())
+    start = catalog.last
+    if start is None:
+        restart, walls, strain = prepared / packing["restart"], packing["walls"], np.zeros(2)
+    else:
+        restart = catalog.verify(start)
+        walls, strain = start["walls"], np.array([start["strain_xx"], start["strain_yy"]])
+    (directory / "scene.toml").write_text(scene.to_toml())
+
+    with Session() as session, Series(directory / SERIES, COLUMNS, units=UNITS, attributes={
+        "scene": scene.to_toml(), "mode": mode, "lammps_version": session.version,
+        "packing": str(prepared / packing["restart"]),
+    }) as series:
+        if start is not None:
+            series.truncate_after(start["step"])
+        variables = setup_variables(scene, restart, packing["walls"] if start is None else walls, mode)
+        session.include(deck_path("biaxial_setup.lmp"), **variables)
+        session.run(0)
+        reference = session.gather("x", 3)[:, :2]
+        if start is None:
+            row, _, _ = record(session, reference, strain)
+            series.append(row)
+        progress = Progress(max_strain, "strain", f"biaxial {mode}", quiet, start=abs(strain[1]))
+        while abs(strain[1]) < max_strain:
+            session.run(variables["every"], pre=False)
+            row, x, increment = record(session, reference, strain)
+            series.append(row)
+            progress.update(abs(row["strain_yy"]), checkpoints=len(catalog.entries), M_s=int(row["sliding_contacts"]))
+            if abs(increment[1]) >= scene.biaxial.checkpoint_strain:
+                strain = strain + increment
+                reference = x
+                name = f"ckpt_{len(catalog.entries) + 1:05d}"
+                path = checkpoints / f"{name}.restart"
+                write_atomically(path, lambda tmp: session.command("write_restart", tmp))
+                state = wall_state(session, "walls")
+                catalog.add({
+                    "name": name, "file": str(path.relative_to(directory)), "sha256": sha256(path),
+                    "strain_yy": float(strain[1]), "strain_xx": float(strain[0]),
+                    "time": row["time"], "step": int(row["step"]),
+                    "contacts": row["contacts"], "sliding_contacts": row["sliding_contacts"],
+                    "walls": {side: state[side]["position"] for side in state},
+                })
+        progress.close()
+    return catalog

@@ -1,0 +1,66 @@
+"""The checkpoint catalog of a run directory: one JSON file, rewritten atomically.
+
+Each entry: name, file, strain (eps_yy, eps_xx), time, step, sha256 of the file,
+contacts and sliding contacts M_s at the checkpoint.
+"""
+
+import hashlib
+import json
+import os
+from pathlib import Path
+
+CATALOG = "catalog.json"
+
+
+def write_atomically(path, write):
+    """Write through a temporary file in the same directory, then rename over `path`:
+    a crash leaves either the old file or the new one, never half of one."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    write(tmp)
+    with open(tmp, "rb") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def sha256(path):
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+class Catalog:
+    """The entries of `directory/catalog.json`, in order of strain."""
+
+    def __init__(self, directory):
+        self.path = Path(directory) / CATALOG
+        self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
+
+    def add(self, entry):
+        self.entries.append(entry)
+        text = json.dumps({"checkpoints": self.entries}, indent=1)
+        write_atomically(self.path, lambda tmp: tmp.write_text(text))
+
+    @property
+    def last(self):
+        return self.entries[-1] if self.entries else None
+
+    def find(self, strain=None, name=None):
+        """The entry of the given name, or the one whose eps_yy is nearest `strain`."""
+        if name is not None:
+            for entry in self.entries:
+                if entry["name"] == name:
+                    return entry
+            raise KeyError(f"no checkpoint named {name!r} in {self.path}")
+        if not self.entries:
+            raise KeyError(f"no checkpoints in {self.path}")
+        return min(self.entries, key=lambda e: abs(e["strain_yy"] - strain))
+
+    def verify(self, entry):
+        """Raise if the entry's file is missing or not the file that was catalogued."""
+        path = self.path.parent / entry["file"]
+        if not path.exists() or sha256(path) != entry["sha256"]:
+            raise ValueError(f"checkpoint {path} is missing or changed since it was catalogued")
+        return path

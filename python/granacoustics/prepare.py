@@ -1,0 +1,174 @@
+"""Prepare a dense packing (paper Sec. 2.1): a granular gas compressed by two walls.
+
+Left and bottom walls fixed, right and top walls mobile (mass M*/100) under the
+pressure p*; grains frictionless; a weak gravity along the diagonal pushes the
+rattlers onto the skeleton; a viscous drag (a preparation device, gone from
+the final state) speeds up the settling. The packing is at rest when its
+kinetic energy, walls included, is below `kinetic_threshold` times the kinetic
+energy of the affine motion the biaxial test will impose, 1/2 M* (rate L)^2 / 3:
+what motion remains is then smaller than the motion the test itself causes.
+"""
+
+import json
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from .catalog import sha256, write_atomically
+from .disks import disk_commands, integrate_commands, write_data
+from .params import ParameterError
+from .progress import Progress
+from .session import Session
+from .units import contact_law
+from .walls import SIDES, Wall, wall_fix_command, wall_state
+
+PACKING = "packing.restart"
+SUMMARY = "packing.json"
+
+
+def gas_positions(diameters, gas_fraction, seed):
+    """Non-overlapping disks on a jittered square grid at the given packing fraction.
+
+    Returns positions (N, 2) and the side (width, height) of the box they fill.
+    """
+    n = len(diameters)
+    columns = math.ceil(math.sqrt(n))
+    rows = math.ceil(n / columns)
+    area = np.sum(np.pi * diameters**2 / 4)
+    spacing = max(1.001 * diameters.max(), math.sqrt(area / gas_fraction / (columns * rows)))
+    rng = np.random.default_rng(seed)
+    sites = rng.permutation(columns * rows)[:n]
+    centres = spacing * (np.column_stack([sites % columns, sites // columns]) + 0.5)
+    # each disk moves within its own cell: no two overlap
+    room = 0.5 * (spacing - diameters)[:, None]
+    positions = centres + rng.uniform(-1.0, 1.0, size=(n, 2)) * room
+    return positions, (columns * spacing, rows * spacing)
+
+
+def scene_walls(scene, positions, top_motion):
+    """The four walls of a scene: left and bottom fixed, right under pressure,
+    top as given ("pressure" or a velocity); absorbing sides soft and damped."""
+    law = scene.law
+    soft_kn, soft_gamman = scene.absorbing_wall()
+
+    def contact(side):
+        return (soft_kn, soft_gamman) if side in scene.absorbing_sides else (law.kn, law.gamma_n)
+
+    pressure = dict(motion="pressure", value=scene.units.p_star, mass=scene.wall_mass)
+    top = pressure if top_motion == "pressure" else dict(motion="velocity", value=float(top_motion))
+    motions = {"left": {}, "bottom": {}, "right": pressure, "top": top}
+    return [Wall(side, positions[side], *contact(side), **motions[side]) for side in SIDES]
+
+
+def kinetic_threshold(scene, side):
+    """Kinetic energy below which the packing counts as motionless (module docstring)."""
+    affine = 0.5 * scene.units.m_star * (scene.biaxial.strain_rate * side) ** 2 / 3.0
+    return scene.prepare.kinetic_threshold * affine
+
+
+def kinetic_energy(session, masses, diameters, wall_mass):
+    """Translation and rotation of the disks, plus the walls' motion."""
+    v = session.gather("v", 3)[:, :2]
+    omega = session.gather("omega", 3)[:, 2]
+    walls = wall_state(session, "walls")
+    moving = sum(0.5 * wall_mass * walls[s]["velocity"] ** 2 for s in ("right", "top"))
+    return (0.5 * np.sum(masses * np.sum(v**2, axis=1)) + np.sum(masses * diameters**2 / 16 * omega**2) + moving)
+
+
+def summary(session, diameters):
+    """Packing fraction, mean coordination and rattlers of the packing in `session`."""
+    walls = wall_state(session, "walls")
+    width = walls["right"]["position"] - walls["left"]["position"]
+    height = walls["top"]["position"] - walls["bottom"]["position"]
+    x = session.gather("x", 3)[:, :2]
+    radius = diameters / 2
+    session.command("compute", "touching", "all", "contact/atom")
+    session.run(0)
+    grain_contacts = session.numpy.extract_compute("touching", 1, 1)[: len(x)].copy()
+    ids = session.numpy.extract_atom("id")[: len(x)]
+    grain_contacts = grain_contacts[np.argsort(ids)]
+    wall_contacts = (
+        (x[:, 0] - walls["left"]["position"] < radius).astype(int)
+        + (walls["right"]["position"] - x[:, 0] < radius)
+        + (x[:, 1] - walls["bottom"]["position"] < radius)
+        + (walls["top"]["position"] - x[:, 1] < radius)
+    )
+    coordination = grain_contacts + wall_contacts
+    # frictionless disks need d + 1 = 3 contacts to be held: fewer is a rattler
+    rattlers = coordination < 3
+    return {
+        "grains": len(x),
+        "width": width,
+        "height": height,
+        "packing_fraction": float(np.sum(np.pi * radius**2) / (width * height)),
+        "mean_coordination": float(np.mean(coordination)),
+        "mean_coordination_without_rattlers": float(np.mean(coordination[~rattlers])),
+        "rattler_fraction": float(np.mean(rattlers)),
+        "walls": {side: walls[side]["position"] for side in SIDES},
+    }
+
+
+def prepare(scene, directory, quiet=False):
+    """Make the packing of `scene` in `directory`; returns the summary dict."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    diameters, masses = scene.diameters, scene.masses
+    frictionless = contact_law(replace(scene.contact, mu=0.0), masses, scene.units)
+    positions, (width, height) = gas_positions(diameters, scene.prepare.gas_fraction, scene.grains.seed)
+    rng = np.random.default_rng(scene.grains.seed + 1)
+    velocities = 0.1 * math.sqrt(scene.units.p_star / scene.units.rho_star) * rng.normal(size=positions.shape)
+    margin = 0.1 * max(width, height)
+    box = ((-margin, width + margin), (-margin, height + margin))
+    data = directory / "gas.data"
+    write_data(data, box, positions, diameters, velocities=velocities)
+    walls = scene_walls(scene, {"left": 0.0, "bottom": 0.0, "right": width, "top": height}, "pressure")
+    check_steps = max(1, round(scene.prepare.check_interval / frictionless.timestep))
+    max_checks = math.ceil(scene.prepare.max_time / scene.prepare.check_interval)
+    threshold = kinetic_threshold(scene, math.sqrt(np.sum(np.pi * diameters**2 / 4) / 0.84))
+    g = scene.prepare.gravity
+
+    with Session() as session:
+        session.commands(
+            *disk_commands(data, frictionless, 0.3 * float(diameters.mean()), periodic=(False, False)),
+            *integrate_commands(),
+            wall_fix_command("walls", "all", walls),
+            ("fix", "calm", "all", "viscous", scene.prepare.damping * float(masses.mean())),
+        )
+        if g > 0.0:
+            session.command("fix", "gravity", "all", "gravity", g, "vector", -1.0, -1.0, 0.0)
+        progress = Progress(max_checks * scene.prepare.check_interval, "t*", "prepare", quiet)
+        checks = 0
+
+        def settle(stage):
+            nonlocal checks
+            session.run(0)
+            while True:
+                session.run(check_steps, pre=False)
+                checks += 1
+                energy = kinetic_energy(session, masses, diameters, scene.wall_mass)
+                progress.update(checks * scene.prepare.check_interval, E_kin=f"{energy:.2e}")
+                if energy < threshold:
+                    progress.note(f"{stage}: at rest, E_kin = {energy:.3g} < {threshold:.3g}")
+                    return
+                if checks >= max_checks:
+                    raise ParameterError(
+                        f"prepare.max_time = {scene.prepare.max_time!r}: the packing is not at rest after it "
+                        f"(E_kin = {energy:.3g}, threshold {threshold:.3g}); raise it or prepare.damping"
+                    )
+
+        settle("compressed under gravity")
+        if g > 0.0:
+            session.command("unfix", "gravity")
+            settle("gravity removed")
+        session.command("unfix", "calm")
+        session.run(0)
+        progress.close()
+        write_atomically(directory / PACKING, lambda tmp: session.command("write_restart", tmp))
+        result = summary(session, diameters)
+    data.unlink()
+    result.update(restart=PACKING, sha256=sha256(directory / PACKING), settle_time=checks * scene.prepare.check_interval)
+    write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
+    (directory / "scene.toml").write_text(scene.to_toml())
+    return result

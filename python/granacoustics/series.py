@@ -1,0 +1,56 @@
+"""Time series in HDF5, appended as a run goes and readable after a crash.
+
+Each column is a resizable, chunked float64 dataset; every append is flushed.
+The file's attributes hold the units, the scene (TOML) and the LAMMPS version.
+"""
+
+import h5py
+import numpy as np
+
+
+class Series:
+    def __init__(self, path, columns, attributes=None, units=None):
+        self.file = h5py.File(path, "a")
+        self.columns = tuple(columns)
+        for name in self.columns:
+            if name not in self.file:
+                self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
+                if units and name in units:
+                    self.file[name].attrs["units"] = units[name]
+        for key, value in (attributes or {}).items():
+            self.file.attrs[key] = value
+        self.file.flush()
+
+    def __len__(self):
+        return len(self.file[self.columns[0]])
+
+    def append(self, row):
+        n = len(self)
+        for name in self.columns:
+            dataset = self.file[name]
+            dataset.resize((n + 1,))
+            dataset[n] = row[name]
+        self.file.flush()
+
+    def truncate_after(self, step):
+        """Drop the rows after `step` (resuming from the checkpoint at that step)."""
+        steps = self.file["step"][:]
+        keep = int(np.searchsorted(steps, step, side="right"))
+        for name in self.columns:
+            self.file[name].resize((keep,))
+        self.file.flush()
+
+    def close(self):
+        self.file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def read_series(path):
+    """All columns of a series file as numpy arrays, with the file's attributes."""
+    with h5py.File(path, "r") as f:
+        return {name: f[name][:] for name in f}, dict(f.attrs)
