@@ -14,9 +14,17 @@ PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h lammps_inputs/*) pa
 
 .PHONY: demo test test-slow setup clean
 
+DEMO ?= demo
+
+# a 24 x 24 packing, compressed to 0.2 %, checkpoints, Figs. 1 and 3 (scenes/demo.toml)
 demo: $(INSTALLED)
 	$(VENV)/bin/granacoustics info
-	$(VENV)/bin/granacoustics verify
+	rm -rf $(DEMO)
+	$(VENV)/bin/granacoustics prepare --scene scenes/demo.toml --out $(DEMO)
+	$(VENV)/bin/granacoustics biaxial --scene scenes/demo.toml --packing $(DEMO) --mode compression
+	$(PY) analysis/fig1_stress_strain.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig1_stress_strain.png
+	$(PY) analysis/fig3_sliding_contacts.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig3_sliding_contacts.png
+	@echo "demo: packing, checkpoints and figures in $(DEMO)/"
 
 test: $(INSTALLED)
 	$(PY) -m pytest

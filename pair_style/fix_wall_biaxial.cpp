@@ -130,7 +130,6 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
   peratom_flag = 1;    // the tangential springs, one column per wall
   size_peratom_cols = NWALL;
   peratom_freq = 1;
-  time_integrate = 1;
   restart_global = 1;
   restart_peratom = 1;
 

@@ -64,6 +64,14 @@ def setup_variables(scene, packing, walls, mode):
     return variables
 
 
+def write_variables(path, variables):
+    """The variables of a run as a LAMMPS include file (`lmp -in in.biaxial -var vars FILE`)."""
+    from .session import token
+
+    lines = [f"variable {name} index {token(value)}" for name, value in variables.items()]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
 def record(session, reference, strain):
     """One row of the time series, and the current positions."""
     lmp = session.lmp
@@ -127,6 +135,8 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
         if start is not None:
             series.truncate_after(start["step"])
         variables = setup_variables(scene, restart, packing["walls"] if start is None else walls, mode)
+        write_variables(directory / "biaxial.vars.lmp", {
+            **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain})
         session.include(deck_path("biaxial_setup.lmp"), **variables)
         session.run(0)
         reference = session.gather("x", 3)[:, :2]
@@ -153,5 +163,6 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                     "contacts": row["contacts"], "sliding_contacts": row["sliding_contacts"],
                     "walls": {side: state[side]["position"] for side in state},
                 })
+                progress.log(f"{name} at strain {strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")
         progress.close()
     return catalog

@@ -4,6 +4,7 @@ import argparse
 import json
 import sys
 import time
+from pathlib import Path
 
 from .params import ParameterError
 
@@ -50,6 +51,59 @@ def _verify(args):
     return 0 if all(c.passed for c in checks) else 1
 
 
+def _scene(args):
+    from .scene import load_scene
+
+    return load_scene(args.scene, _overrides(args))
+
+
+def _overrides(args):
+    """Command-line settings that override the scene file."""
+    overrides = {}
+    if getattr(args, "grains", None) is not None:
+        overrides["grains"] = {"n_grains": args.grains}
+    biaxial = {k: v for k, v in (("strain_rate", getattr(args, "strain_rate", None)),
+                                  ("max_strain", getattr(args, "max_strain", None))) if v is not None}
+    if biaxial:
+        overrides["biaxial"] = biaxial
+    return overrides
+
+
+def _print_scene(args):
+    scene = _scene(args)
+    print(scene.to_toml())
+    print("# derived")
+    for name, value in scene.derived().items():
+        print(f"# {name} = {value:.6g}")
+    return 0
+
+
+def _prepare(args):
+    from .prepare import prepare
+
+    result = prepare(_scene(args), args.out, quiet=args.quiet)
+    print(json.dumps({k: v for k, v in result.items() if k != "walls"}, indent=1))
+    return 0
+
+
+def _biaxial(args):
+    from .biaxial import biaxial
+
+    scene = _scene(args)
+    mode = args.mode or scene.biaxial.mode
+    out = args.out or (args.packing / f"biaxial_{mode}")
+    catalog = biaxial(scene, args.packing, out, mode=mode, resume=args.resume, quiet=args.quiet)
+    last = catalog.last
+    print(f"{out}: {len(catalog.entries)} checkpoints, strain {last['strain_yy']:.6g} at step {last['step']}")
+    return 0
+
+
+def _scene_arguments(parser, grains=True):
+    parser.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
+    if grains:
+        parser.add_argument("--grains", type=int, help="number of grains (overrides the scene)")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="granacoustics", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -64,6 +118,28 @@ def main(argv=None):
     verify.add_argument("--mu", type=float, default=0.2, help="friction ratio of the sliding checks, > 0")
     verify.add_argument("--json", action="store_true", help="print JSON")
     verify.set_defaults(run=_verify)
+
+    scene = commands.add_parser("scene", help="the resolved parameters of a scene, with derived ones")
+    _scene_arguments(scene)
+    scene.add_argument("--print", action="store_true", required=True, help="print the scene as TOML")
+    scene.set_defaults(run=_print_scene)
+
+    prepare = commands.add_parser("prepare", help="compress a granular gas into a dense packing")
+    _scene_arguments(prepare)
+    prepare.add_argument("--out", type=Path, required=True, help="run directory")
+    prepare.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
+    prepare.set_defaults(run=_prepare)
+
+    biaxial = commands.add_parser("biaxial", help="deform a packing, writing strain-indexed checkpoints")
+    _scene_arguments(biaxial)
+    biaxial.add_argument("--packing", type=Path, required=True, help="directory of granacoustics prepare")
+    biaxial.add_argument("--mode", choices=("compression", "extension"), help="default: the scene's")
+    biaxial.add_argument("--out", type=Path, help="default: PACKING/biaxial_MODE")
+    biaxial.add_argument("--strain-rate", type=float, help="per t* (overrides the scene)")
+    biaxial.add_argument("--max-strain", type=float, help="stop at this strain (overrides the scene)")
+    biaxial.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
+    biaxial.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
+    biaxial.set_defaults(run=_biaxial)
 
     args = parser.parse_args(argv)
     try:

@@ -28,6 +28,11 @@ class Progress:
             self.bar.set_postfix(postfix, refresh=False)
         self.done = done
 
+    def log(self, message):
+        """A line in plain mode only: routine milestones the bar already shows."""
+        if self.bar is None:
+            self.note(message)
+
     def note(self, message):
         if self.bar is not None:
             self.bar.write(message)

@@ -1,0 +1,25 @@
+"""Reading biaxial runs for the figure scripts: `--run LABEL=DIR` arguments."""
+
+import argparse
+from pathlib import Path
+
+from granacoustics.biaxial import SERIES
+from granacoustics.series import read_series
+
+
+def parser(description):
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--run", action="append", required=True, metavar="LABEL=DIR",
+                   help="a biaxial run directory, e.g. compression=RUN/biaxial_compression")
+    p.add_argument("--out", type=Path, required=True, help="the figure file (PNG, PDF, SVG)")
+    return p
+
+
+def load_runs(arguments):
+    runs = {}
+    for argument in arguments:
+        label, _, directory = argument.partition("=")
+        if not directory:
+            raise SystemExit(f"--run {argument!r}: expected LABEL=DIR")
+        runs[label] = read_series(Path(directory) / SERIES)[0]
+    return runs

@@ -1,0 +1,152 @@
+"""Prepare and biaxial runs on a small packing: reproducible, consistent, resumable,
+and the same with the plain deck."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granacoustics.biaxial import SERIES, biaxial, record_steps
+from granacoustics.catalog import Catalog
+from granacoustics.decks import deck_path
+from granacoustics.prepare import PACKING, prepare
+from granacoustics.scene import load_scene
+from granacoustics.series import read_series
+from granacoustics.session import Session
+
+BIN = Path(sys.executable).parent
+SCENE = {"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 1e-4}}
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return load_scene(overrides=SCENE)
+
+
+@pytest.fixture(scope="module")
+def packing(scene, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("packing")
+    return directory, prepare(scene, directory, quiet=True)
+
+
+def restart_positions(path):
+    with Session() as session:
+        session.command("read_restart", path)
+        return session.gather("x", 3), session.gather("radius", 1)
+
+
+def test_prepare_gives_a_dense_packing_at_rest(packing):
+    directory, summary = packing
+    assert 0.75 < summary["packing_fraction"] < 0.9
+    # frictionless disks jam with about 4 contacts each (isostatic in 2D)
+    assert 3.5 < summary["mean_coordination_without_rattlers"] < 4.5
+    assert 0.0 <= summary["rattler_fraction"] < 0.25
+    assert (directory / PACKING).exists() and (directory / "scene.toml").exists()
+
+
+def test_prepare_is_reproducible_bitwise(scene, packing, tmp_path):
+    again = prepare(scene, tmp_path, quiet=True)
+    first_x, first_r = restart_positions(packing[0] / PACKING)
+    second_x, second_r = restart_positions(tmp_path / PACKING)
+    assert np.array_equal(first_x, second_x) and np.array_equal(first_r, second_r)
+    assert again["walls"] == packing[1]["walls"]
+
+
+@pytest.fixture(scope="module")
+def compression(scene, packing, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("compression") / "run"
+    biaxial(scene, packing[0], directory, mode="compression", quiet=True)
+    return directory
+
+
+def test_checkpoints_every_strain_step(scene, compression):
+    catalog = Catalog(compression)
+    strains = np.array([e["strain_yy"] for e in catalog.entries])
+    assert len(strains) >= 8
+    assert strains[-1] >= scene.biaxial.max_strain
+    steps = np.diff(np.concatenate([[0.0], strains]))
+    # one record late at most: a checkpoint is taken at the first record past the step
+    assert np.all(steps >= scene.biaxial.checkpoint_strain)
+    assert np.all(steps < 1.5 * scene.biaxial.checkpoint_strain)
+    for entry in catalog.entries:
+        catalog.verify(entry)  # the file is there and has the catalogued hash
+
+
+def test_series_is_consistent_and_stresses_agree(scene, compression):
+    series, attributes = read_series(compression / SERIES)
+    assert "n_grains = 100" in attributes["scene"] and attributes["mode"] == "compression"
+    assert np.all(np.diff(series["step"]) == record_steps(scene))
+    assert np.all(np.diff(series["strain_yy"]) > 0)  # compression > 0
+    assert series["stress_yy_walls"][-1] > series["stress_xx_walls"][-1]  # sigma_1 = sigma_yy
+    # the right wall holds p*; walls and contacts give the same stress in the static
+    # packing the run starts from, and nearly so while it deforms quasi-statically,
+    # once the jolt of the top wall starting to move has passed
+    assert series["stress_xx_walls"] == pytest.approx(1.0, rel=1e-3)
+    for axis in ("xx", "yy"):
+        walls, contacts = series[f"stress_{axis}_walls"], series[f"stress_{axis}_contacts"]
+        assert contacts[0] == pytest.approx(walls[0], rel=1e-5)
+        settled = slice(scene.biaxial.samples_per_checkpoint, None)
+        assert contacts[settled] == pytest.approx(walls[settled], rel=1e-3)
+    assert np.all(series["sliding_contacts"] <= series["contacts"])
+    assert series["sliding_contacts"][-1] > 0  # friction at work
+
+
+def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
+    out = tmp_path / "deck"
+    run = subprocess.run([str(BIN / "lmp"), "-in", str(deck_path("in.biaxial")),
+                          "-var", "vars", str(compression / "biaxial.vars.lmp"),
+                          "-var", "deckdir", str(deck_path("in.biaxial").parent),
+                          "-var", "out", str(out), "-log", "none", "-screen", "none"],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr
+    deck = np.loadtxt(out / "series.txt")
+    python, _ = read_series(compression / SERIES)
+    assert np.array_equal(deck[:, 0], python["step"])
+    for column, name in ((2, "strain_yy"), (4, "stress_xx_walls"), (5, "stress_yy_walls"),
+                         (6, "stress_xx_contacts"), (7, "stress_yy_contacts"), (9, "sliding_contacts")):
+        assert deck[:, column] == pytest.approx(python[name], rel=1e-9, abs=1e-15), name
+    assert len(list(out.glob("ckpt_*.restart"))) == len(Catalog(compression).entries)
+
+
+def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
+    directory = tmp_path / "run"
+    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(directory),
+               "--grains", "100", "--strain-rate", "1e-4", "--max-strain", "2e-4", "--quiet"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(Catalog(directory).entries) < 4:
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    killed_at = len(Catalog(directory).entries)
+    assert 4 <= killed_at < 20
+    rows_before = len(read_series(directory / SERIES)[0]["step"])
+
+    resumed = subprocess.run(command + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    catalog = Catalog(directory)
+    names = [e["name"] for e in catalog.entries]
+    assert len(names) == len(set(names)) and len(names) > killed_at
+    assert np.all(np.diff([e["strain_yy"] for e in catalog.entries]) > 0)
+    assert catalog.last["strain_yy"] >= 2e-4
+    series, _ = read_series(directory / SERIES)
+    # no duplicated or missing rows: one every record_steps from the start to the end
+    assert np.all(np.diff(series["step"]) == record_steps(scene))
+    assert len(series["step"]) > rows_before
+    assert np.all(np.diff(series["strain_yy"]) > 0)
+    checkpoint_steps = [e["step"] for e in catalog.entries]
+    assert set(checkpoint_steps) <= set(series["step"])
+    assert not list((directory / "checkpoints").glob("*.tmp"))
+
+
+def test_an_existing_run_is_not_overwritten(scene, packing, compression):
+    with pytest.raises(FileExistsError, match="--resume"):
+        biaxial(scene, packing[0], compression, quiet=True)
+
+
