@@ -198,6 +198,9 @@ double FixWallBiaxial::length(int k) const
 
 void FixWallBiaxial::setup(int /*vflag*/)
 {
+  // an imposed velocity holds from the start, whatever a restart file says it was
+  for (auto &w : walls)
+    if (w.motion == VELOCITY) w.velocity = current_value(w);
   // like pair granular, set-up recomputes forces without advancing the springs
   contact_forces(false);
   pressure_forces();
@@ -212,7 +215,6 @@ void FixWallBiaxial::initial_integrate(int /*vflag*/)
       w.velocity += dtf * w.total_force / w.mass;
       w.position += dtv * w.velocity;
     } else if (w.motion == VELOCITY) {
-      // imposed: whatever a restart file says the velocity was
       w.velocity = current_value(w);
       w.position += dtv * w.velocity;
     }

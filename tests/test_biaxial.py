@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.biaxial import SERIES, biaxial, record_steps
+from granacoustics.biaxial import SERIES, biaxial, record, record_steps, setup_variables
 from granacoustics.catalog import Catalog
 from granacoustics.decks import deck_path
 from granacoustics.prepare import PACKING, prepare
@@ -84,17 +84,28 @@ def test_series_is_consistent_and_stresses_agree(scene, compression):
     assert np.all(np.diff(series["step"]) == record_steps(scene))
     assert np.all(np.diff(series["strain_yy"]) > 0)  # compression > 0
     assert series["stress_yy_walls"][-1] > series["stress_xx_walls"][-1]  # sigma_1 = sigma_yy
-    # the right wall holds p*; walls and contacts give the same stress in the static
-    # packing the run starts from, and nearly so while it deforms quasi-statically,
-    # once the jolt of the top wall starting to move has passed
+    # the right wall holds p*; walls and contacts give nearly the same stress while the
+    # packing deforms quasi-statically, once the jolt of the top wall's start has passed
     assert series["stress_xx_walls"] == pytest.approx(1.0, rel=1e-3)
     for axis in ("xx", "yy"):
         walls, contacts = series[f"stress_{axis}_walls"], series[f"stress_{axis}_contacts"]
-        assert contacts[0] == pytest.approx(walls[0], rel=1e-5)
         settled = slice(scene.biaxial.samples_per_checkpoint, None)
         assert contacts[settled] == pytest.approx(walls[settled], rel=1e-3)
     assert np.all(series["sliding_contacts"] <= series["contacts"])
     assert series["sliding_contacts"][-1] > 0  # friction at work
+
+
+def test_walls_and_contacts_give_the_same_stress_in_a_static_packing(scene, packing):
+    directory, summary = packing
+    variables = setup_variables(scene, directory / PACKING, summary["walls"], "compression")
+    variables["top_velocity"] = 0.0  # the packing as prepared, at rest
+    with Session() as session:
+        session.include(deck_path("biaxial_setup.lmp"), **variables)
+        session.run(0)
+        row, x, _ = record(session, session.gather("x", 3)[:, :2], np.zeros(2))
+    for axis in ("xx", "yy"):
+        assert row[f"stress_{axis}_contacts"] == pytest.approx(row[f"stress_{axis}_walls"], rel=1e-5)
+    assert row["stress_xx_walls"] == pytest.approx(1.0, rel=1e-4)  # the right wall holds p*
 
 
 def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):

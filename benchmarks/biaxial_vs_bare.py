@@ -1,0 +1,96 @@
+"""Cost of the biaxial scene against bare LAMMPS with stock styles, one run, medians.
+
+    .venv/bin/python benchmarks/biaxial_vs_bare.py [--grains 1024] [--steps 40000] [--repeats 3]
+
+Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
+walls, sliding-contact count, Python records and strain regression between
+chunks, HDF5 series, checkpoints) at the paper's strain rate. Bare: the same
+packing and grain contact law (pair granular), `fix wall/gran` planes at the
+same positions, nve/sphere, plain `run` - what LAMMPS alone would do, without
+pressure, absorption, strain or records. Both run about the same number of steps
+(ours ends on a checkpoint), alternately, `repeats` times, set-up included; the
+ratio of the median times per step is reported, and the time of a compression
+to 1 % strain extrapolated from ours.
+"""
+
+import argparse
+import json
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from granacoustics.biaxial import SERIES, biaxial, setup_variables
+from granacoustics.prepare import PACKING, SUMMARY, prepare
+from granacoustics.scene import load_scene
+from granacoustics.series import read_series
+from granacoustics.session import Session
+
+
+def bare_run(scene, packing_dir, steps):
+    law = scene.law
+    walls = json.loads((packing_dir / SUMMARY).read_text())["walls"]
+    v = setup_variables(scene, packing_dir / PACKING, walls, "compression")
+    with Session() as session:
+        session.commands(
+            ("read_restart", packing_dir / PACKING),
+            ("comm_modify", "vel", "yes"),
+            ("pair_style", "granular"),
+            ("pair_coeff", "*", "*", "hooke", law.kn, law.gamma_n, "tangential", "linear_history",
+             law.kt, law.xgammat, law.mu, "damping", "velocity"),
+            ("neighbor", v["skin"], "bin"), ("neigh_modify", "delay", 0, "every", 1, "check", "yes"),
+            ("timestep", law.timestep),
+            ("fix", "integrate", "all", "nve/sphere", "disc"), ("fix", "plane", "all", "enforce2d"),
+            ("fix", "xwalls", "all", "wall/gran", "granular", "hooke", law.kn, law.gamma_n,
+             "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity",
+             "xplane", walls["left"], walls["right"]),
+            ("fix", "ywalls", "all", "wall/gran", "granular", "hooke", law.kn, law.gamma_n,
+             "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity",
+             "yplane", walls["bottom"], walls["top"]),
+            ("thermo", steps),
+        )
+        start = time.perf_counter()
+        session.run(steps)
+        return (time.perf_counter() - start) / steps
+
+
+def ours_run(scene, packing_dir, steps):
+    """Seconds per step of a biaxial run of about `steps` steps (it ends on a checkpoint)."""
+    strain = steps * scene.law.timestep * scene.biaxial.strain_rate
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        biaxial(scene, packing_dir, Path(tmp) / "run", quiet=True, max_strain=strain)
+        elapsed = time.perf_counter() - start
+        done = read_series(Path(tmp) / "run" / SERIES)[0]["step"]
+    return elapsed / (done[-1] - done[0])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--grains", type=int, default=32 * 32)
+    parser.add_argument("--steps", type=int, default=40_000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--packing", type=Path, help="a prepared packing for these grains (made if absent)")
+    args = parser.parse_args()
+    scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
+    with tempfile.TemporaryDirectory() as tmp:
+        packing_dir = args.packing or Path(tmp) / "packing"
+        if not (packing_dir / PACKING).exists():
+            prepare(scene, packing_dir, quiet=True)
+        ours, bare = [], []
+        for _ in range(args.repeats):
+            ours.append(ours_run(scene, packing_dir, args.steps))
+            bare.append(bare_run(scene, packing_dir, args.steps))
+    t_ours, t_bare = statistics.median(ours), statistics.median(bare)
+    steps_to_one_percent = 0.01 / scene.biaxial.strain_rate / scene.law.timestep
+    per_atom = [round(1e9 * t / args.grains) for t in ours], [round(1e9 * t / args.grains) for t in bare]
+    print(f"{args.grains} grains, about {args.steps} steps a run, median of {args.repeats}, set-up included")
+    print(f"ours: {1e9 * t_ours / args.grains:.0f} ns per atom-step  (runs {per_atom[0]})")
+    print(f"bare: {1e9 * t_bare / args.grains:.0f} ns per atom-step  (runs {per_atom[1]})")
+    print(f"ratio ours / bare: {t_ours / t_bare:.3f} (goal <= 1.15)")
+    print(f"compression to 1 % strain: {steps_to_one_percent:.3g} steps, about "
+          f"{t_ours * steps_to_one_percent / 60:.0f} min for ours")
+
+
+if __name__ == "__main__":
+    main()
