@@ -161,3 +161,12 @@ def test_an_existing_run_is_not_overwritten(scene, packing, compression):
         biaxial(scene, packing[0], compression, quiet=True)
 
 
+
+
+def test_quiet_runs_log_plain_lines(packing, tmp_path):
+    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(tmp_path / "q"),
+               "--grains", "100", "--strain-rate", "1e-4", "--max-strain", "2e-5", "--quiet"]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "ckpt_00001 at strain" in run.stderr and "\r" not in run.stderr  # lines, not a bar
+    assert "2 checkpoints" in run.stdout
