@@ -1,0 +1,45 @@
+"""The figure functions on synthetic series whose content is known."""
+
+import numpy as np
+
+from granacoustics.plots import event_figure, largest_event, principal_stresses, sliding_figure, stress_strain_figure
+
+
+def synthetic_series(n=500, burst=321):
+    strain = np.linspace(0.0, 0.01, n)
+    energy = np.full(n, 1e-10)
+    energy[burst] = 1e-6
+    return {
+        "strain_yy": strain,
+        "stress_xx_walls": np.ones(n),
+        "stress_yy_walls": 1.0 + 30 * strain,
+        "sliding_contacts": np.arange(n) % 7,
+        "kinetic_translation": energy,
+        "kinetic_rotation": 0.1 * energy,
+    }
+
+
+def test_principal_stresses_are_the_larger_and_smaller_normal_stress():
+    # extension: sigma_1 = sigma_xx = p* > sigma_2 = sigma_yy (paper, Fig. 1 caption)
+    series = {"stress_xx_walls": np.ones(3), "stress_yy_walls": np.array([1.0, 0.8, 0.6])}
+    s1, s2 = principal_stresses(series)
+    assert np.array_equal(s1, np.ones(3)) and np.array_equal(s2, series["stress_yy_walls"])
+
+
+def test_the_event_window_holds_the_largest_burst():
+    series = synthetic_series(burst=321)
+    start, stop = largest_event(series, 100)
+    assert start <= 321 < stop and stop - start == 100
+
+
+def test_figures_have_labelled_axes():
+    series = synthetic_series()
+    for fig in (stress_strain_figure({"compression": series}), sliding_figure({"compression": series}),
+                event_figure(series, 100)):
+        for ax in fig.axes:
+            assert ax.get_ylabel()
+        assert fig.axes[-1].get_xlabel()
+    (line,) = stress_strain_figure({"compression": series}).axes[0].get_lines()
+    s1, s2 = 1.0 + 30 * series["strain_yy"], 1.0
+    assert np.allclose(line.get_ydata(), (s1 - s2) / (s1 + s2))
+    assert np.allclose(line.get_xdata(), 100 * series["strain_yy"])  # in %
