@@ -1,7 +1,6 @@
 """Prepare and biaxial runs on a small packing: reproducible, consistent, resumable,
 and the same with the plain deck."""
 
-import json
 import os
 import signal
 import subprocess
@@ -16,6 +15,7 @@ from granacoustics.biaxial import SERIES, biaxial, record, record_steps, setup_v
 from granacoustics.catalog import Catalog
 from granacoustics.decks import deck_path
 from granacoustics.prepare import PACKING, prepare
+from granacoustics.params import ParameterError
 from granacoustics.scene import load_scene
 from granacoustics.series import read_series
 from granacoustics.session import Session
@@ -170,3 +170,11 @@ def test_quiet_runs_log_plain_lines(packing, tmp_path):
     assert run.returncode == 0, run.stderr
     assert "ckpt_00001 at strain" in run.stderr and "\r" not in run.stderr  # lines, not a bar
     assert "2 checkpoints" in run.stdout
+
+
+def test_resuming_with_another_mode_or_scene_is_refused(scene, packing, compression):
+    with pytest.raises(ParameterError, match="is a compression run"):
+        biaxial(scene, packing[0], compression, mode="extension", resume=True, quiet=True)
+    other = load_scene(overrides={**SCENE, "biaxial": {**SCENE["biaxial"], "strain_rate": 2e-4}})
+    with pytest.raises(ParameterError, match="made with another scene"):
+        biaxial(other, packing[0], compression, resume=True, quiet=True)

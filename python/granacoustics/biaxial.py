@@ -8,13 +8,12 @@ atomically and enters it in the run's catalog.
 """
 
 import json
-import math
-import shutil
 from pathlib import Path
 
 import numpy as np
 
 from .catalog import Catalog, sha256, write_atomically
+from .params import ParameterError
 from .decks import deck_path
 from .prepare import SUMMARY
 from .progress import Progress
@@ -121,22 +120,30 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
     catalog = Catalog(directory)
     packing = json.loads((prepared / SUMMARY).read_text())
     start = catalog.last
+    saved = directory / "scene.toml"
     if start is None:
-        restart, walls, strain = prepared / packing["restart"], packing["walls"], np.zeros(2)
+        restart, strain = prepared / packing["restart"], np.zeros(2)
+        saved.write_text(scene.to_toml())
     else:
+        if saved.read_text() != scene.to_toml():
+            raise ParameterError(f"{saved}: the run was made with another scene; resume it with that one")
         restart = catalog.verify(start)
-        walls, strain = start["walls"], np.array([start["strain_xx"], start["strain_yy"]])
-    (directory / "scene.toml").write_text(scene.to_toml())
+        strain = np.array([start["strain_xx"], start["strain_yy"]])
 
-    with Session() as session, Series(directory / SERIES, COLUMNS, units=UNITS, attributes={
-        "scene": scene.to_toml(), "mode": mode, "lammps_version": session.version,
-        "packing": str(prepared / packing["restart"]),
-    }) as series:
-        if start is not None:
+    with Session() as session, Series(directory / SERIES, COLUMNS, units=UNITS) as series:
+        if start is None:
+            series.file.attrs.update({"scene": scene.to_toml(), "mode": mode, "lammps_version": session.version,
+                                      "packing": str(prepared / packing["restart"])})
+        else:
+            if series.file.attrs["mode"] != mode:
+                raise ParameterError(f"mode = {mode!r}: {directory} is a {series.file.attrs['mode']} run")
             series.truncate_after(start["step"])
-        variables = setup_variables(scene, restart, packing["walls"] if start is None else walls, mode)
-        write_variables(directory / "biaxial.vars.lmp", {
-            **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain})
+        # the packing's walls set the top wall's velocity, rate x initial height, also on
+        # resuming; the restart file (packing or checkpoint) holds where the walls are now
+        variables = setup_variables(scene, restart, packing["walls"], mode)
+        if start is None:
+            write_variables(directory / "biaxial.vars.lmp", {
+                **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain})
         session.include(deck_path("biaxial_setup.lmp"), **variables)
         session.run(0)
         reference = session.gather("x", 3)[:, :2]

@@ -9,7 +9,7 @@ import numpy as np
 
 
 class Series:
-    def __init__(self, path, columns, attributes=None, units=None):
+    def __init__(self, path, columns, units=None):
         self.file = h5py.File(path, "a")
         self.columns = tuple(columns)
         for name in self.columns:
@@ -17,8 +17,6 @@ class Series:
                 self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
                 if units and name in units:
                     self.file[name].attrs["units"] = units[name]
-        for key, value in (attributes or {}).items():
-            self.file.attrs[key] = value
         self.file.flush()
 
     def __len__(self):

@@ -15,7 +15,7 @@ from .contact import pair_commands
 from .disks import disk_scene, integrate_commands, sample
 from .params import ContactParameters, check_number
 from .signals import front_speed, peak_times
-from .units import contact_law, contact_time, damping_ratio, restitution
+from .units import contact_law, contact_time, damping_ratio, disk_masses, restitution
 
 
 @dataclass(frozen=True)
@@ -53,8 +53,8 @@ class Check:
         return {**asdict(self), "error": self.error, "passed": self.passed}
 
 
-def disk_mass(diameter, density=1.0):
-    return density * math.pi * diameter**2 / 4.0
+# the checks use unit disks of unit area density: masses in units of rho d^2
+UNIT_MASS = float(disk_masses(1.0))
 
 
 # ---------------------------------------------------------------- binary collision
@@ -62,7 +62,7 @@ def disk_mass(diameter, density=1.0):
 
 def _collision(restitution_coefficient, kn_over_p, steps_per_contact):
     """Restitution and contact time of two equal disks colliding head on."""
-    d, m = 1.0, disk_mass(1.0)
+    d, m = 1.0, UNIT_MASS
     contact = ContactParameters(
         kn_over_p=kn_over_p,
         restitution=restitution_coefficient,
@@ -115,7 +115,7 @@ def check_collision(restitution_coefficient=0.92, kn_over_p=2000.0, steps_per_co
     steps_per_contact *= max(1, math.ceil(sensitivity / 5.0))
     law, e_coarse, t_coarse = _collision(restitution_coefficient, kn_over_p, steps_per_contact)
     _, e_fine, t_fine = _collision(restitution_coefficient, kn_over_p, 2 * steps_per_contact)
-    m_eff = disk_mass(1.0) / 2.0
+    m_eff = UNIT_MASS / 2.0
     label = f"(e = {restitution_coefficient:g}, dt -> 0 from t_c/{steps_per_contact}, t_c/{2 * steps_per_contact})"
     return [
         Check(f"collision: restitution {label}", 2 * e_fine - e_coarse,
@@ -132,7 +132,7 @@ _BASE_RADIUS = 100.0
 
 
 def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100):
-    d, m = 1.0, disk_mass(1.0)
+    d, m = 1.0, UNIT_MASS
     law = contact_law(
         ContactParameters(restitution=restitution_coefficient, mu=mu, timestep_fraction=timestep_fraction),
         [m, m],
@@ -256,7 +256,7 @@ _PULSE_WIDTH = 6.0  # Gaussian width in spacings: long waves, little dispersion
 
 def _wave_law(kt_over_kn):
     """Undamped contacts that do not slide, for waves that keep their shape."""
-    m = disk_mass(1.0)
+    m = UNIT_MASS
     contact = ContactParameters(restitution=1.0, kt_over_kn=kt_over_kn, mu=1e3)
     return contact_law(contact, [m, m]), m
 
@@ -275,7 +275,7 @@ def _pulse_speed(positions, box, law, axis, polarisation, spacing, speed_guess):
     s = positions[:, axis] - source
     width = _PULSE_WIDTH * spacing
     profile = np.exp(-0.5 * (s / width) ** 2)
-    amplitude = _PULSE_AMPLITUDE * spacing * math.sqrt(law.kn / disk_mass(1.0))
+    amplitude = _PULSE_AMPLITUDE * spacing * math.sqrt(law.kn / UNIT_MASS)
     velocities = np.zeros_like(positions)
     velocities[:, polarisation] = amplitude * profile
     # a transverse wave turns each disk with the local rotation rate, curl(v) / 2
@@ -394,7 +394,7 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
     rng = np.random.default_rng(seed)
     positions, box = triangular_lattice(columns, rows, 1.0)
     diameters = 1.0 + 0.05 * rng.uniform(-1.0, 1.0, size=len(positions))
-    masses = disk_mass(diameters)
+    masses = disk_masses(diameters)
     law = contact_law(ContactParameters(restitution=1.0, mu=0.0), masses)
     relaxing = contact_law(ContactParameters(restitution=0.3, mu=0.0), masses)
     samples = 1000
