@@ -1,6 +1,7 @@
 """Cost of the biaxial scene against bare LAMMPS with stock styles, one run, medians.
 
     .venv/bin/python benchmarks/biaxial_vs_bare.py [--grains 1024] [--steps 40000] [--repeats 3]
+    .venv/bin/python benchmarks/biaxial_vs_bare.py --full --steps 2000000   # the whole 1 % compression
 
 Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
 walls, sliding-contact count, Python records and strain regression between
@@ -65,18 +66,38 @@ def ours_run(scene, packing_dir, steps):
     return elapsed / (done[-1] - done[0])
 
 
+def full_compression(scene, packing_dir, bare_steps):
+    """Ours: a whole compression to 1 %; bare: `bare_steps` steps; side by side, one core each."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    steps = round(0.01 / scene.biaxial.strain_rate / scene.law.timestep)
+    with ProcessPoolExecutor(2) as pool:
+        ours = pool.submit(ours_run, scene, packing_dir, steps)
+        bare = pool.submit(bare_run, scene, packing_dir, bare_steps)
+        return ours.result(), bare.result()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--grains", type=int, default=32 * 32)
     parser.add_argument("--steps", type=int, default=40_000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--packing", type=Path, help="a prepared packing for these grains (made if absent)")
+    parser.add_argument("--full", action="store_true",
+                        help="ours: a whole compression to 1 %% strain; bare: --steps steps; at the same time")
     args = parser.parse_args()
     scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
     with tempfile.TemporaryDirectory() as tmp:
         packing_dir = args.packing or Path(tmp) / "packing"
         if not (packing_dir / PACKING).exists():
             prepare(scene, packing_dir, quiet=True)
+        if args.full:
+            start = time.perf_counter()
+            t_ours, t_bare = full_compression(scene, packing_dir, args.steps)
+            print(f"compression of {args.grains} grains to 1 % strain: {(time.perf_counter() - start) / 60:.1f} min")
+            print(f"ours {1e9 * t_ours / args.grains:.0f}, bare {1e9 * t_bare / args.grains:.0f} ns per atom-step, "
+                  f"ratio {t_ours / t_bare:.3f} (goal <= 1.15)")
+            return
         ours, bare = [], []
         for _ in range(args.repeats):
             ours.append(ours_run(scene, packing_dir, args.steps))
