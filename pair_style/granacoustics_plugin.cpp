@@ -62,7 +62,7 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
       utils::logmesg(lmp,
                      "ERROR: granacoustics plugin {} was built for LAMMPS version {} and refuses "
                      "to load into LAMMPS version {} ({}): no styles registered. Rebuild the "
-                     "plugin against this LAMMPS (pip install granacoustics).\n",
+                     "plugin against this LAMMPS (make setup, or pip install .).\n",
                      GRANACOUSTICS_VERSION, GRANACOUSTICS_LAMMPS_VERSION, lmp->num_ver,
                      lmp->version);
     return;

@@ -21,7 +21,7 @@ def plugin_path() -> Path:
             if path.is_file():
                 return path.resolve()
     raise FileNotFoundError(
-        f"{PLUGIN_FILE} is not installed with granacoustics; reinstall it (make install)"
+        f"{PLUGIN_FILE} is not installed with granacoustics; reinstall it (make setup, or pip install .)"
     )
 
 

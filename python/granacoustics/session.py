@@ -113,10 +113,12 @@ class Session:
             # not auto-loaded: granacoustics is not installed as a package (entry point)
             self.command("plugin", "load", plugin_path())
         if not self.has_plugin():
+            version = self.lmp.version()
+            self.close()
             raise PluginError(
                 f"the granacoustics plugin {plugin_path()} registered no styles in LAMMPS "
-                f"{self.lmp.version()}: it was built for another LAMMPS version and refuses to "
-                "load. Rebuild it against this one (make install)."
+                f"{version}: it was built for another LAMMPS version and refuses to "
+                "load. Rebuild it against this one (make setup, or pip install .)."
             )
 
     def has_plugin(self):
