@@ -98,6 +98,17 @@ def _biaxial(args):
     return 0
 
 
+def _replay(args):
+    from .probes import Signal
+    from .replay import replay
+
+    signal = Signal(args.signal, args.amplitude, width=args.width)
+    out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
+                 strain=args.strain, record_interval=args.record_interval, precision=args.precision, mu=args.mu)
+    print(out)
+    return 0
+
+
 def _scene_arguments(parser, grains=True):
     parser.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
     if grains:
@@ -140,6 +151,21 @@ def main(argv=None):
     biaxial.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
     biaxial.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
     biaxial.set_defaults(run=_biaxial)
+
+    replay = commands.add_parser("replay", help="replay a checkpoint with a signal, recording all velocities")
+    replay.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    which = replay.add_mutually_exclusive_group(required=True)
+    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
+    which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
+    replay.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="none")
+    replay.add_argument("--amplitude", type=float, default=0.0, help="p_a, or the relative radius change")
+    replay.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
+    replay.add_argument("--duration", type=float, default=3.0, help="recorded time, in t_a")
+    replay.add_argument("--record-interval", type=float, default=0.005, help="in t_a")
+    replay.add_argument("--precision", choices=("float64", "float32"), default="float64")
+    replay.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
+    replay.add_argument("--out", type=Path, help="recording file (HDF5); default RUN/replays/...")
+    replay.set_defaults(run=_replay)
 
     args = parser.parse_args(argv)
     try:

@@ -1,0 +1,63 @@
+"""Velocity recordings of replays in HDF5 (paper Sec. 2.3): every grain's velocity
+every record interval, with M_s, E and the right wall; written as they go.
+
+The file says whether it is complete (attribute `complete`), so a replay that
+was killed leaves a readable file that says it is not.
+"""
+
+import json
+
+import h5py
+import numpy as np
+
+PRECISIONS = {"float64": "f8", "float32": "f4"}
+SCALARS = ("time", "sliding_contacts", "contacts", "kinetic_energy",
+           "right_wall_position", "right_wall_velocity", "right_wall_force")
+UNITS = {"time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
+         "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*"}
+
+
+class Recording:
+    def __init__(self, path, positions, precision="float64", attributes=None):
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
+        n = len(positions)
+        self.file = h5py.File(path, "w")
+        self.file.attrs["complete"] = False
+        for key, value in (attributes or {}).items():
+            self.file.attrs[key] = value if isinstance(value, (str, int, float)) else json.dumps(value)
+        self.file["initial_positions"] = np.asarray(positions, dtype="f8")
+        self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(1, n, 2),
+                                 dtype=PRECISIONS[precision])
+        for name in SCALARS:
+            self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
+        for name, unit in UNITS.items():
+            self.file[name].attrs["units"] = unit
+        self.file.flush()
+
+    def append(self, velocity, **scalars):
+        k = len(self.file["time"])
+        self.file["velocity"].resize(k + 1, axis=0)
+        self.file["velocity"][k] = velocity
+        for name in SCALARS:
+            self.file[name].resize((k + 1,))
+            self.file[name][k] = scalars[name]
+        self.file.flush()
+
+    def finish(self):
+        self.file.attrs["complete"] = True
+        self.file.close()
+
+
+def read_recording(path):
+    """Datasets and attributes of a recording; velocity as float64."""
+    with h5py.File(path, "r") as f:
+        data = {name: f[name][:] for name in f}
+        attributes = dict(f.attrs)
+    data["velocity"] = data["velocity"].astype("f8")
+    return data, attributes
+
+
+def perturbed_velocity(replay, reference):
+    """Replay minus reference: what the signal did to every grain (Sec. 2.3)."""
+    return replay["velocity"] - reference["velocity"]

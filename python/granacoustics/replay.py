@@ -1,0 +1,113 @@
+"""Replays (paper Sec. 2.2): reload a checkpoint, probe it with a signal, record
+every grain's velocity. Two replays of one checkpoint are bitwise identical,
+so replay minus the zero-amplitude reference is the signal alone.
+"""
+
+import math
+import re
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from .biaxial import SERIES
+from .catalog import Catalog
+from .decks import deck_path
+from .params import ParameterError, check_number
+from .probes import Signal, pressure
+from .recording import Recording
+from .scene import load_scene
+from .series import read_series
+from .session import Expression, Session
+from .walls import wall_state
+
+_VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
+
+
+def read_variables(path):
+    """The variables file a biaxial run wrote (biaxial.vars.lmp), numbers as floats."""
+    variables = {}
+    for line in Path(path).read_text().splitlines():
+        name, value = _VARIABLE_LINE.match(line).groups()
+        try:
+            variables[name] = int(value) if re.fullmatch(r"-?\d+", value) else float(value)
+        except ValueError:
+            variables[name] = Path(value)
+    return variables
+
+
+def nearest_to_centre(positions, walls):
+    """Index of the grain nearest the centre of the box of walls."""
+    centre = np.array([(walls["left"] + walls["right"]) / 2, (walls["bottom"] + walls["top"]) / 2])
+    return int(np.argmin(np.sum((positions - centre) ** 2, axis=1)))
+
+
+def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None,
+           record_interval=0.005, precision="float64", mu=None):
+    """Replay a checkpoint of a biaxial run with a signal, recording for `duration` t_a.
+
+    checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy;
+    record_interval in t_a; mu overrides the grains' friction (2: the paper's
+    "non-sliding" packing). Returns the recording's path.
+    """
+    run = Path(run)
+    check_number("duration", duration, low=0.0, low_open=True)
+    check_number("record_interval", record_interval, low=0.0, low_open=True)
+    if mu is not None:
+        check_number("mu", mu, low=0.0)
+    catalog = Catalog(run)
+    if checkpoint is None and strain is None:
+        raise ParameterError("checkpoint or strain: one is needed to choose the checkpoint")
+    entry = catalog.find(strain=strain, name=checkpoint)
+    restart = catalog.verify(entry)
+    scene = load_scene(run / "scene.toml")
+    variables = read_variables(run / "biaxial.vars.lmp")
+    variables["packing"] = restart
+    if mu is not None:
+        variables["mu"] = mu
+    t_a = scene.acoustic_time
+    every = max(1, round(record_interval * t_a / variables["dt"]))
+    variables["every"] = every
+    frames = math.ceil(duration / record_interval)
+    out = Path(out or run / "replays" / f"{entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5")
+    out.parent.mkdir(parents=True, exist_ok=True)
+
+    wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, entry["step"], entry["time"])
+    with Session() as session:
+        if isinstance(wall_pressure, Expression):
+            session.command("variable", "signal", "equal", wall_pressure)
+            variables["pressure"] = "v_signal"
+        session.include(deck_path("biaxial_setup.lmp"), **variables)
+        positions = session.gather("x", 3)[:, :2]
+        if signal.kind == "radius" and signal.amplitude != 0.0:
+            grain = nearest_to_centre(positions, entry["walls"])
+            diameter, mass = session.gather("radius", 1)[grain, 0] * 2, session.gather("rmass", 1)[grain, 0]
+            # only the size changes: the grain keeps its mass
+            session.commands(("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
+                             ("set", "atom", grain + 1, "mass", mass))
+        session.run(0)
+        attributes = {
+            "scene": scene.to_toml(), "signal": asdict(signal), "checkpoint": entry["name"],
+            "strain_yy": entry["strain_yy"], "mode": read_series(run / SERIES)[1]["mode"],
+            "t_a": t_a, "record_interval": record_interval, "duration": duration, "precision": precision,
+            "mu": variables["mu"], "lammps_version": session.version,
+        }
+        recording = Recording(out, positions, precision, attributes)
+
+        def frame():
+            walls = wall_state(session, "walls")["right"]
+            recording.append(
+                session.gather("v", 3)[:, :2],
+                time=session.lmp.get_thermo("time") - entry["time"],
+                sliding_contacts=session.fix_value("sliding", 1), contacts=session.fix_value("sliding", 0),
+                kinetic_energy=session.compute_scalar("ke") + session.compute_scalar("erot"),
+                right_wall_position=walls["position"], right_wall_velocity=walls["velocity"],
+                right_wall_force=walls["force"],
+            )
+
+        frame()
+        for _ in range(frames):
+            session.run(every, pre=False)
+            frame()
+        recording.finish()
+    return out

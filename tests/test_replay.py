@@ -1,0 +1,117 @@
+"""Replays of a checkpoint: exact references, linear pulses, recordings that say
+whether they are complete."""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from granacoustics.biaxial import biaxial
+from granacoustics.params import ParameterError
+from granacoustics.prepare import prepare
+from granacoustics.probes import Signal, wavelet
+from granacoustics.recording import Recording, perturbed_velocity, read_recording
+from granacoustics.replay import replay
+from granacoustics.scene import load_scene
+
+BIN = Path(sys.executable).parent
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
+    packing = tmp_path_factory.mktemp("packing")
+    prepare(scene, packing, quiet=True)
+    directory = tmp_path_factory.mktemp("run") / "compression"
+    biaxial(scene, packing, directory, quiet=True)
+    return directory
+
+
+def recorded(run, tmp_path, signal, **options):
+    name = f"{signal.kind}_{signal.amplitude:+.1e}_{options.get('mu')}.h5"
+    return read_recording(replay(run, signal, duration=1.0, out=tmp_path / name, checkpoint="ckpt_00002",
+                                 **options))
+
+
+def test_two_references_are_bitwise_identical(run, tmp_path):
+    first, attributes = recorded(run, tmp_path / "a", Signal())
+    second, _ = read_recording(replay(run, Signal(), duration=1.0, out=tmp_path / "b.h5", checkpoint="ckpt_00002"))
+    assert attributes["complete"] and attributes["checkpoint"] == "ckpt_00002"
+    assert np.count_nonzero(perturbed_velocity(second, first)) == 0
+    assert np.any(first["velocity"] != 0.0)  # the packing is deforming: not trivially zero
+
+
+def test_pulses_are_linear_in_a_non_sliding_packing(run, tmp_path):
+    # mu = 2 (the paper's non-sliding packing): v(2 p_a) = 2 v(p_a), and v(-p_a) = -v(p_a)
+    reference = recorded(run, tmp_path, Signal("delta", 0.0), mu=2.0)[0]
+    once, twice, negative = (perturbed_velocity(recorded(run, tmp_path, Signal("delta", p), mu=2.0)[0], reference)
+                             for p in (1e-6, 2e-6, -1e-6))
+    scale = np.abs(twice).max()
+    assert scale > 0.0
+    assert np.abs(twice - 2 * once).max() / scale < 1e-6
+    assert np.abs(negative + once).max() / scale < 1e-6
+
+
+def test_a_pulse_reaches_the_right_wall_grains_first(run, tmp_path):
+    reference = recorded(run, tmp_path, Signal())[0]
+    pulse, _ = recorded(run, tmp_path, Signal("delta", -1e-6))
+    v = np.linalg.norm(perturbed_velocity(pulse, reference), axis=2)
+    x = reference["initial_positions"][:, 0]
+    first = np.argmax(v > 0.1 * v.max(axis=0), axis=0)  # frame where each grain first moves
+    near, far = x > np.quantile(x, 0.9), x < np.quantile(x, 0.1)
+    assert np.median(first[near]) < np.median(first[far])
+
+
+def test_a_wavelet_and_a_radius_change_also_perturb(run, tmp_path):
+    reference = recorded(run, tmp_path, Signal())[0]
+    for signal in (Signal("wavelet", 1e-6, width=0.1, delay=3.0), Signal("radius", 1e-5)):
+        assert np.abs(perturbed_velocity(recorded(run, tmp_path, signal)[0], reference)).max() > 0.0
+
+
+def test_float32_recordings_cost_a_known_error(run, tmp_path):
+    full = recorded(run, tmp_path / "64", Signal("delta", 1e-6))[0]
+    single, attributes = read_recording(replay(run, Signal("delta", 1e-6), duration=1.0, out=tmp_path / "32.h5",
+                                               checkpoint="ckpt_00002", precision="float32"))
+    assert attributes["precision"] == "float32"
+    error = np.abs(single["velocity"] - full["velocity"]).max() / np.abs(full["velocity"]).max()
+    assert 0.0 < error < 1e-7  # float32 rounding: 2^-24 = 6e-8
+
+
+def test_an_unfinished_recording_says_so(tmp_path):
+    recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)))
+    recording.append(np.ones((3, 2)), time=0.0, sliding_contacts=0, contacts=2, kinetic_energy=0.0,
+                     right_wall_position=1.0, right_wall_velocity=0.0, right_wall_force=1.0)
+    recording.file.close()  # as if killed: never finished
+    data, attributes = read_recording(tmp_path / "r.h5")
+    assert not attributes["complete"] and data["velocity"].shape == (1, 3, 2)
+    with h5py.File(tmp_path / "r.h5") as f:
+        assert f["velocity"].attrs["units"] == "L*/t*"
+
+
+def test_the_wavelet_is_the_papers_fourth_derivative_of_a_gaussian():
+    assert wavelet(0.0) == 3.0
+    for root in (math.sqrt(3 - math.sqrt(6)), math.sqrt(3 + math.sqrt(6))):
+        assert abs(wavelet(root)) < 1e-12
+
+
+def test_bad_signals_and_options_are_refused(run):
+    with pytest.raises(ParameterError, match="signal kind = 'square'"):
+        Signal("square")
+    with pytest.raises(ParameterError, match="duration = -1"):
+        replay(run, Signal(), duration=-1.0, checkpoint="ckpt_00001")
+    with pytest.raises(KeyError, match="no checkpoint named 'ckpt_99999'"):
+        replay(run, Signal(), checkpoint="ckpt_99999")
+
+
+def test_replay_command(run, tmp_path):
+    out = tmp_path / "cli.h5"
+    result = subprocess.run([str(BIN / "granacoustics"), "replay", "--run", str(run), "--strain", "1e-5",
+                             "--signal", "delta", "--amplitude", "1e-7", "--duration", "0.5", "--out", str(out)],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    data, attributes = read_recording(out)
+    assert attributes["complete"] and len(data["time"]) == 101
