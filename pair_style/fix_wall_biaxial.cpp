@@ -331,6 +331,18 @@ double FixWallBiaxial::compute_vector(int n)
   }
 }
 
+int FixWallBiaxial::modify_param(int narg, char **arg)
+{
+  if (strcmp(arg[0], "scale_velocity") == 0) {
+    if (narg < 2) utils::missing_cmd_args(FLERR, "fix_modify wall/biaxial scale_velocity", error);
+    const double factor = utils::numeric(FLERR, arg[1], false, lmp);
+    for (auto &w : walls)
+      if (w.motion == PRESSURE) w.velocity *= factor;
+    return 2;
+  }
+  return 0;
+}
+
 /* ----------------------------------------------------------------------
    global restart: position, velocity and total force of every wall (the
    force carries the first half kick of a pressure wall after a restart)

@@ -20,6 +20,8 @@ namespace LAMMPS_NS {
 //   (along its axis), [5k+4] number of grains touching it, [5k+5] the sum over
 //   them of (distance from the grain's centre to the wall) x F_n.
 // Per-atom array, one column per wall: the tangential spring displacement.
+// fix_modify ID scale_velocity G: multiply the velocities of the pressure walls by
+// G (a replay at a strain rate G times slower scales every velocity by G).
 class FixWallBiaxial : public Fix {
  public:
   FixWallBiaxial(class LAMMPS *, int, char **);
@@ -31,6 +33,7 @@ class FixWallBiaxial : public Fix {
   void post_force(int) override;
   void final_integrate() override;
   double compute_vector(int) override;
+  int modify_param(int, char **) override;
 
   void write_restart(FILE *) override;
   void restart(char *) override;

@@ -31,11 +31,15 @@ def sha256(path):
     return digest.hexdigest()
 
 
-class Catalog:
-    """The entries of `directory/catalog.json`, in order of strain."""
+STATES = "states.json"
 
-    def __init__(self, directory):
-        self.path = Path(directory) / CATALOG
+
+class Catalog:
+    """The entries of `directory/catalog.json` (checkpoints, in order of strain), or of
+    another catalog file of the run (states.json: states made from checkpoints)."""
+
+    def __init__(self, directory, filename=CATALOG):
+        self.path = Path(directory) / filename
         self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
 
     def add(self, entry):
@@ -56,6 +60,8 @@ class Catalog:
             raise KeyError(f"no checkpoint named {name!r} in {self.path}")
         if not self.entries:
             raise KeyError(f"no checkpoints in {self.path}")
+        if strain is None:
+            raise KeyError("a checkpoint is chosen by name or by strain")
         return min(self.entries, key=lambda e: abs(e["strain_yy"] - strain))
 
     def verify(self, entry):

@@ -104,8 +104,17 @@ def _replay(args):
 
     signal = Signal(args.signal, args.amplitude, width=args.width)
     out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
-                 strain=args.strain, record_interval=args.record_interval, precision=args.precision, mu=args.mu)
+                 strain=args.strain, state=args.state, record_interval=args.record_interval, precision=args.precision, mu=args.mu)
     print(out)
+    return 0
+
+
+def _state(args):
+    from .states import make_state
+
+    state = make_state(args.run_dir, args.name, checkpoint=args.checkpoint, strain=args.strain, gamma=args.gamma,
+                       add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu)
+    print(json.dumps(state, indent=1))
     return 0
 
 
@@ -157,6 +166,7 @@ def main(argv=None):
     which = replay.add_mutually_exclusive_group(required=True)
     which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
     which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
+    which.add_argument("--state", help="a state made by `granacoustics state`")
     replay.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="none")
     replay.add_argument("--amplitude", type=float, default=0.0, help="p_a, or the relative radius change")
     replay.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
@@ -166,6 +176,19 @@ def main(argv=None):
     replay.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
     replay.add_argument("--out", type=Path, help="recording file (HDF5); default RUN/replays/...")
     replay.set_defaults(run=_replay)
+
+    state = commands.add_parser("state", help="make a slower, stopped or other-friction state from a checkpoint")
+    state.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    state.add_argument("--name", required=True, help="the state's name in RUN/states.json")
+    start = state.add_mutually_exclusive_group(required=True)
+    start.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
+    start.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
+    state.add_argument("--gamma", type=float, default=1.0, help="scale every velocity by gamma, in (0, 1]")
+    state.add_argument("--add-strain", type=float, default=0.0, help="strain to add at the scaled rate")
+    state.add_argument("--stop-time", type=float, help="stop the top wall smoothly over this time, in t_a")
+    state.add_argument("--radiate", type=float, default=0.0, help="then let the packing radiate, in t_a")
+    state.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
+    state.set_defaults(run=_state)
 
     args = parser.parse_args(argv)
     try:

@@ -4,36 +4,21 @@ so replay minus the zero-amplitude reference is the signal alone.
 """
 
 import math
-import re
 from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
 from .biaxial import SERIES
-from .catalog import Catalog
 from .decks import deck_path
-from .params import ParameterError, check_number
+from .params import check_number
 from .probes import Signal, pressure
 from .recording import Recording
 from .scene import load_scene
 from .series import read_series
 from .session import Expression, Session
+from .states import checkpoint_setup
 from .walls import wall_state
-
-_VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
-
-
-def read_variables(path):
-    """The variables file a biaxial run wrote (biaxial.vars.lmp), numbers as floats."""
-    variables = {}
-    for line in Path(path).read_text().splitlines():
-        name, value = _VARIABLE_LINE.match(line).groups()
-        try:
-            variables[name] = int(value) if re.fullmatch(r"-?\d+", value) else float(value)
-        except ValueError:
-            variables[name] = Path(value)
-    return variables
 
 
 def nearest_to_centre(positions, walls):
@@ -42,27 +27,22 @@ def nearest_to_centre(positions, walls):
     return int(np.argmin(np.sum((positions - centre) ** 2, axis=1)))
 
 
-def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None,
+def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None, state=None,
            record_interval=0.005, precision="float64", mu=None):
-    """Replay a checkpoint of a biaxial run with a signal, recording for `duration` t_a.
+    """Replay a checkpoint or a state of a biaxial run with a signal, recording for
+    `duration` t_a.
 
-    checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy;
-    record_interval in t_a; mu overrides the grains' friction (2: the paper's
-    "non-sliding" packing). Returns the recording's path.
+    checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy, or
+    state: a state of states.py; record_interval in t_a; mu overrides the grains'
+    friction (2: the paper's "non-sliding" packing). Returns the recording's path.
     """
     run = Path(run)
     check_number("duration", duration, low=0.0, low_open=True)
     check_number("record_interval", record_interval, low=0.0, low_open=True)
     if mu is not None:
         check_number("mu", mu, low=0.0)
-    catalog = Catalog(run)
-    if checkpoint is None and strain is None:
-        raise ParameterError("checkpoint or strain: one is needed to choose the checkpoint")
-    entry = catalog.find(strain=strain, name=checkpoint)
-    restart = catalog.verify(entry)
+    entry, _, variables = checkpoint_setup(run, checkpoint, strain, state)
     scene = load_scene(run / "scene.toml")
-    variables = read_variables(run / "biaxial.vars.lmp")
-    variables["packing"] = restart
     if mu is not None:
         variables["mu"] = mu
     t_a = scene.acoustic_time

@@ -152,7 +152,11 @@ class Session:
 
     def include(self, deck, **variables):
         """Define variables as `lmp -var name value` would (index style), then include a deck."""
+        existing = set(self.lmp.available_ids("variable"))
         for name, value in variables.items():
+            if name in existing:
+                # LAMMPS would keep the old value without a word
+                raise LammpsError(f"variable {name} is defined already: the deck would not see {value!r}")
             self.command("variable", name, "index", value)
         self.command("include", Path(deck))
 

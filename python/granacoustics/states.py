@@ -1,0 +1,118 @@
+"""States prepared once from a checkpoint and replayed many times (paper Sec. 3.2, 4.1):
+slower strain rates (every velocity scaled by gamma, then some strain added to
+recover the sliding contacts), stopped packings (the top wall stopped smoothly
+over t_s, v0 (1 + cos(pi t / t_s)) / 2, then left to radiate), and other
+friction (mu = 2: the "non-sliding" packing).
+"""
+
+import math
+import re
+from pathlib import Path
+
+from .catalog import STATES, Catalog, sha256, write_atomically
+from .decks import deck_path
+from .params import ParameterError, check_number
+from .scene import load_scene
+from .session import Expression, Session
+from .strain import strain_increment
+from .walls import wall_state
+
+
+_VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
+
+
+def read_variables(path):
+    """The variables file a biaxial run wrote (biaxial.vars.lmp), numbers as floats."""
+    variables = {}
+    for line in Path(path).read_text().splitlines():
+        name, value = _VARIABLE_LINE.match(line).groups()
+        try:
+            variables[name] = int(value) if re.fullmatch(r"-?\d+", value) else float(value)
+        except ValueError:
+            variables[name] = Path(value)
+    return variables
+
+
+def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
+    """(entry, restart file, set-up variables) of a checkpoint or of a state of a run."""
+    run = Path(run)
+    if state is not None:
+        catalog = Catalog(run, STATES)
+        entry = catalog.find(name=state)
+    else:
+        if checkpoint is None and strain is None:
+            raise ParameterError("checkpoint, strain or state: one is needed to choose where to start")
+        catalog = Catalog(run)
+        entry = catalog.find(strain=strain, name=checkpoint)
+    restart = catalog.verify(entry)
+    variables = read_variables(run / "biaxial.vars.lmp")
+    variables.update(entry.get("variables", {}))
+    variables["packing"] = restart
+    return entry, restart, variables
+
+
+def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.0, stop_time=None,
+               radiate=0.0, mu=None):
+    """Make a state from a checkpoint and enter it in the run's states.json.
+
+    gamma scales every velocity and the imposed one; add_strain is reached at that
+    rate; stop_time (t_a) stops the top wall smoothly; radiate (t_a) follows, with
+    the walls at rest; mu overrides the grains' friction.
+    """
+    run = Path(run)
+    check_number("gamma", gamma, low=0.0, low_open=True, high=1.0)
+    check_number("add_strain", add_strain, low=0.0, high=1e-2)
+    check_number("radiate", radiate, low=0.0)
+    if stop_time is not None:
+        check_number("stop_time", stop_time, low=0.0, low_open=True)
+    if mu is not None:
+        check_number("mu", mu, low=0.0)
+    states = Catalog(run, STATES)
+    if any(e["name"] == name for e in states.entries):
+        raise ParameterError(f"name = {name!r}: the run has a state of that name already")
+    source, _, variables = checkpoint_setup(run, checkpoint, strain)
+    scene = load_scene(run / "scene.toml")
+    t_a, dt = scene.acoustic_time, variables["dt"]
+    if mu is not None:
+        variables["mu"] = mu
+    velocity = gamma * variables["top_velocity"]
+    # the fix follows a variable of its own name: a ramp is a new definition of it
+    variables["top_velocity"] = "v_top_wall_velocity"
+    added = 0.0
+    with Session() as session:
+        session.command("variable", "top_wall_velocity", "equal", velocity)
+        session.include(deck_path("biaxial_setup.lmp"), **variables)
+        if gamma != 1.0:
+            session.scatter("v", gamma * session.gather("v", 3))
+            session.scatter("omega", gamma * session.gather("omega", 3))
+            session.command("fix_modify", "walls", "scale_velocity", gamma)
+        session.run(0)
+        reference = session.gather("x", 3)[:, :2]
+        while abs(added) < add_strain:
+            session.run(variables["every"], pre=False)
+            added = strain_increment(reference, session.gather("x", 3)[:, :2])[1]
+        if stop_time is not None:
+            ramp = stop_time * t_a
+            start = session.lmp.get_thermo("time")
+            session.command("variable", "top_wall_velocity", "equal", Expression(
+                f"{velocity!r}*(1+cos(PI*(time-{start!r})/{ramp!r}))/2*((time-{start!r})<{ramp!r})"))
+            session.run(math.ceil(ramp / dt), pre=False)
+            velocity = 0.0
+            session.command("variable", "top_wall_velocity", "equal", velocity)
+        if radiate > 0.0:
+            session.run(math.ceil(radiate * t_a / dt), pre=False)
+        path = run / "states" / f"{name}.restart"
+        path.parent.mkdir(exist_ok=True)
+        write_atomically(path, lambda tmp: session.command("write_restart", tmp))
+        walls = wall_state(session, "walls")
+        states.add({
+            "name": name, "file": str(path.relative_to(run)), "sha256": sha256(path),
+            "source": source["name"], "gamma": gamma, "add_strain": float(added), "stop_time": stop_time,
+            "radiate": radiate, "strain_yy": source["strain_yy"] + float(added),
+            "time": session.lmp.get_thermo("time"), "step": int(session.lmp.get_thermo("step")),
+            "contacts": session.fix_value("sliding", 0), "sliding_contacts": session.fix_value("sliding", 1),
+            "walls": {side: walls[side]["position"] for side in walls},
+            # what a replay of this state sets up: the imposed velocity now, the friction
+            "variables": {"top_velocity": velocity, "mu": variables["mu"]},
+        })
+    return states.last

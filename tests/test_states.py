@@ -1,0 +1,78 @@
+"""States made once from a checkpoint: slower, stopped, other friction."""
+
+import numpy as np
+import pytest
+
+from granacoustics.biaxial import biaxial
+from granacoustics.catalog import STATES, Catalog
+from granacoustics.params import ParameterError
+from granacoustics.prepare import prepare
+from granacoustics.probes import Signal
+from granacoustics.recording import perturbed_velocity, read_recording
+from granacoustics.replay import replay
+from granacoustics.scene import load_scene
+from granacoustics.states import make_state, read_variables
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
+    packing = tmp_path_factory.mktemp("packing")
+    prepare(scene, packing, quiet=True)
+    directory = tmp_path_factory.mktemp("run") / "compression"
+    biaxial(scene, packing, directory, quiet=True)
+    return directory, scene
+
+
+def test_a_slower_state_scales_the_imposed_velocity_and_adds_strain(run, tmp_path):
+    directory, _ = run
+    v0 = read_variables(directory / "biaxial.vars.lmp")["top_velocity"]
+    state = make_state(directory, "slow", checkpoint="ckpt_00002", gamma=0.1, add_strain=2e-6)
+    assert state["variables"]["top_velocity"] == 0.1 * v0
+    assert state["add_strain"] >= 2e-6 and state["source"] == "ckpt_00002"
+    Catalog(directory, STATES).verify(state)
+    first = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "a.h5", state="slow"))[0]
+    second = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "b.h5", state="slow"))[0]
+    assert np.count_nonzero(perturbed_velocity(first, second)) == 0
+
+
+def test_a_stopped_state_moves_the_wall_by_the_ramps_integral(run, tmp_path):
+    directory, scene = run
+    source = Catalog(directory).find(name="ckpt_00002")
+    v0 = read_variables(directory / "biaxial.vars.lmp")["top_velocity"]
+    stop = 5.0  # t_a
+    state = make_state(directory, "stopped", checkpoint="ckpt_00002", stop_time=stop, radiate=20.0)
+    assert state["variables"]["top_velocity"] == 0.0
+    # v0 (1 + cos(pi t / t_s)) / 2 over t_s moves the wall by v0 t_s / 2
+    moved = state["walls"]["top"] - source["walls"]["top"]
+    assert moved == pytest.approx(v0 * stop * scene.acoustic_time / 2, rel=1e-2)
+    moving = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "m.h5", checkpoint="ckpt_00002"))[0]
+    still = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "s.h5", state="stopped"))[0]
+    assert np.median(still["kinetic_energy"]) < np.median(moving["kinetic_energy"])
+
+
+def test_state_errors_name_the_parameter(run):
+    directory, _ = run
+    with pytest.raises(ParameterError, match=r"gamma = 2.0: must be in \(0, 1\]"):
+        make_state(directory, "bad", checkpoint="ckpt_00001", gamma=2.0)
+    make_state(directory, "twice", checkpoint="ckpt_00001")
+    with pytest.raises(ParameterError, match="a state of that name already"):
+        make_state(directory, "twice", checkpoint="ckpt_00001")
+
+
+def test_state_and_replay_commands(run, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    directory, _ = run
+    granacoustics = str(Path(sys.executable).parent / "granacoustics")
+    made = subprocess.run([granacoustics, "state", "--run", str(directory), "--name", "cli", "--strain", "2e-5",
+                           "--mu", "2"], capture_output=True, text=True, timeout=300)
+    assert made.returncode == 0, made.stderr
+    assert Catalog(directory, STATES).find(name="cli")["variables"]["mu"] == 2.0
+    out = tmp_path / "cli.h5"
+    replayed = subprocess.run([granacoustics, "replay", "--run", str(directory), "--state", "cli",
+                               "--duration", "0.2", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert replayed.returncode == 0, replayed.stderr
+    assert read_recording(out)[1]["mu"] == 2.0
