@@ -118,6 +118,36 @@ def _state(args):
     return 0
 
 
+def _sweep(args):
+    from .sweep import sweep
+
+    amplitudes = [float(a) for a in args.amplitudes.split(",") if a]
+    paths = sweep(args.run_dir, amplitudes, args.out, kind=args.signal, workers=args.workers, groups=args.groups,
+                  signal_options={"width": args.width}, checkpoint=args.checkpoint, strain=args.strain,
+                  state=args.state, duration=args.duration, record_interval=args.record_interval,
+                  precision=args.precision, mu=args.mu)
+    from mpi4py import MPI
+
+    if MPI.COMM_WORLD.Get_rank() == 0:
+        print("\n".join(str(p) for p in paths))
+    return 0
+
+
+def _replay_arguments(parser):
+    """What a replay and a sweep of replays both need."""
+    parser.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
+    which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
+    which.add_argument("--state", help="a state made by `granacoustics state`")
+    parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
+    parser.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
+    parser.add_argument("--duration", type=float, default=3.0, help="recorded time, in t_a")
+    parser.add_argument("--record-interval", type=float, default=0.005, help="in t_a")
+    parser.add_argument("--precision", choices=("float64", "float32"), default="float64")
+    parser.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
+
+
 def _scene_arguments(parser, grains=True):
     parser.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
     if grains:
@@ -162,20 +192,18 @@ def main(argv=None):
     biaxial.set_defaults(run=_biaxial)
 
     replay = commands.add_parser("replay", help="replay a checkpoint with a signal, recording all velocities")
-    replay.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
-    which = replay.add_mutually_exclusive_group(required=True)
-    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
-    which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
-    which.add_argument("--state", help="a state made by `granacoustics state`")
-    replay.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="none")
+    _replay_arguments(replay)
     replay.add_argument("--amplitude", type=float, default=0.0, help="p_a, or the relative radius change")
-    replay.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
-    replay.add_argument("--duration", type=float, default=3.0, help="recorded time, in t_a")
-    replay.add_argument("--record-interval", type=float, default=0.005, help="in t_a")
-    replay.add_argument("--precision", choices=("float64", "float32"), default="float64")
-    replay.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
     replay.add_argument("--out", type=Path, help="recording file (HDF5); default RUN/replays/...")
     replay.set_defaults(run=_replay)
+
+    sweep = commands.add_parser("sweep", help="replays of one checkpoint at several amplitudes, in parallel")
+    _replay_arguments(sweep)
+    sweep.add_argument("--amplitudes", required=True, help="comma-separated p_a values; 0 is always added")
+    sweep.add_argument("--out", type=Path, required=True, help="directory of the recordings")
+    sweep.add_argument("--workers", type=int, default=1, help="processes on this machine (without MPI)")
+    sweep.add_argument("--groups", type=int, help="under mpirun: MPI groups, each running its share")
+    sweep.set_defaults(run=_sweep)
 
     state = commands.add_parser("state", help="make a slower, stopped or other-friction state from a checkpoint")
     state.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")

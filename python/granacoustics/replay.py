@@ -28,13 +28,15 @@ def nearest_to_centre(positions, walls):
 
 
 def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None, state=None,
-           record_interval=0.005, precision="float64", mu=None):
+           record_interval=0.005, precision="float64", mu=None, comm=None):
     """Replay a checkpoint or a state of a biaxial run with a signal, recording for
     `duration` t_a.
 
     checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy, or
     state: a state of states.py; record_interval in t_a; mu overrides the grains'
-    friction (2: the paper's "non-sliding" packing). Returns the recording's path.
+    friction (2: the paper's "non-sliding" packing). comm: an MPI communicator for
+    this replay's LAMMPS (domain decomposition over its ranks; its rank 0 writes).
+    Returns the recording's path.
     """
     run = Path(run)
     check_number("duration", duration, low=0.0, low_open=True)
@@ -53,7 +55,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
     out.parent.mkdir(parents=True, exist_ok=True)
 
     wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, entry["step"], entry["time"])
-    with Session() as session:
+    writer = comm is None or comm.Get_rank() == 0
+    with Session(comm=comm) as session:
         if isinstance(wall_pressure, Expression):
             session.command("variable", "signal", "equal", wall_pressure)
             variables["pressure"] = "v_signal"
@@ -72,12 +75,16 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "t_a": t_a, "record_interval": record_interval, "duration": duration, "precision": precision,
             "mu": variables["mu"], "lammps_version": session.version,
         }
-        recording = Recording(out, positions, precision, attributes)
+        recording = Recording(out, positions, precision, attributes) if writer else None
 
         def frame():
+            # every rank takes part in the gathers; rank 0 writes
             walls = wall_state(session, "walls")["right"]
+            velocity = session.gather("v", 3)[:, :2]
+            if recording is None:
+                return
             recording.append(
-                session.gather("v", 3)[:, :2],
+                velocity,
                 time=session.lmp.get_thermo("time") - entry["time"],
                 sliding_contacts=session.fix_value("sliding", 1), contacts=session.fix_value("sliding", 0),
                 kinetic_energy=session.compute_scalar("ke") + session.compute_scalar("erot"),
@@ -89,5 +96,6 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         for _ in range(frames):
             session.run(every, pre=False)
             frame()
-        recording.finish()
+        if recording is not None:
+            recording.finish()
     return out

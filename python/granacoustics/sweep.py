@@ -1,0 +1,77 @@
+"""Sweeps: many replays of one checkpoint or state, in parallel (paper Sec. 3.2, 4).
+
+Without MPI the replays go to a pool of processes on this machine (one LAMMPS
+per process). Under `mpirun -np K`, the ranks split into `groups`
+sub-communicators and each group runs its share of the replays on its own
+LAMMPS (domain decomposition within a group), so one sweep can fill a whole
+allocation. A replay whose recording is complete is not run again: an
+interrupted sweep continues with the ones it has not finished.
+"""
+
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import h5py
+
+from .params import ParameterError
+from .probes import Signal
+from .replay import replay
+
+
+def sweep_jobs(kind, amplitudes, out_dir, **options):
+    """(signal, recording path) of each replay; the zero-amplitude reference always first."""
+    values = [0.0] + sorted({float(a) for a in amplitudes if a != 0.0})
+    signal = lambda a: Signal(kind, a, **options)  # noqa: E731
+    return [(signal(a), Path(out_dir) / f"{kind}_{a:+.6e}.h5") for a in values]
+
+
+def complete(path):
+    try:
+        with h5py.File(path, "r") as f:
+            return bool(f.attrs.get("complete", False))
+    except (OSError, KeyError):
+        return False
+
+
+def _run_one(run, signal, out, replay_options, comm=None):
+    replay(run, signal, out=out, comm=comm, **replay_options)
+    return out
+
+
+def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal_options=None, **replay_options):
+    """Run every replay of a sweep not finished yet; returns the recordings' paths.
+
+    replay_options go to replay (checkpoint, strain or state; duration;
+    record_interval; precision; mu). groups: under MPI, how many sub-communicators.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    jobs = sweep_jobs(kind, amplitudes, out_dir, **(signal_options or {}))
+    todo = [(signal, path) for signal, path in jobs if not complete(path)]
+    if groups is not None:
+        _mpi_sweep(run, todo, groups, replay_options)
+    elif workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            for future in [pool.submit(_run_one, run, s, p, replay_options) for s, p in todo]:
+                future.result()
+    else:
+        for signal, path in todo:
+            _run_one(run, signal, path, replay_options)
+    return [path for _, path in jobs]
+
+
+def _mpi_sweep(run, todo, groups, replay_options):
+    from mpi4py import MPI
+
+    world = MPI.COMM_WORLD
+    if not 1 <= groups <= world.Get_size():
+        raise ParameterError(f"groups = {groups!r}: must be in [1, {world.Get_size()}] (the MPI ranks)")
+    color = world.Get_rank() % groups
+    comm = world.Split(color, world.Get_rank())
+    try:
+        for k, (signal, path) in enumerate(todo):
+            if k % groups == color:
+                _run_one(run, signal, path, replay_options, comm)
+    finally:
+        comm.Free()
+    world.Barrier()

@@ -1,0 +1,49 @@
+"""Sweeps: parallel replays that are bitwise those run alone, and that resume."""
+
+import numpy as np
+import pytest
+from conftest import run_on_ranks
+
+from granacoustics.biaxial import biaxial
+from granacoustics.prepare import prepare
+from granacoustics.probes import Signal
+from granacoustics.recording import read_recording
+from granacoustics.replay import replay
+from granacoustics.scene import load_scene
+from granacoustics.sweep import sweep
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
+    packing = tmp_path_factory.mktemp("packing")
+    prepare(scene, packing, quiet=True)
+    directory = tmp_path_factory.mktemp("run") / "compression"
+    biaxial(scene, packing, directory, quiet=True)
+    return directory
+
+
+def alone(run, amplitude, tmp_path):
+    out = tmp_path / f"alone_{amplitude:+.1e}.h5"
+    return read_recording(replay(run, Signal("delta", amplitude), duration=0.3, out=out, checkpoint="ckpt_00002"))[0]
+
+
+def test_a_parallel_sweep_gives_the_replays_run_alone_and_resumes(run, tmp_path):
+    paths = sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
+    assert len(paths) == 3 and "+0.000000e+00" in paths[0].name  # the reference is added
+    for path, amplitude in zip(paths, (0.0, -1e-6, 1e-6)):
+        assert np.array_equal(read_recording(path)[0]["velocity"], alone(run, amplitude, tmp_path)["velocity"])
+    # an interrupted sweep: one recording lost, one left incomplete; only those run again
+    paths[1].unlink()
+    stamp = paths[2].stat().st_mtime_ns
+    sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
+    assert paths[1].exists() and paths[2].stat().st_mtime_ns == stamp
+
+
+def test_an_mpi_sweep_gives_the_replays_run_alone(run, tmp_path):
+    # two groups of one rank each, each with its own LAMMPS on its own sub-communicator
+    paths = run_on_ranks("mpi_sweep.py", 2, run, tmp_path / "mpi")["paths"]
+    for path, amplitude in zip(paths, (0.0, -1e-6, 1e-6, 2e-6)):
+        data, attributes = read_recording(path)
+        assert attributes["complete"]
+        assert np.array_equal(data["velocity"], alone(run, amplitude, tmp_path)["velocity"])
