@@ -115,3 +115,18 @@ def test_replay_command(run, tmp_path):
     assert result.returncode == 0, result.stderr
     data, attributes = read_recording(out)
     assert attributes["complete"] and len(data["time"]) == 101
+
+
+def test_the_wavelet_lammps_evaluates_is_eq_14():
+    # the independent reference: Eq. 14 evaluated by Python; LAMMPS gets the expression
+    from granacoustics.probes import wavelet_pressure
+    from granacoustics.session import Session
+
+    p_a, width, centre = 1e-3, 0.2, 1.0
+    with Session() as session:
+        session.commands(("region", "box", "block", 0, 1, 0, 1, -0.5, 0.5), ("create_box", 1, "box"),
+                         ("variable", "p", "equal", wavelet_pressure(1.0, p_a, width, centre)))
+        for t in (0.2, 0.7, 1.0, 1.3, 1.9):
+            session.command("reset_timestep", 0, "time", t)
+            expected = 1.0 + p_a * wavelet((t - centre) / width)
+            assert session.lmp.extract_variable("p") == pytest.approx(expected, rel=1e-14)

@@ -143,7 +143,8 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
         variables = setup_variables(scene, restart, packing["walls"], mode)
         if start is None:
             write_variables(directory / "biaxial.vars.lmp", {
-                **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain})
+                **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain,
+                "t_a": scene.acoustic_time, "t_star": scene.units.time, "p_star": scene.units.p_star})
         session.include(deck_path("biaxial_setup.lmp"), **variables)
         session.run(0)
         reference = session.gather("x", 3)[:, :2]

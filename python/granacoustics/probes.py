@@ -40,7 +40,8 @@ def delta_pressure(p_star, p_a, t_star, pulse_step):
 def wavelet_pressure(p_star, p_a, width, centre):
     """Eq. 14: p* [1 + p_a (3 - 6 tau^2 + tau^4) exp(-tau^2 / 2)], tau = (t - centre) / width."""
     tau = f"((time-{centre!r})/{width!r})"
-    return Expression(f"{p_star!r}*(1+{p_a!r}*(3-6*{tau}^2+{tau}^4)*exp(-{tau}^2/2))")
+    # LAMMPS reads -x^2 as (-x)^2: the exponent is written -0.5*x^2
+    return Expression(f"{p_star!r}*(1+{p_a!r}*(3-6*{tau}^2+{tau}^4)*exp(-0.5*{tau}^2))")
 
 
 def pressure(signal, p_star, t_star, t_a, start_step, start_time):

@@ -61,3 +61,15 @@ def read_recording(path):
 def perturbed_velocity(replay, reference):
     """Replay minus reference: what the signal did to every grain (Sec. 2.3)."""
     return replay["velocity"] - reference["velocity"]
+
+
+def read_dump_velocities(path):
+    """(frames, N, 2) velocities of a LAMMPS text dump of `id vx vy` sorted by ID
+    (what lammps_inputs/in.replay writes)."""
+    frames = []
+    with open(path) as f:
+        lines = f.read().split("ITEM: TIMESTEP")[1:]
+    for block in lines:
+        rows = block.split("ITEM: ATOMS id vx vy")[1].split()
+        frames.append(np.array(rows, dtype=float).reshape(-1, 3)[:, 1:])
+    return np.array(frames)
