@@ -9,6 +9,7 @@
    against (GRANACOUSTICS_LAMMPS_VERSION, read from the wheel by CMake).
 ------------------------------------------------------------------------- */
 
+#include "fix_record_velocities.h"
 #include "fix_rolling_resistance.h"
 #include "fix_sliding_contacts.h"
 #include "fix_wall_biaxial.h"
@@ -84,6 +85,8 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixWallBiaxial>)},
       {"rolling/resistance", "granacoustics rolling resistance (sds law) " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRollingResistance>)},
+      {"record/velocities", "granacoustics buffered velocity frames " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordVelocities>)},
   };
   plugin.style = "fix";
   for (const auto &fix : fixes) {

@@ -98,7 +98,7 @@ def record(session, reference, strain):
         "contacts": session.fix_value("sliding", 0),
         "sliding_contacts": session.fix_value("sliding", 1),
         "kinetic_translation": session.compute_scalar("ke"),
-        "kinetic_rotation": session.compute_scalar("erot"),
+        "kinetic_rotation": session.lmp.extract_variable("erot"),
         "width": width,
         "height": height,
     }

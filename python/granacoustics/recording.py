@@ -36,12 +36,16 @@ class Recording:
         self.file.flush()
 
     def append(self, velocity, **scalars):
-        k = len(self.file["time"])
-        self.file["velocity"].resize(k + 1, axis=0)
-        self.file["velocity"][k] = velocity
+        """Frames: velocity (frames, N, 2), each scalar (frames,); or one frame, (N, 2) and numbers."""
+        velocity = np.asarray(velocity)
+        if velocity.ndim == 2:
+            velocity = velocity[None]
+        k, m = len(self.file["time"]), len(velocity)
+        self.file["velocity"].resize(k + m, axis=0)
+        self.file["velocity"][k:k + m] = velocity
         for name in SCALARS:
-            self.file[name].resize((k + 1,))
-            self.file[name][k] = scalars[name]
+            self.file[name].resize((k + m,))
+            self.file[name][k:k + m] = np.atleast_1d(scalars[name])
         self.file.flush()
 
     def finish(self):

@@ -13,12 +13,17 @@ from .biaxial import SERIES
 from .decks import deck_path
 from .params import check_number
 from .probes import Signal, pressure
-from .recording import Recording
+from .recording import SCALARS, Recording
 from .scene import load_scene
 from .series import read_series
 from .session import Expression, Session
 from .states import checkpoint_setup
 from .walls import wall_state
+
+
+FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers
+# the scalar series, one row per frame (fix ave/time): in the order Recording reads them
+SCALAR_SOURCES = ("v_kinetic_energy", "f_sliding[1]", "f_sliding[2]", "f_walls[6]", "f_walls[7]", "f_walls[8]")
 
 
 def nearest_to_centre(positions, walls):
@@ -54,13 +59,16 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
     out = Path(out or run / "replays" / f"{entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5")
     out.parent.mkdir(parents=True, exist_ok=True)
 
-    wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, entry["step"], entry["time"])
+    # a replay counts its own time: step 0, time 0 at the checkpoint
+    wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, 0, 0.0)
     writer = comm is None or comm.Get_rank() == 0
+    block = min(frames, FRAMES_PER_BLOCK)
     with Session(comm=comm) as session:
         if isinstance(wall_pressure, Expression):
             session.command("variable", "signal", "equal", wall_pressure)
             variables["pressure"] = "v_signal"
         session.include(deck_path("biaxial_setup.lmp"), **variables)
+        session.command("reset_timestep", 0, "time", 0.0)
         positions = session.gather("x", 3)[:, :2]
         if signal.kind == "radius" and signal.amplitude != 0.0:
             grain = nearest_to_centre(positions, entry["walls"])
@@ -68,6 +76,13 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             # only the size changes: the grain keeps its mass
             session.commands(("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
                              ("set", "atom", grain + 1, "mass", mass))
+        # LAMMPS keeps `block` frames; Python takes them in one gather (no stop per frame)
+        # the scalars of every frame go to a text file that LAMMPS writes as it runs
+        scalars_file = out.with_name(out.name + f".scalars{comm.Get_rank() if comm else 0}.txt")
+        session.commands(("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
+                         ("fix", "frames", "all", "record/velocities", every, block),
+                         ("fix", "scalars", "all", "ave/time", every, 1, every, *SCALAR_SOURCES,
+                          "file", scalars_file))
         session.run(0)
         attributes = {
             "scene": scene.to_toml(), "signal": asdict(signal), "checkpoint": entry["name"],
@@ -76,26 +91,28 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "mu": variables["mu"], "lammps_version": session.version,
         }
         recording = Recording(out, positions, precision, attributes) if writer else None
-
-        def frame():
+        walls = wall_state(session, "walls")["right"]
+        start = (session.gather("v", 3)[:, :2], 0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0),
+                 session.compute_scalar("ke") + session.lmp.extract_variable("erot"),
+                 walls["position"], walls["velocity"], walls["force"])
+        if recording is not None:
+            recording.append(start[0], **dict(zip(SCALARS, start[1:])))
+        done = 0
+        while done < frames:
+            m = min(block, frames - done)
+            session.run(m * every, pre=False)
             # every rank takes part in the gathers; rank 0 writes
-            walls = wall_state(session, "walls")["right"]
-            velocity = session.gather("v", 3)[:, :2]
+            buffer = session.gather_fix("frames", 2 * block)[:, : 2 * m]
+            rows = np.loadtxt(scalars_file, ndmin=2)[done:done + m, 1:]  # column 0: the step
+            done += m
             if recording is None:
-                return
-            recording.append(
-                velocity,
-                time=session.lmp.get_thermo("time") - entry["time"],
-                sliding_contacts=session.fix_value("sliding", 1), contacts=session.fix_value("sliding", 0),
-                kinetic_energy=session.compute_scalar("ke") + session.compute_scalar("erot"),
-                right_wall_position=walls["position"], right_wall_velocity=walls["velocity"],
-                right_wall_force=walls["force"],
-            )
-
-        frame()
-        for _ in range(frames):
-            session.run(every, pre=False)
-            frame()
+                continue
+            kinetic, contacts, sliding, position, velocity, force = rows.T
+            recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2),
+                             time=every * variables["dt"] * np.arange(done - m + 1, done + 1),
+                             sliding_contacts=sliding, contacts=contacts, kinetic_energy=kinetic,
+                             right_wall_position=position, right_wall_velocity=velocity, right_wall_force=force)
         if recording is not None:
             recording.finish()
+    scalars_file.unlink(missing_ok=True)
     return out

@@ -36,7 +36,9 @@ class Expression(str):
     """A LAMMPS variable expression, e.g. Expression("1.0+(step==50)*2.0"): no
     spaces, no $ or # or quotes, so LAMMPS reads it as one word and expands nothing."""
 
-PLUGIN_STYLES = (("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"))
+PLUGIN_STYLES = (
+    ("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"), ("fix", "record/velocities"),
+)
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
 # second LAMMPS instance of a process, read_restart silently drops their contact
@@ -168,6 +170,16 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         data = self.lmp.gather_atoms(name, 1, count)
         return np.ctypeslib.as_array(data).reshape(-1, count).copy()
+
+    def gather_fix(self, fix_id, columns):
+        """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns) array."""
+        data = self.lmp.gather(f"f_{fix_id}", 1, columns)
+        return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
+
+    def fix_rows(self, fix_id, first, rows, columns):
+        """Rows first .. first + rows - 1 of a fix's global array."""
+        return np.array([[self.lmp.extract_fix(fix_id, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, r, c)
+                          for c in range(columns)] for r in range(first, first + rows)])
 
     def scatter(self, name, values):
         """Set a per-atom double quantity of all atoms, ordered by atom ID, from an (N, count) array."""

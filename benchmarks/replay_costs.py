@@ -1,0 +1,58 @@
+"""What replays cost: recording every grain's velocity, and running a sweep in parallel.
+
+    .venv/bin/python benchmarks/replay_costs.py --run RUN [--checkpoint ckpt_00001] [--duration 3] [--repeats 3]
+
+RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
+--max-strain 2e-5). Measured in one run, medians of the repeats:
+- recording overhead: a replay of `duration` t_a recording velocities every
+  0.005 t_a, against the same replay recording once at the end; goal <= 1.10;
+- sweep scaling: 8 replays with 2 worker processes against one after the other;
+  goal >= 1.8.
+"""
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from granacoustics.probes import Signal
+from granacoustics.replay import replay
+from granacoustics.sweep import sweep
+
+
+def timed(function):
+    start = time.perf_counter()
+    function()
+    return time.perf_counter() - start
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--run", type=Path, required=True)
+    parser.add_argument("--checkpoint", default="ckpt_00001")
+    parser.add_argument("--duration", type=float, default=3.0, help="t_a")
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    options = dict(checkpoint=args.checkpoint, duration=args.duration)
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        recorded, bare = [], []
+        for k in range(args.repeats):
+            recorded.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5", **options)))
+            bare.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"b{k}.h5",
+                                             record_interval=args.duration, **options)))
+        amplitudes = [1e-9, -1e-9, 1e-7, -1e-7, 1e-5, -1e-5, 1e-3]  # with the reference: 8 replays
+        parallel, serial = [], []
+        for k in range(args.repeats):
+            parallel.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"p{k}", workers=2, **options)))
+            serial.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"s{k}", workers=1, **options)))
+    r, b = statistics.median(recorded), statistics.median(bare)
+    p, s = statistics.median(parallel), statistics.median(serial)
+    print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}), median of {args.repeats}")
+    print(f"recording every 0.005 t_a: {r:.2f} s, once: {b:.2f} s, overhead ratio {r / b:.3f} (goal <= 1.10)")
+    print(f"sweep of 8 replays: 2 workers {p:.2f} s, one after the other {s:.2f} s, speed-up {s / p:.2f} (goal >= 1.8)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,106 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   Buffers velocity frames in a per-atom array (see the header), so that a
+   recording costs a copy per frame and one gather per M frames, not a stop
+   of the run at every frame.
+------------------------------------------------------------------------- */
+
+#include "fix_record_velocities.h"
+
+#include "atom.h"
+#include "error.h"
+#include "memory.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+/* ---------------------------------------------------------------------- */
+
+FixRecordVelocities::FixRecordVelocities(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), frames(0), buffer(nullptr)
+{
+  if (narg != 5) error->all(FLERR, "Fix record/velocities needs N (steps between frames) and M (frames)");
+  nevery = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (nevery <= 0) error->all(FLERR, "Fix record/velocities N must be >= 1, got {}", nevery);
+  frames = utils::inumeric(FLERR, arg[4], false, lmp);
+  if (frames <= 0) error->all(FLERR, "Fix record/velocities M must be >= 1, got {}", frames);
+
+  peratom_flag = 1;
+  size_peratom_cols = 2 * frames;
+  peratom_freq = nevery;
+  FixRecordVelocities::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int c = 0; c < 2 * frames; c++) buffer[i][c] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixRecordVelocities::~FixRecordVelocities()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(buffer);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixRecordVelocities::setmask()
+{
+  return END_OF_STEP;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRecordVelocities::end_of_step()
+{
+  // frame 0 at step N: a run of N M steps from step 0 fills frames 0 .. M - 1 in order
+  const int frame = static_cast<int>((update->ntimestep / nevery + frames - 1) % frames);
+  double **v = atom->v;
+  int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    buffer[i][2 * frame] = v[i][0];
+    buffer[i][2 * frame + 1] = v[i][1];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRecordVelocities::grow_arrays(int nmax)
+{
+  memory->grow(buffer, nmax, 2 * frames, "record/velocities:buffer");
+  array_atom = buffer;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRecordVelocities::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int c = 0; c < 2 * frames; c++) buffer[j][c] = buffer[i][c];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixRecordVelocities::pack_exchange(int i, double *buf)
+{
+  for (int c = 0; c < 2 * frames; c++) buf[c] = buffer[i][c];
+  return 2 * frames;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixRecordVelocities::unpack_exchange(int nlocal, double *buf)
+{
+  for (int c = 0; c < 2 * frames; c++) buffer[nlocal][c] = buf[c];
+  return 2 * frames;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixRecordVelocities::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * 2 * frames * sizeof(double);
+}

@@ -1,0 +1,37 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_RECORD_VELOCITIES_H
+#define LMP_FIX_RECORD_VELOCITIES_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// fix ID group record/velocities N M
+// Every N steps, at the end of the step, stores each atom's (vx, vy) in frame
+// k = (step / N - 1) mod M of a per-atom array of 2 M columns: frame k in columns
+// 2k, 2k+1. A driver runs N M steps and takes the M frames in one gather,
+// instead of stopping LAMMPS at every frame. The buffer migrates with its atoms.
+class FixRecordVelocities : public Fix {
+ public:
+  FixRecordVelocities(class LAMMPS *, int, char **);
+  ~FixRecordVelocities() override;
+  int setmask() override;
+  void end_of_step() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  double memory_usage() override;
+
+ private:
+  int frames;    // M
+  double **buffer;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
