@@ -47,3 +47,13 @@ def test_an_mpi_sweep_gives_the_replays_run_alone(run, tmp_path):
         data, attributes = read_recording(path)
         assert attributes["complete"]
         assert np.array_equal(data["velocity"], alone(run, amplitude, tmp_path)["velocity"])
+
+
+def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
+    # domain decomposition: the frames LAMMPS buffers travel with their grains between ranks
+    run_on_ranks("mpi_replay.py", 2, run, tmp_path / "two.h5")
+    two, attributes = read_recording(tmp_path / "two.h5")
+    one = alone(run, 1e-6, tmp_path)
+    assert attributes["complete"] and two["velocity"].shape == one["velocity"].shape
+    assert np.abs(two["velocity"] - one["velocity"]).max() <= 1e-9 * np.abs(one["velocity"]).max()
+    assert np.allclose(two["sliding_contacts"], one["sliding_contacts"])

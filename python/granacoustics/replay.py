@@ -78,7 +78,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
                              ("set", "atom", grain + 1, "mass", mass))
         # LAMMPS keeps `block` frames; Python takes them in one gather (no stop per frame)
         # the scalars of every frame go to a text file that LAMMPS writes as it runs
-        scalars_file = out.with_name(out.name + f".scalars{comm.Get_rank() if comm else 0}.txt")
+        # (rank 0 of this replay's communicator writes it and reads it)
+        scalars_file = out.with_name(out.name + ".scalars.txt")
         session.commands(("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
                          ("fix", "frames", "all", "record/velocities", every, block),
                          ("fix", "scalars", "all", "ave/time", every, 1, every, *SCALAR_SOURCES,
@@ -103,10 +104,10 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             session.run(m * every, pre=False)
             # every rank takes part in the gathers; rank 0 writes
             buffer = session.gather_fix("frames", 2 * block)[:, : 2 * m]
-            rows = np.loadtxt(scalars_file, ndmin=2)[done:done + m, 1:]  # column 0: the step
             done += m
             if recording is None:
                 continue
+            rows = np.loadtxt(scalars_file, ndmin=2)[done - m:done, 1:]  # column 0: the step
             kinetic, contacts, sliding, position, velocity, force = rows.T
             recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2),
                              time=every * variables["dt"] * np.arange(done - m + 1, done + 1),
@@ -114,5 +115,6 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
                              right_wall_position=position, right_wall_velocity=velocity, right_wall_force=force)
         if recording is not None:
             recording.finish()
-    scalars_file.unlink(missing_ok=True)
+    if writer:
+        scalars_file.unlink(missing_ok=True)
     return out

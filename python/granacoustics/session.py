@@ -176,11 +176,6 @@ class Session:
         data = self.lmp.gather(f"f_{fix_id}", 1, columns)
         return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
 
-    def fix_rows(self, fix_id, first, rows, columns):
-        """Rows first .. first + rows - 1 of a fix's global array."""
-        return np.array([[self.lmp.extract_fix(fix_id, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, r, c)
-                          for c in range(columns)] for r in range(first, first + rows)])
-
     def scatter(self, name, values):
         """Set a per-atom double quantity of all atoms, ordered by atom ID, from an (N, count) array."""
         values = np.ascontiguousarray(values, dtype=float)

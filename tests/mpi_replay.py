@@ -1,0 +1,14 @@
+"""Run under mpiexec by test_sweep.py: one replay over all ranks (domain decomposition)."""
+
+import json
+import sys
+
+from mpi4py import MPI
+
+from granacoustics.probes import Signal
+from granacoustics.replay import replay
+
+run, out = sys.argv[1], sys.argv[2]
+replay(run, Signal("delta", 1e-6), duration=0.3, out=out, checkpoint="ckpt_00002", comm=MPI.COMM_WORLD)
+if MPI.COMM_WORLD.rank == 0:
+    print(json.dumps({"ranks": MPI.COMM_WORLD.Get_size()}))
