@@ -107,10 +107,12 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             done += m
             if recording is None:
                 continue
-            rows = np.loadtxt(scalars_file, ndmin=2)[done - m:done, 1:]  # column 0: the step
+            table = np.loadtxt(scalars_file, ndmin=2)  # column 0: the step
+            steps = every * np.arange(done - m + 1, done + 1)
+            rows = table[np.searchsorted(table[:, 0], steps), 1:]
             kinetic, contacts, sliding, position, velocity, force = rows.T
             recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2),
-                             time=every * variables["dt"] * np.arange(done - m + 1, done + 1),
+                             time=steps * variables["dt"],
                              sliding_contacts=sliding, contacts=contacts, kinetic_energy=kinetic,
                              right_wall_position=position, right_wall_velocity=velocity, right_wall_force=force)
         if recording is not None:
