@@ -56,14 +56,16 @@ def bare_run(scene, packing_dir, steps):
 
 
 def ours_run(scene, packing_dir, steps):
-    """Seconds per step of a biaxial run of about `steps` steps (it ends on a checkpoint)."""
+    """Seconds per step and strain per step of a biaxial run of about `steps` steps
+    (it ends on a checkpoint)."""
     strain = steps * scene.law.timestep * scene.biaxial.strain_rate
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         biaxial(scene, packing_dir, Path(tmp) / "run", quiet=True, max_strain=strain)
         elapsed = time.perf_counter() - start
-        done = read_series(Path(tmp) / "run" / SERIES)[0]["step"]
-    return elapsed / (done[-1] - done[0])
+        series = read_series(Path(tmp) / "run" / SERIES)[0]
+    steps_done = series["step"][-1] - series["step"][0]
+    return elapsed / steps_done, series["strain_yy"][-1] / steps_done
 
 
 def full_compression(scene, packing_dir, bare_steps):
@@ -74,7 +76,7 @@ def full_compression(scene, packing_dir, bare_steps):
     with ProcessPoolExecutor(2) as pool:
         ours = pool.submit(ours_run, scene, packing_dir, steps)
         bare = pool.submit(bare_run, scene, packing_dir, bare_steps)
-        return ours.result(), bare.result()
+        return ours.result()[0], bare.result()
 
 
 def main():
@@ -98,19 +100,23 @@ def main():
             print(f"ours {1e9 * t_ours / args.grains:.0f}, bare {1e9 * t_bare / args.grains:.0f} ns per atom-step, "
                   f"ratio {t_ours / t_bare:.3f} (goal <= 1.15)")
             return
-        ours, bare = [], []
+        ours, bare, rates = [], [], []
         for _ in range(args.repeats):
-            ours.append(ours_run(scene, packing_dir, args.steps))
+            per_step, strain_per_step = ours_run(scene, packing_dir, args.steps)
+            ours.append(per_step)
+            rates.append(strain_per_step)
             bare.append(bare_run(scene, packing_dir, args.steps))
     t_ours, t_bare = statistics.median(ours), statistics.median(bare)
-    steps_to_one_percent = 0.01 / scene.biaxial.strain_rate / scene.law.timestep
+    # the regression strain, not the walls', sets the steps: with soft walls it grows slower
+    nominal = 0.01 / scene.biaxial.strain_rate / scene.law.timestep
+    steps_to_one_percent = 0.01 / statistics.median(rates)
     per_atom = [round(1e9 * t / args.grains) for t in ours], [round(1e9 * t / args.grains) for t in bare]
     print(f"{args.grains} grains, about {args.steps} steps a run, median of {args.repeats}, set-up included")
     print(f"ours: {1e9 * t_ours / args.grains:.0f} ns per atom-step  (runs {per_atom[0]})")
     print(f"bare: {1e9 * t_bare / args.grains:.0f} ns per atom-step  (runs {per_atom[1]})")
     print(f"ratio ours / bare: {t_ours / t_bare:.3f} (goal <= 1.15)")
-    print(f"compression to 1 % strain: {steps_to_one_percent:.3g} steps, about "
-          f"{t_ours * steps_to_one_percent / 60:.0f} min for ours")
+    print(f"compression to 1 % strain: {steps_to_one_percent:.3g} steps at the strain rate measured "
+          f"({nominal:.3g} at the walls' rate), about {t_ours * steps_to_one_percent / 60:.0f} min for ours")
 
 
 if __name__ == "__main__":
