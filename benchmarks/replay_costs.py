@@ -4,8 +4,9 @@
 
 RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
-- recording overhead: a replay of `duration` t_a recording velocities every
-  0.005 t_a, against the same replay recording once at the end; goal <= 1.10;
+- recording overhead: a replay of `duration` t_a recording velocities, energy and
+  wall every 0.005 t_a and M_s every 0.05 t_a, against the same replay recording
+  once at the end; goal <= 1.10;
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
   goal >= 1.8.
 """
@@ -32,6 +33,7 @@ def main():
     parser.add_argument("--run", type=Path, required=True)
     parser.add_argument("--checkpoint", default="ckpt_00001")
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
+    parser.add_argument("--sliding-interval", type=float, default=0.05, help="t_a between M_s counts")
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     options = dict(checkpoint=args.checkpoint, duration=args.duration)
@@ -39,9 +41,11 @@ def main():
         tmp = Path(tmp)
         recorded, bare = [], []
         for k in range(args.repeats):
-            recorded.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5", **options)))
+            recorded.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5",
+                                                 sliding_interval=args.sliding_interval, **options)))
             bare.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"b{k}.h5",
-                                             record_interval=args.duration, **options)))
+                                             record_interval=args.duration, sliding_interval=args.duration,
+                                             **options)))
         amplitudes = [1e-9, -1e-9, 1e-7, -1e-7, 1e-5, -1e-5, 1e-3]  # with the reference: 8 replays
         parallel, serial = [], []
         for k in range(args.repeats):
@@ -50,7 +54,8 @@ def main():
     r, b = statistics.median(recorded), statistics.median(bare)
     p, s = statistics.median(parallel), statistics.median(serial)
     print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}), median of {args.repeats}")
-    print(f"recording every 0.005 t_a: {r:.2f} s, once: {b:.2f} s, overhead ratio {r / b:.3f} (goal <= 1.10)")
+    print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s, once: {b:.2f} s, "
+          f"overhead ratio {r / b:.3f} (goal <= 1.10)")
     print(f"sweep of 8 replays: 2 workers {p:.2f} s, one after the other {s:.2f} s, speed-up {s / p:.2f} (goal >= 1.8)")
 
 

@@ -104,7 +104,8 @@ def _replay(args):
 
     signal = Signal(args.signal, args.amplitude, width=args.width)
     out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
-                 strain=args.strain, state=args.state, record_interval=args.record_interval, precision=args.precision, mu=args.mu)
+                 strain=args.strain, state=args.state, record_interval=args.record_interval,
+                 sliding_interval=args.sliding_interval, precision=args.precision, mu=args.mu)
     print(out)
     return 0
 
@@ -125,6 +126,7 @@ def _sweep(args):
     paths = sweep(args.run_dir, amplitudes, args.out, kind=args.signal, workers=args.workers, groups=args.groups,
                   signal_options={"width": args.width}, checkpoint=args.checkpoint, strain=args.strain,
                   state=args.state, duration=args.duration, record_interval=args.record_interval,
+                  sliding_interval=args.sliding_interval,
                   precision=args.precision, mu=args.mu)
     from mpi4py import MPI
 
@@ -143,7 +145,8 @@ def _replay_arguments(parser):
     parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
     parser.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
     parser.add_argument("--duration", type=float, default=3.0, help="recorded time, in t_a")
-    parser.add_argument("--record-interval", type=float, default=0.005, help="in t_a")
+    parser.add_argument("--record-interval", type=float, default=0.005, help="velocities, energy, wall; in t_a")
+    parser.add_argument("--sliding-interval", type=float, default=0.05, help="M_s counts, in t_a")
     parser.add_argument("--precision", choices=("float64", "float32"), default="float64")
     parser.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
 

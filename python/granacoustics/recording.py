@@ -11,9 +11,10 @@ import h5py
 import numpy as np
 
 PRECISIONS = {"float64": "f8", "float32": "f4"}
-SCALARS = ("time", "sliding_contacts", "contacts", "kinetic_energy",
-           "right_wall_position", "right_wall_velocity", "right_wall_force")
-UNITS = {"time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
+SCALARS = ("time", "kinetic_energy", "right_wall_position", "right_wall_velocity", "right_wall_force")
+# counted less often than the frames are taken (a count costs a pass over all contacts)
+SLIDING = ("sliding_time", "sliding_contacts", "contacts")
+UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
          "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*"}
 
 
@@ -29,7 +30,7 @@ class Recording:
         self.file["initial_positions"] = np.asarray(positions, dtype="f8")
         self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(1, n, 2),
                                  dtype=PRECISIONS[precision])
-        for name in SCALARS:
+        for name in SCALARS + SLIDING:
             self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
         for name, unit in UNITS.items():
             self.file[name].attrs["units"] = unit
@@ -46,6 +47,15 @@ class Recording:
         for name in SCALARS:
             self.file[name].resize((k + m,))
             self.file[name][k:k + m] = np.atleast_1d(scalars[name])
+        self.file.flush()
+
+    def append_sliding(self, times, sliding, contacts):
+        """Counts of sliding contacts M_s and of contacts, at their own times."""
+        for name, values in zip(SLIDING, (times, sliding, contacts)):
+            values = np.atleast_1d(values)
+            k = len(self.file[name])
+            self.file[name].resize((k + len(values),))
+            self.file[name][k:] = values
         self.file.flush()
 
     def finish(self):

@@ -23,7 +23,7 @@ from .walls import wall_state
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers
 # the scalar series, one row per frame (fix ave/time): in the order Recording reads them
-SCALAR_SOURCES = ("v_kinetic_energy", "f_sliding[1]", "f_sliding[2]", "f_walls[6]", "f_walls[7]", "f_walls[8]")
+SCALAR_SOURCES = ("v_kinetic_energy", "f_walls[6]", "f_walls[7]", "f_walls[8]")
 
 
 def nearest_to_centre(positions, walls):
@@ -33,12 +33,14 @@ def nearest_to_centre(positions, walls):
 
 
 def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None, state=None,
-           record_interval=0.005, precision="float64", mu=None, comm=None):
+           record_interval=0.005, sliding_interval=0.05, precision="float64", mu=None, comm=None):
     """Replay a checkpoint or a state of a biaxial run with a signal, recording for
     `duration` t_a.
 
     checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy, or
-    state: a state of states.py; record_interval in t_a; mu overrides the grains'
+    state: a state of states.py; record_interval in t_a (velocities, energy, wall);
+    sliding_interval in t_a, a multiple of it (M_s: a count is a pass over all
+    contacts, as costly as a step at every frame); mu overrides the grains'
     friction (2: the paper's "non-sliding" packing). comm: an MPI communicator for
     this replay's LAMMPS (domain decomposition over its ranks; its rank 0 writes).
     Returns the recording's path.
@@ -46,6 +48,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
     run = Path(run)
     check_number("duration", duration, low=0.0, low_open=True)
     check_number("record_interval", record_interval, low=0.0, low_open=True)
+    check_number("sliding_interval", sliding_interval, low=record_interval)
     if mu is not None:
         check_number("mu", mu, low=0.0)
     entry, _, variables = checkpoint_setup(run, checkpoint, strain, state)
@@ -54,8 +57,9 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         variables["mu"] = mu
     t_a = scene.acoustic_time
     every = max(1, round(record_interval * t_a / variables["dt"]))
-    variables["every"] = every
     frames = math.ceil(duration / record_interval)
+    count_every = every * max(1, round(sliding_interval / record_interval))  # steps between M_s counts
+    variables["every"] = count_every
     out = Path(out or run / "replays" / f"{entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5")
     out.parent.mkdir(parents=True, exist_ok=True)
 
@@ -80,10 +84,13 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         # the scalars of every frame go to a text file that LAMMPS writes as it runs
         # (rank 0 of this replay's communicator writes it and reads it)
         scalars_file = out.with_name(out.name + ".scalars.txt")
+        sliding_file = out.with_name(out.name + ".sliding.txt")
         session.commands(("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
                          ("fix", "frames", "all", "record/velocities", every, block),
                          ("fix", "scalars", "all", "ave/time", every, 1, every, *SCALAR_SOURCES,
-                          "file", scalars_file))
+                          "file", scalars_file),
+                         ("fix", "counts", "all", "ave/time", count_every, 1, count_every,
+                          "f_sliding[2]", "f_sliding[1]", "file", sliding_file))
         session.run(0)
         attributes = {
             "scene": scene.to_toml(), "signal": asdict(signal), "checkpoint": entry["name"],
@@ -93,11 +100,12 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         }
         recording = Recording(out, positions, precision, attributes) if writer else None
         walls = wall_state(session, "walls")["right"]
-        start = (session.gather("v", 3)[:, :2], 0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0),
-                 session.compute_scalar("ke") + session.lmp.extract_variable("erot"),
+        velocity = session.gather("v", 3)[:, :2]
+        start = (0.0, session.compute_scalar("ke") + session.lmp.extract_variable("erot"),
                  walls["position"], walls["velocity"], walls["force"])
         if recording is not None:
-            recording.append(start[0], **dict(zip(SCALARS, start[1:])))
+            recording.append(velocity, **dict(zip(SCALARS, start)))
+            recording.append_sliding(0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0))
         done = 0
         while done < frames:
             m = min(block, frames - done)
@@ -109,14 +117,16 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
                 continue
             table = np.loadtxt(scalars_file, ndmin=2)  # column 0: the step
             steps = every * np.arange(done - m + 1, done + 1)
-            rows = table[np.searchsorted(table[:, 0], steps), 1:]
-            kinetic, contacts, sliding, position, velocity, force = rows.T
-            recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2),
-                             time=steps * variables["dt"],
-                             sliding_contacts=sliding, contacts=contacts, kinetic_energy=kinetic,
-                             right_wall_position=position, right_wall_velocity=velocity, right_wall_force=force)
+            kinetic, position, velocity, force = table[np.searchsorted(table[:, 0], steps), 1:].T
+            recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2), time=steps * variables["dt"],
+                             kinetic_energy=kinetic, right_wall_position=position, right_wall_velocity=velocity,
+                             right_wall_force=force)
+            counts = np.loadtxt(sliding_file, ndmin=2)
+            new = counts[(counts[:, 0] > steps[0] - every) & (counts[:, 0] <= steps[-1])]
+            recording.append_sliding(new[:, 0] * variables["dt"], new[:, 1], new[:, 2])
         if recording is not None:
             recording.finish()
     if writer:
         scalars_file.unlink(missing_ok=True)
+        sliding_file.unlink(missing_ok=True)
     return out
