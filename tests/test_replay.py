@@ -10,25 +10,17 @@ import h5py
 import numpy as np
 import pytest
 
-from granacoustics.biaxial import biaxial
 from granacoustics.params import ParameterError
-from granacoustics.prepare import prepare
 from granacoustics.probes import Signal, wavelet
 from granacoustics.recording import Recording, perturbed_velocity, read_recording
 from granacoustics.replay import replay
-from granacoustics.scene import load_scene
 
 BIN = Path(sys.executable).parent
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
-    packing = tmp_path_factory.mktemp("packing")
-    prepare(scene, packing, quiet=True)
-    directory = tmp_path_factory.mktemp("run") / "compression"
-    biaxial(scene, packing, directory, quiet=True)
-    return directory
+@pytest.fixture
+def run(compression_run):
+    return compression_run
 
 
 def recorded(run, tmp_path, signal, **options):

@@ -7,25 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.biaxial import biaxial
 from granacoustics.decks import deck_path
-from granacoustics.prepare import prepare
 from granacoustics.probes import Signal
 from granacoustics.recording import read_dump_velocities, read_recording
 from granacoustics.replay import replay
-from granacoustics.scene import load_scene
 
 LMP = Path(sys.executable).parent / "lmp"
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
-    packing = tmp_path_factory.mktemp("packing")
-    prepare(scene, packing, quiet=True)
-    directory = tmp_path_factory.mktemp("run") / "compression"
-    biaxial(scene, packing, directory, quiet=True)
-    return directory
+@pytest.fixture
+def run(compression_run):
+    return compression_run
 
 
 @pytest.mark.parametrize("signal", [Signal("delta", -1e-6), Signal("wavelet", 1e-6, width=0.05, delay=2.0)],

@@ -3,10 +3,8 @@
 import numpy as np
 import pytest
 
-from granacoustics.biaxial import biaxial
 from granacoustics.catalog import STATES, Catalog
 from granacoustics.params import ParameterError
-from granacoustics.prepare import prepare
 from granacoustics.probes import Signal
 from granacoustics.recording import perturbed_velocity, read_recording
 from granacoustics.replay import replay
@@ -14,14 +12,9 @@ from granacoustics.scene import load_scene
 from granacoustics.states import make_state, read_variables
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
-    packing = tmp_path_factory.mktemp("packing")
-    prepare(scene, packing, quiet=True)
-    directory = tmp_path_factory.mktemp("run") / "compression"
-    biaxial(scene, packing, directory, quiet=True)
-    return directory, scene
+@pytest.fixture
+def run(compression_run):
+    return compression_run, load_scene(compression_run / "scene.toml")
 
 
 def test_a_slower_state_scales_the_imposed_velocity_and_adds_strain(run, tmp_path):

@@ -4,23 +4,15 @@ import numpy as np
 import pytest
 from conftest import run_on_ranks
 
-from granacoustics.biaxial import biaxial
-from granacoustics.prepare import prepare
 from granacoustics.probes import Signal
 from granacoustics.recording import read_recording
 from granacoustics.replay import replay
-from granacoustics.scene import load_scene
 from granacoustics.sweep import sweep
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
-    packing = tmp_path_factory.mktemp("packing")
-    prepare(scene, packing, quiet=True)
-    directory = tmp_path_factory.mktemp("run") / "compression"
-    biaxial(scene, packing, directory, quiet=True)
-    return directory
+@pytest.fixture
+def run(compression_run):
+    return compression_run
 
 
 def alone(run, amplitude, tmp_path):
