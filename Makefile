@@ -29,8 +29,9 @@ demo: $(INSTALLED)
 test: $(INSTALLED)
 	$(PY) -m pytest
 
+# pytest exits 5 when no test is marked slow
 test-slow: $(INSTALLED)
-	$(PY) -m pytest -m slow
+	$(PY) -m pytest -m slow || test $$? -eq 5
 
 setup: $(INSTALLED)
 

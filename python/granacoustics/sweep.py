@@ -21,8 +21,7 @@ from .replay import replay
 def sweep_jobs(kind, amplitudes, out_dir, **options):
     """(signal, recording path) of each replay; the zero-amplitude reference always first."""
     values = [0.0] + sorted({float(a) for a in amplitudes if a != 0.0})
-    signal = lambda a: Signal(kind, a, **options)  # noqa: E731
-    return [(signal(a), Path(out_dir) / f"{kind}_{a:+.6e}.h5") for a in values]
+    return [(Signal(kind, a, **options), Path(out_dir) / f"{kind}_{a:+.6e}.h5") for a in values]
 
 
 def complete(path):
