@@ -8,6 +8,7 @@ allocation. A replay whose recording is complete is not run again: an
 interrupted sweep continues with the ones it has not finished.
 """
 
+import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -46,11 +47,13 @@ def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = sweep_jobs(kind, amplitudes, out_dir, **(signal_options or {}))
-    todo = [(signal, path) for signal, path in jobs if not complete(path)]
     if groups is not None:
-        _mpi_sweep(run, todo, groups, replay_options)
-    elif workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
+        _mpi_sweep(run, jobs, groups, replay_options)
+        return [path for _, path in jobs]
+    todo = [(signal, path) for signal, path in jobs if not complete(path)]
+    if workers > 1:
+        # spawned, not forked: this process has MPI initialised (mpi4py), a fork would copy it
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
             for future in [pool.submit(_run_one, run, s, p, replay_options) for s, p in todo]:
                 future.result()
     else:
@@ -59,12 +62,14 @@ def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal
     return [path for _, path in jobs]
 
 
-def _mpi_sweep(run, todo, groups, replay_options):
+def _mpi_sweep(run, jobs, groups, replay_options):
     from mpi4py import MPI
 
     world = MPI.COMM_WORLD
     if not 1 <= groups <= world.Get_size():
         raise ParameterError(f"groups = {groups!r}: must be in [1, {world.Get_size()}] (the MPI ranks)")
+    # rank 0 decides what is left to do, so that all ranks share out the same list
+    todo = world.bcast([(s, p) for s, p in jobs if not complete(p)] if world.Get_rank() == 0 else None, root=0)
     color = world.Get_rank() % groups
     comm = world.Split(color, world.Get_rank())
     try:
