@@ -46,7 +46,6 @@ def record_steps(scene):
 def setup_variables(scene, packing, walls, mode):
     """The variables of biaxial_setup.lmp for a scene, a packing file and its walls."""
     law = scene.law
-    soft = scene.absorbing_wall()
     height = walls["top"] - walls["bottom"]
     sign = -1.0 if mode == "compression" else 1.0
     variables = dict(
@@ -58,8 +57,7 @@ def setup_variables(scene, packing, walls, mode):
         rolling_gamma=scene.rolling.gamma_over_gamman * law.gamma_n, rolling_mu=scene.rolling.mu,
     )
     for side in ("left", "right", "bottom", "top"):
-        kn, gamman = soft if side in scene.absorbing_sides else (law.kn, law.gamma_n)
-        variables[f"{side}_kn"], variables[f"{side}_gamman"] = kn, gamman
+        variables[f"{side}_kn"], variables[f"{side}_gamman"] = scene.wall_contact(side)
     return variables
 
 

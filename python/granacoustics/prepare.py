@@ -21,7 +21,7 @@ from .disks import disk_commands, integrate_commands, write_data
 from .params import ParameterError
 from .progress import Progress
 from .session import Session
-from .units import contact_law
+from .units import contact_law, disk_kinetic_energy
 from .walls import SIDES, Wall, wall_fix_command, wall_state
 
 PACKING = "packing.restart"
@@ -50,16 +50,10 @@ def gas_positions(diameters, gas_fraction, seed):
 def scene_walls(scene, positions, top_motion):
     """The four walls of a scene: left and bottom fixed, right under pressure,
     top as given ("pressure" or a velocity); absorbing sides soft and damped."""
-    law = scene.law
-    soft_kn, soft_gamman = scene.absorbing_wall()
-
-    def contact(side):
-        return (soft_kn, soft_gamman) if side in scene.absorbing_sides else (law.kn, law.gamma_n)
-
     pressure = dict(motion="pressure", value=scene.units.p_star, mass=scene.wall_mass)
     top = pressure if top_motion == "pressure" else dict(motion="velocity", value=float(top_motion))
     motions = {"left": {}, "bottom": {}, "right": pressure, "top": top}
-    return [Wall(side, positions[side], *contact(side), **motions[side]) for side in SIDES]
+    return [Wall(side, positions[side], *scene.wall_contact(side), **motions[side]) for side in SIDES]
 
 
 def kinetic_threshold(scene, side):
@@ -70,11 +64,10 @@ def kinetic_threshold(scene, side):
 
 def kinetic_energy(session, masses, diameters, wall_mass):
     """Translation and rotation of the disks, plus the walls' motion."""
-    v = session.gather("v", 3)[:, :2]
-    omega = session.gather("omega", 3)[:, 2]
     walls = wall_state(session, "walls")
     moving = sum(0.5 * wall_mass * walls[s]["velocity"] ** 2 for s in ("right", "top"))
-    return (0.5 * np.sum(masses * np.sum(v**2, axis=1)) + np.sum(masses * diameters**2 / 16 * omega**2) + moving)
+    grains = disk_kinetic_energy(masses, diameters, session.gather("v", 3)[:, :2], session.gather("omega", 3)[:, 2])
+    return grains + moving
 
 
 def summary(session, diameters):

@@ -101,7 +101,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         recording = Recording(out, positions, precision, attributes) if writer else None
         walls = wall_state(session, "walls")["right"]
         velocity = session.gather("v", 3)[:, :2]
-        start = (0.0, session.compute_scalar("ke") + session.lmp.extract_variable("erot"),
+        start = (0.0, session.lmp.extract_variable("kinetic_energy"),
                  walls["position"], walls["velocity"], walls["force"])
         if recording is not None:
             recording.append(velocity, **dict(zip(SCALARS, start)))

@@ -8,6 +8,7 @@ Unknown keys and out-of-range values raise ParameterError naming the key.
 import math
 import tomllib
 from dataclasses import asdict, dataclass, field, fields
+from functools import cached_property
 from pathlib import Path
 
 from .params import ContactParameters, GrainParameters, ParameterError, check_number
@@ -113,15 +114,16 @@ class Scene:
     def __post_init__(self):
         self.law  # the timestep against the stability limit, now
 
-    @property
+    # derived once: a frozen scene does not change (cached_property writes __dict__ directly)
+    @cached_property
     def diameters(self):
         return grain_diameters(self.grains, self.units)
 
-    @property
+    @cached_property
     def masses(self):
         return disk_masses(self.diameters, self.units)
 
-    @property
+    @cached_property
     def law(self):
         """The grain contact law of the biaxial test (friction mu)."""
         return contact_law(self.contact, self.masses, self.units)
@@ -133,6 +135,12 @@ class Scene:
     def absorbing_wall(self):
         """(stiffness, damping) of the soft walls."""
         return absorbing_wall(self.law.kn, self.grains.n_grains, float(self.masses.mean()), self.walls.absorbing_rule)
+
+    def wall_contact(self, side):
+        """(kn, gamman) of a wall's contacts: soft and damped if absorbing, else the grains' own."""
+        if side in self.absorbing_sides:
+            return self.absorbing_wall()
+        return self.law.kn, self.law.gamma_n
 
     @property
     def absorbing_sides(self):

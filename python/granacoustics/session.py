@@ -90,6 +90,11 @@ def token(value):
     raise TypeError(f"LAMMPS token {value!r}: must be a number, a word or a pathlib.Path")
 
 
+def _rows(data, columns):
+    """A ctypes buffer of a LAMMPS gather as an owned (N, columns) array."""
+    return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
+
+
 class Session:
     """A LAMMPS instance with the plugin loaded; use as a context manager."""
 
@@ -168,13 +173,11 @@ class Session:
 
     def gather(self, name, count=1):
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
-        data = self.lmp.gather_atoms(name, 1, count)
-        return np.ctypeslib.as_array(data).reshape(-1, count).copy()
+        return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
     def gather_fix(self, fix_id, columns):
         """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns) array."""
-        data = self.lmp.gather(f"f_{fix_id}", 1, columns)
-        return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
+        return _rows(self.lmp.gather(f"f_{fix_id}", 1, columns), columns)
 
     def scatter(self, name, values):
         """Set a per-atom double quantity of all atoms, ordered by atom ID, from an (N, count) array."""

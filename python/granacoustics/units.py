@@ -65,6 +65,13 @@ def disk_inertia(masses, diameters):
     return np.asarray(masses) * np.asarray(diameters) ** 2 / 8.0
 
 
+def disk_kinetic_energy(masses, diameters, velocities, omegas):
+    """Translational plus rotational kinetic energy of disks: velocities (N, 2), omegas (N,)."""
+    masses = np.asarray(masses)
+    translation = 0.5 * np.sum(masses * np.sum(np.asarray(velocities) ** 2, axis=1))
+    return translation + 0.5 * np.sum(disk_inertia(masses, diameters) * np.asarray(omegas) ** 2)
+
+
 def damping_ratio(restitution):
     """zeta of a linear spring-dashpot with restitution e = exp(-pi zeta / sqrt(1 - zeta^2))."""
     log_e = math.log(restitution)

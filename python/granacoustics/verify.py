@@ -15,7 +15,7 @@ from .contact import pair_commands
 from .disks import disk_scene, integrate_commands, sample
 from .params import ContactParameters, check_number
 from .signals import front_speed, peak_times
-from .units import contact_law, contact_time, damping_ratio, disk_masses, restitution
+from .units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
 
 
 @dataclass(frozen=True)
@@ -409,12 +409,9 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
         session.commands(*pair_commands(law))
 
         def read(s):
-            v = s.gather("v", 3)[:, :2]
-            omega = s.gather("omega", 3)[:, 2]
-            translation = 0.5 * np.sum(masses * np.sum(v**2, axis=1))
-            rotation = 0.5 * np.sum(masses * diameters**2 / 8 * omega**2)
+            kinetic = disk_kinetic_energy(masses, diameters, s.gather("v", 3)[:, :2], s.gather("omega", 3)[:, 2])
             forces = s.local_array("pair").ravel()
-            return translation + rotation + np.sum(forces**2) / (2.0 * law.kn)  # undamped: F_n = Kn D_n
+            return kinetic + np.sum(forces**2) / (2.0 * law.kn)  # undamped: F_n = Kn D_n
 
         energy = sample(session, samples, steps // samples, read)
     trend = np.polyfit(np.linspace(0.0, 1.0, samples), energy, 1)[0]

@@ -9,7 +9,7 @@ import math
 import re
 from dataclasses import dataclass
 
-from .params import ParameterError, check_number
+from .params import ParameterError, check_count, check_number
 
 SIDES = ("left", "right", "bottom", "top")
 # the fix's global vector: these values for each wall, walls in SIDES order; "lever"
@@ -102,8 +102,7 @@ def absorbing_wall(kn, n_grains, mean_mass, rule="longest_mode"):
     """
     check_number("kn", kn, low=0.0, low_open=True)
     check_number("mean_mass", mean_mass, low=0.0, low_open=True)
-    if not isinstance(n_grains, int) or n_grains < 1:
-        raise ParameterError(f"n_grains = {n_grains!r}: must be an integer >= 1")
+    check_count("n_grains", n_grains)
     stiffness = kn / math.sqrt(n_grains)
     damping = {
         "longest_mode": 2.0 * math.sqrt(kn * mean_mass),
