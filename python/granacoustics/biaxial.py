@@ -18,7 +18,7 @@ from .decks import deck_path
 from .prepare import SUMMARY
 from .progress import Progress
 from .series import Series
-from .session import Session
+from .session import Session, token
 from .strain import strain_increment
 from .walls import wall_state
 
@@ -63,8 +63,6 @@ def setup_variables(scene, packing, walls, mode):
 
 def write_variables(path, variables):
     """The variables of a run as a LAMMPS include file (`lmp -in in.biaxial -var vars FILE`)."""
-    from .session import token
-
     lines = [f"variable {name} index {token(value)}" for name, value in variables.items()]
     Path(path).write_text("\n".join(lines) + "\n")
 
