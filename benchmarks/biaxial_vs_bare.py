@@ -1,7 +1,7 @@
 """Cost of the biaxial scene against bare LAMMPS with stock styles, one run, medians.
 
     .venv/bin/python benchmarks/biaxial_vs_bare.py [--grains 1024] [--steps 40000] [--repeats 3]
-    .venv/bin/python benchmarks/biaxial_vs_bare.py --full --steps 2000000   # the whole 1 % compression
+    .venv/bin/python benchmarks/biaxial_vs_bare.py --full --steps 2000000 [--keep RUN]  # the whole 1 % compression
 
 Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
 walls, sliding-contact count, Python records and strain regression between
@@ -55,28 +55,32 @@ def bare_run(scene, packing_dir, steps):
         return (time.perf_counter() - start) / steps
 
 
-def ours_run(scene, packing_dir, steps):
+def ours_run(scene, packing_dir, steps, keep=None):
     """Seconds per step and strain per step of a biaxial run of about `steps` steps
-    (it ends on a checkpoint)."""
+    (it ends on a checkpoint); its run directory is `keep` if given."""
     strain = steps * scene.law.timestep * scene.biaxial.strain_rate
     with tempfile.TemporaryDirectory() as tmp:
+        run_dir = keep or Path(tmp) / "run"
         start = time.perf_counter()
-        biaxial(scene, packing_dir, Path(tmp) / "run", quiet=True, max_strain=strain)
+        biaxial(scene, packing_dir, run_dir, quiet=True, max_strain=strain)
         elapsed = time.perf_counter() - start
-        series = read_series(Path(tmp) / "run" / SERIES)[0]
+        series = read_series(run_dir / SERIES)[0]
     steps_done = series["step"][-1] - series["step"][0]
     return elapsed / steps_done, series["strain_yy"][-1] / steps_done
 
 
-def full_compression(scene, packing_dir, bare_steps):
-    """Ours: a whole compression to 1 %; bare: `bare_steps` steps; side by side, one core each."""
+def full_compression(scene, packing_dir, bare_steps, keep):
+    """Ours: a whole compression to 1 % regression strain; bare: `bare_steps` steps at the
+    start, side by side with ours (one core each), and again once ours is done."""
     from concurrent.futures import ProcessPoolExecutor
 
     steps = round(0.01 / scene.biaxial.strain_rate / scene.law.timestep)
     with ProcessPoolExecutor(2) as pool:
-        ours = pool.submit(ours_run, scene, packing_dir, steps)
-        bare = pool.submit(bare_run, scene, packing_dir, bare_steps)
-        return ours.result()[0], bare.result()
+        ours = pool.submit(ours_run, scene, packing_dir, steps, keep)
+        bare = [pool.submit(bare_run, scene, packing_dir, bare_steps).result()]
+        t_ours = ours.result()[0]
+        bare.append(pool.submit(bare_run, scene, packing_dir, bare_steps).result())
+    return t_ours, bare
 
 
 def main():
@@ -86,7 +90,8 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--packing", type=Path, help="a prepared packing for these grains (made if absent)")
     parser.add_argument("--full", action="store_true",
-                        help="ours: a whole compression to 1 %% strain; bare: --steps steps; at the same time")
+                        help="ours: a whole compression to 1 %% strain; bare: --steps steps, at its start and end")
+    parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory")
     args = parser.parse_args()
     scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
     with tempfile.TemporaryDirectory() as tmp:
@@ -95,9 +100,11 @@ def main():
             prepare(scene, packing_dir, quiet=True)
         if args.full:
             start = time.perf_counter()
-            t_ours, t_bare = full_compression(scene, packing_dir, args.steps)
+            t_ours, bare = full_compression(scene, packing_dir, args.steps, args.keep)
+            t_bare = statistics.mean(bare)
             print(f"compression of {args.grains} grains to 1 % strain: {(time.perf_counter() - start) / 60:.1f} min")
-            print(f"ours {1e9 * t_ours / args.grains:.0f}, bare {1e9 * t_bare / args.grains:.0f} ns per atom-step, "
+            print(f"ours {1e9 * t_ours / args.grains:.0f}, bare {1e9 * t_bare / args.grains:.0f} ns per atom-step "
+                  f"(at the start and the end: {[round(1e9 * t / args.grains) for t in bare]}), "
                   f"ratio {t_ours / t_bare:.3f} (goal <= 1.15)")
             return
         ours, bare, rates = [], [], []

@@ -14,6 +14,7 @@ PRECISIONS = {"float64": "f8", "float32": "f4"}
 SCALARS = ("time", "kinetic_energy", "right_wall_position", "right_wall_velocity", "right_wall_force")
 # counted less often than the frames are taken (a count costs a pass over all contacts)
 SLIDING = ("sliding_time", "sliding_contacts", "contacts")
+CHUNK_BYTES = 1 << 20  # frames per HDF5 chunk: about a megabyte, whatever the grain count
 UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
          "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*"}
 
@@ -23,15 +24,19 @@ class Recording:
         if precision not in PRECISIONS:
             raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
         n = len(positions)
+        dtype = np.dtype(PRECISIONS[precision])
         self.file = h5py.File(path, "w")
         self.file.attrs["complete"] = False
         for key, value in (attributes or {}).items():
             self.file.attrs[key] = value if isinstance(value, (str, int, float)) else json.dumps(value)
         self.file["initial_positions"] = np.asarray(positions, dtype="f8")
-        self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(1, n, 2),
-                                 dtype=PRECISIONS[precision])
+        frames_per_chunk = max(1, CHUNK_BYTES // (2 * n * dtype.itemsize))
+        # handles kept: looking a dataset up by name costs more than writing a block of frames
+        self.datasets = {"velocity": self.file.create_dataset(
+            "velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(frames_per_chunk, n, 2), dtype=dtype)}
         for name in SCALARS + SLIDING:
-            self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
+            self.datasets[name] = self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,),
+                                                           dtype="f8")
         for name, unit in UNITS.items():
             self.file[name].attrs["units"] = unit
         self.file.flush()
@@ -41,21 +46,19 @@ class Recording:
         velocity = np.asarray(velocity)
         if velocity.ndim == 2:
             velocity = velocity[None]
-        k, m = len(self.file["time"]), len(velocity)
-        self.file["velocity"].resize(k + m, axis=0)
-        self.file["velocity"][k:k + m] = velocity
-        for name in SCALARS:
-            self.file[name].resize((k + m,))
-            self.file[name][k:k + m] = np.atleast_1d(scalars[name])
+        k, m = len(self.datasets["time"]), len(velocity)
+        for name, values in (("velocity", velocity), *((name, np.atleast_1d(scalars[name])) for name in SCALARS)):
+            self.datasets[name].resize(k + m, axis=0)
+            self.datasets[name][k:k + m] = values
         self.file.flush()
 
     def append_sliding(self, times, sliding, contacts):
         """Counts of sliding contacts M_s and of contacts, at their own times."""
         for name, values in zip(SLIDING, (times, sliding, contacts)):
             values = np.atleast_1d(values)
-            k = len(self.file[name])
-            self.file[name].resize((k + len(values),))
-            self.file[name][k:] = values
+            k = len(self.datasets[name])
+            self.datasets[name].resize(k + len(values), axis=0)
+            self.datasets[name][k:] = values
         self.file.flush()
 
     def finish(self):

@@ -85,7 +85,9 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         # (rank 0 of this replay's communicator writes it and reads it)
         scalars_file = out.with_name(out.name + ".scalars.txt")
         sliding_file = out.with_name(out.name + ".sliding.txt")
-        session.commands(("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
+        # no thermo output: its pair virial would be computed at every count
+        session.commands(("thermo", 0),
+                         ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
                          ("fix", "frames", "all", "record/velocities", every, block),
                          ("fix", "scalars", "all", "ave/time", every, 1, every, *SCALAR_SOURCES,
                           "file", scalars_file),
