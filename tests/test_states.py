@@ -44,6 +44,31 @@ def test_a_stopped_state_moves_the_wall_by_the_ramps_integral(run, tmp_path):
     assert np.median(still["kinetic_energy"]) < np.median(moving["kinetic_energy"])
 
 
+def test_a_state_made_from_a_state_stops_the_slower_wall(run):
+    directory, scene = run
+    v0 = read_variables(directory / "biaxial.vars.lmp")["top_velocity"]
+    slow = make_state(directory, "slow_for_stop", checkpoint="ckpt_00002", gamma=0.1)
+    stop = 5.0  # t_a
+    stopped = make_state(directory, "slow_stopped", state="slow_for_stop", stop_time=stop)
+    assert stopped["source"] == "slow_for_stop" and stopped["variables"]["top_velocity"] == 0.0
+    # the ramp starts from the slower velocity: the wall moves by gamma v0 t_s / 2
+    moved = stopped["walls"]["top"] - slow["walls"]["top"]
+    assert moved == pytest.approx(0.1 * v0 * stop * scene.acoustic_time / 2, rel=1e-2)
+
+
+def test_the_packing_is_a_starting_point_at_strain_zero_with_the_top_wall_at_rest(run, tmp_path):
+    directory, scene = run
+    data, attributes = read_recording(replay(directory, Signal(), duration=1.0, out=tmp_path / "p.h5",
+                                             checkpoint="packing"))
+    assert attributes["strain_yy"] == 0.0 and attributes["checkpoint"] == "packing"
+    # a packing at rest under p* (prepare's threshold: E < 0.1 of the affine energy, so
+    # speeds below ~0.3 of the imposed ones): the right wall creeps, far slower than the top would move
+    v_imposed = abs(read_variables(directory / "biaxial.vars.lmp")["top_velocity"])
+    assert np.max(np.abs(data["right_wall_velocity"])) < 0.1 * v_imposed
+    # friction has just been turned on: tangential forces start at zero, next to nothing slides
+    assert np.max(data["sliding_contacts"]) <= 0.01 * np.min(data["contacts"])
+
+
 def test_state_errors_name_the_parameter(run):
     directory, _ = run
     with pytest.raises(ParameterError, match=r"gamma = 2.0: must be in \(0, 1\]"):

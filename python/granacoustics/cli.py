@@ -114,7 +114,8 @@ def _state(args):
     from .states import make_state
 
     state = make_state(args.run_dir, args.name, checkpoint=args.checkpoint, strain=args.strain, gamma=args.gamma,
-                       add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu)
+                       add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu,
+                       state=args.state)
     print(json.dumps(state, indent=1))
     return 0
 
@@ -139,7 +140,7 @@ def _replay_arguments(parser):
     """What a replay and a sweep of replays both need."""
     parser.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
     which = parser.add_mutually_exclusive_group(required=True)
-    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
+    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012, or 'packing' (strain 0, at rest)")
     which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
     which.add_argument("--state", help="a state made by `granacoustics state`")
     parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
@@ -212,8 +213,9 @@ def main(argv=None):
     state.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
     state.add_argument("--name", required=True, help="the state's name in RUN/states.json")
     start = state.add_mutually_exclusive_group(required=True)
-    start.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012")
+    start.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012, or 'packing' (strain 0)")
     start.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
+    start.add_argument("--state", help="a state made before (e.g. the gamma = 0.001 state, to stop it)")
     state.add_argument("--gamma", type=float, default=1.0, help="scale every velocity by gamma, in (0, 1]")
     state.add_argument("--add-strain", type=float, default=0.0, help="strain to add at the scaled rate")
     state.add_argument("--stop-time", type=float, help="stop the top wall smoothly over this time, in t_a")

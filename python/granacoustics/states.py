@@ -5,6 +5,7 @@ over t_s, v0 (1 + cos(pi t / t_s)) / 2, then left to radiate), and other
 friction (mu = 2: the "non-sliding" packing).
 """
 
+import json
 import math
 import re
 from pathlib import Path
@@ -12,6 +13,7 @@ from pathlib import Path
 from .catalog import STATES, Catalog, sha256, write_atomically
 from .decks import deck_path
 from .params import ParameterError, check_number
+from .prepare import SUMMARY
 from .scene import load_scene
 from .session import Expression, Session
 from .strain import strain_increment
@@ -19,6 +21,8 @@ from .walls import wall_state
 
 
 _VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
+# the name of a run's packing as a starting point: strain 0, before any deformation (top wall at rest)
+INITIAL = "packing"
 
 
 def read_variables(path):
@@ -34,26 +38,35 @@ def read_variables(path):
 
 
 def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
-    """(entry, restart file, set-up variables) of a checkpoint or of a state of a run."""
+    """(entry, restart file, set-up variables) of a checkpoint or of a state of a run.
+
+    checkpoint: a catalog name, or INITIAL ("packing") for the run's packing itself.
+    """
     run = Path(run)
+    variables = read_variables(run / "biaxial.vars.lmp")
     if state is not None:
         catalog = Catalog(run, STATES)
         entry = catalog.find(name=state)
+    elif checkpoint == INITIAL:
+        catalog = Catalog(run)
+        summary = json.loads((variables["packing"].parent / SUMMARY).read_text())
+        entry = {"name": INITIAL, "file": str(variables["packing"].resolve()), "sha256": summary["sha256"],
+                 "strain_yy": 0.0, "strain_xx": 0.0, "walls": summary["walls"], "variables": {"top_velocity": 0.0}}
     else:
         if checkpoint is None and strain is None:
             raise ParameterError("checkpoint, strain or state: one is needed to choose where to start")
         catalog = Catalog(run)
         entry = catalog.find(strain=strain, name=checkpoint)
     restart = catalog.verify(entry)
-    variables = read_variables(run / "biaxial.vars.lmp")
     variables.update(entry.get("variables", {}))
     variables["packing"] = restart
     return entry, restart, variables
 
 
 def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.0, stop_time=None,
-               radiate=0.0, mu=None):
-    """Make a state from a checkpoint and enter it in the run's states.json.
+               radiate=0.0, mu=None, state=None):
+    """Make a state from a checkpoint (or from another state) and enter it in the
+    run's states.json.
 
     gamma scales every velocity and the imposed one; add_strain is reached at that
     rate; stop_time (t_a) stops the top wall smoothly; radiate (t_a) follows, with
@@ -70,7 +83,7 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
     states = Catalog(run, STATES)
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
-    source, _, variables = checkpoint_setup(run, checkpoint, strain)
+    source, _, variables = checkpoint_setup(run, checkpoint, strain, state)
     scene = load_scene(run / "scene.toml")
     t_a, dt = scene.acoustic_time, variables["dt"]
     if mu is not None:
