@@ -22,8 +22,8 @@ demo: $(INSTALLED)
 	rm -rf $(DEMO)
 	$(VENV)/bin/granacoustics prepare --scene scenes/demo.toml --out $(DEMO)
 	$(VENV)/bin/granacoustics biaxial --scene scenes/demo.toml --packing $(DEMO) --mode compression
-	$(PY) analysis/fig1_stress_strain.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig1_stress_strain.png
-	$(PY) analysis/fig3_sliding_contacts.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig3_sliding_contacts.png
+	$(PY) analysis/fig01_stress_strain.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig1_stress_strain.png
+	$(PY) analysis/fig03_sliding_contacts.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig3_sliding_contacts.png
 	@echo "demo: packing, checkpoints and figures in $(DEMO)/"
 
 test: $(INSTALLED)

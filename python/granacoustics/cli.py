@@ -136,6 +136,15 @@ def _sweep(args):
     return 0
 
 
+def _paper(args):
+    from .paper import load_plan, run_paper
+
+    plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
+    summary = run_paper(args.out, plan, scene_path=args.scene, quiet=args.quiet)
+    print(json.dumps({k: summary[k] for k in ("table2", "table5")}, indent=1))
+    return 0
+
+
 def _replay_arguments(parser):
     """What a replay and a sweep of replays both need."""
     parser.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
@@ -222,6 +231,15 @@ def main(argv=None):
     state.add_argument("--radiate", type=float, default=0.0, help="then let the packing radiate, in t_a")
     state.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
     state.set_defaults(run=_state)
+
+    paper = commands.add_parser("paper", help="the paper end to end: runs, sweeps, figures and tables")
+    paper.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
+    paper.add_argument("--grains", type=int, help="number of grains (default 1024, or the plan's)")
+    paper.add_argument("--plan", type=Path, help="TOML of the pipeline's choices (amplitudes, states, ...)")
+    paper.add_argument("--workers", type=int, help="processes on this machine (default 2)")
+    paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
+    paper.add_argument("--quiet", action="store_true", help="plain log lines, no progress bars")
+    paper.set_defaults(run=_paper)
 
     args = parser.parse_args(argv)
     try:

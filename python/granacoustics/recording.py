@@ -16,11 +16,11 @@ SCALARS = ("time", "kinetic_energy", "right_wall_position", "right_wall_velocity
 SLIDING = ("sliding_time", "sliding_contacts", "contacts")
 CHUNK_BYTES = 1 << 20  # frames per HDF5 chunk: about a megabyte, whatever the grain count
 UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
-         "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*"}
+         "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*", "diameters": "L*"}
 
 
 class Recording:
-    def __init__(self, path, positions, precision="float64", attributes=None):
+    def __init__(self, path, positions, diameters, precision="float64", attributes=None):
         if precision not in PRECISIONS:
             raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
         n = len(positions)
@@ -30,6 +30,7 @@ class Recording:
         for key, value in (attributes or {}).items():
             self.file.attrs[key] = value if isinstance(value, (str, int, float)) else json.dumps(value)
         self.file["initial_positions"] = np.asarray(positions, dtype="f8")
+        self.file["diameters"] = np.asarray(diameters, dtype="f8")
         frames_per_chunk = max(1, CHUNK_BYTES // (2 * n * dtype.itemsize))
         # handles kept: looking a dataset up by name costs more than writing a block of frames
         self.datasets = {"velocity": self.file.create_dataset(

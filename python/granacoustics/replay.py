@@ -100,7 +100,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "t_a": t_a, "record_interval": record_interval, "duration": duration, "precision": precision,
             "mu": variables["mu"], "lammps_version": session.version,
         }
-        recording = Recording(out, positions, precision, attributes) if writer else None
+        diameters = 2.0 * session.gather("radius", 1)[:, 0]
+        recording = Recording(out, positions, diameters, precision, attributes) if writer else None
         walls = wall_state(session, "walls")["right"]
         velocity = session.gather("v", 3)[:, :2]
         start = (0.0, session.lmp.extract_variable("kinetic_energy"),

@@ -1,6 +1,6 @@
 """Fig. 1 of the paper: stress-strain curves of the biaxial runs.
 
-    python analysis/fig1_stress_strain.py --run compression=RUN/biaxial_compression \
+    python analysis/fig01_stress_strain.py --run compression=RUN/biaxial_compression \
         --run extension=RUN/biaxial_extension --out fig1.png
 """
 

@@ -1,0 +1,14 @@
+"""Reading a `granacoustics paper` directory for the figure scripts: `--dir DIR --out FILE`."""
+
+import argparse
+from pathlib import Path
+
+
+def main(name, description):
+    from granacoustics.paper_figures import FIGURES
+
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--dir", type=Path, required=True, help="the directory of granacoustics paper")
+    parser.add_argument("--out", type=Path, required=True, help="the figure file (PNG, PDF, SVG)")
+    args = parser.parse_args()
+    FIGURES[name](args.dir).savefig(args.out, dpi=150)

@@ -1,0 +1,279 @@
+"""The paper end to end (`granacoustics paper --grains N --out DIR`): prepare a
+packing, deform it in compression and extension, make the slower and stopped
+states, run every sweep, measure, and write the figures and tables.
+
+Every stage leaves files behind and is skipped when they are there, so a
+pipeline that stops resumes where it stopped. The layout of DIR:
+
+    packing/                      granacoustics prepare
+    compression/, extension/      biaxial runs; their states in states.json
+    sweeps/MODE/NAME/*.h5         recordings, one sweep per directory
+    measurements.json             pulse speeds of every recording (strip method)
+    figures/fig*.png, tables/     the paper's figures; Tables 2 and 5 (CSV, Markdown)
+    summary.json                  the headline numbers
+"""
+
+import json
+import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .arrivals import peak_arrival_times
+from .biaxial import biaxial
+from .catalog import STATES, Catalog
+from .paper_figures import MEASUREMENTS, PLAN, write_figures
+from .params import ParameterError, check_count, check_number
+from .prepare import SUMMARY, prepare
+from .progress import Progress
+from .recording import perturbed_velocity, read_recording
+from .scene import load_scene
+from .speeds import anisotropy, pulse_speed, speed_losses, strips_across
+from .states import INITIAL, make_state
+from .sweep import sweep
+
+MODES = ("compression", "extension")
+# Table 2's experiments (Sec. 4.4), in the order of the table
+EXPERIMENTS = ("undeformed", "non_sliding", "static", "deforming")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What the pipeline runs; the defaults are the paper's choices where it states them."""
+
+    grains: int = 1024
+    strain: float = 0.01  # |eps_yy| of the deformed state (Figs. 8-12, Table 2)
+    amplitudes: tuple = (1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)  # |p_a|, both signs (Figs. 10, 11, 14)
+    table_amplitude: float = 1e-9  # Table 2 and Table 5
+    gammas: tuple = (0.1, 0.01, 0.001)  # slower strain rates (Sec. 4.3)
+    add_strain: float = 2e-6  # recovers the sliding contacts at the slower rate
+    stop_times: tuple = (5.0, 50.0, 500.0)  # t_s / t_a, from the slowest state; the longest is "static"
+    radiate: float = 100.0  # t_a, after stopping
+    load_strains: tuple = (0.0025, 0.005)  # more static states of the compression (Fig. 14)
+    duration: float = 3.0  # t_a recorded by the pulse replays
+    sliding_amplitudes: tuple = (1e-8, 1e-7, 1e-6, 1e-5)  # Fig. 5
+    sliding_duration: float = 20.0  # t_a
+    radius_change: float = 1e-5  # Fig. 2: the centre grain grows by this fraction
+    wavelet_width: float = 0.1  # t_a (Fig. 15; Eq. 14)
+    workers: int = 2
+    fence_walk: dict = field(default_factory=dict)  # arguments of random_walk.fence_walk (Fig. 6)
+
+    def __post_init__(self):
+        check_count("grains", self.grains, low=16)
+        check_number("strain", self.strain, low=0.0, low_open=True, high=0.1)
+        check_number("table_amplitude", self.table_amplitude, low=0.0, low_open=True, high=0.1)
+        if self.table_amplitude not in self.amplitudes:
+            raise ParameterError(f"table_amplitude = {self.table_amplitude!r}: must be one of amplitudes")
+        for name in ("amplitudes", "sliding_amplitudes"):
+            for value in getattr(self, name):
+                check_number(name, value, low=0.0, low_open=True, high=0.1)
+        for value in self.gammas:
+            check_number("gammas", value, low=0.0, low_open=True, high=1.0)
+        if not self.gammas or not self.stop_times:
+            raise ParameterError("gammas, stop_times: at least one value each (the static state needs them)")
+        for value in self.stop_times:
+            check_number("stop_times", value, low=0.0, low_open=True)
+        for value in self.load_strains:
+            check_number("load_strains", value, low=0.0, low_open=True, high=self.strain)
+        for name in ("duration", "sliding_duration", "wavelet_width", "radius_change"):
+            check_number(name, getattr(self, name), low=0.0, low_open=True)
+        check_number("radiate", self.radiate, low=0.0)
+        check_count("workers", self.workers, low=1)
+
+    @property
+    def slowest(self):
+        return f"gamma_{min(self.gammas):g}"
+
+    @property
+    def static(self):
+        return f"stop_{max(self.stop_times):g}"
+
+
+def load_plan(path=None, **overrides):
+    """A Plan from a TOML file of its fields (lists for tuples), then `overrides`."""
+    import tomllib
+    from dataclasses import fields
+
+    data = tomllib.loads(Path(path).read_text()) if path else {}
+    data.update({k: v for k, v in overrides.items() if v is not None})
+    known = {f.name for f in fields(Plan)}
+    for key in data:
+        if key not in known:
+            raise ParameterError(f"plan key {key!r}: unknown; the keys are {', '.join(sorted(known))}")
+    return Plan(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+
+
+def _parallel(function, jobs, workers):
+    """function(*job) for every job; in spawned processes when workers > 1 (this
+    process has MPI initialised: a fork would copy it)."""
+    if workers > 1 and len(jobs) > 1:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            return [future.result() for future in [pool.submit(function, *job) for job in jobs]]
+    return [function(*job) for job in jobs]
+
+
+def _deform(scene, packing, directory, mode, strain, quiet):
+    catalog = Catalog(directory)
+    if catalog.last is None or abs(catalog.last["strain_yy"]) < strain:
+        biaxial(scene, packing, directory, mode, resume=catalog.last is not None, quiet=quiet, max_strain=strain)
+
+
+def _state(run, name, options):
+    if not any(entry["name"] == name for entry in Catalog(run, STATES).entries):
+        make_state(run, name, **options)
+
+
+def state_jobs(plan, runs):
+    """(run, name, make_state options) in two waves: the second starts from the first."""
+    first, second = [], []
+    for mode, run in runs.items():
+        deformed = Catalog(run).find(strain=math.copysign(plan.strain, Catalog(run).last["strain_yy"]))["name"]
+        gammas = plan.gammas if mode == "compression" else (min(plan.gammas),)
+        for gamma in gammas:
+            first.append((run, f"gamma_{gamma:g}", dict(checkpoint=deformed, gamma=gamma, add_strain=plan.add_strain)))
+        stops = plan.stop_times if mode == "compression" else (max(plan.stop_times),)
+        for stop in stops:
+            second.append((run, f"stop_{stop:g}", dict(state=plan.slowest, stop_time=stop, radiate=plan.radiate)))
+    for strain in plan.load_strains:  # the whole chain at once: slower, more strain, stopped, radiated
+        first.append((runs["compression"], f"static_{strain:g}", dict(
+            strain=strain, gamma=min(plan.gammas), add_strain=plan.add_strain, stop_time=max(plan.stop_times),
+            radiate=plan.radiate)))
+    return first, second
+
+
+def sweep_plan(plan, runs):
+    """(mode, sweep name, run, sweep options) of every sweep of the paper."""
+    pulses = dict(amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration)
+    sweeps = []
+    for mode, run in runs.items():
+        deformed = Catalog(run).find(strain=math.copysign(plan.strain, Catalog(run).last["strain_yy"]))["name"]
+        starts = {"deforming": dict(checkpoint=deformed), "static": dict(state=plan.static),
+                  "non_sliding": dict(state=plan.static, mu=2.0)}
+        if mode == "compression":
+            starts["undeformed"] = dict(checkpoint=INITIAL)  # one packing for both modes
+            starts.update({f"gamma_{g:g}": dict(state=f"gamma_{g:g}") for g in plan.gammas})
+            stops = [f"stop_{t:g}" for t in plan.stop_times]
+            starts.update({name: dict(state=name) for name in stops if name != plan.static})  # static: above
+            starts.update({f"static_{e:g}": dict(state=f"static_{e:g}") for e in plan.load_strains})
+        for name, start in starts.items():
+            sweeps.append((mode, name, run, {**pulses, **start}))
+        sweeps.append((mode, "centre", run, dict(kind="radius", amplitudes=[plan.radius_change], checkpoint=deformed,
+                                                 duration=plan.duration)))
+    compression = runs["compression"]
+    deformed = Catalog(compression).find(strain=plan.strain)["name"]
+    sweeps += [
+        ("compression", "centre_undeformed", compression, dict(kind="radius", amplitudes=[plan.radius_change],
+                                                              checkpoint=INITIAL, duration=plan.duration)),
+        ("compression", "sliding", compression, dict(amplitudes=plan.sliding_amplitudes, checkpoint=deformed,
+                                                     duration=plan.sliding_duration, record_interval=0.05)),
+        ("compression", "wavelet", compression, dict(
+            kind="wavelet", amplitudes=pulses["amplitudes"], state=plan.static, signal_options={
+                "width": plan.wavelet_width}, duration=plan.duration + 4 * plan.wavelet_width)),
+    ]
+    return sweeps
+
+
+def sweep_speeds(paths):
+    """{p_a: (c / v_a, uncertainty)} of a sweep's recordings; paths[0] is the reference."""
+    reference, attributes = read_recording(paths[0])
+    times = reference["time"] / attributes["t_a"]
+    positions, diameters = reference["initial_positions"], reference["diameters"]
+    speeds = {}
+    for path in paths[1:]:
+        data, attributes = read_recording(path)
+        v_x = perturbed_velocity(data, reference)[:, :, 0]
+        arrivals = peak_arrival_times(times, v_x)  # Sec. 4.1: the time of the maximum of |v_x|
+        # times in t_a, lengths in L*: the slope is a speed in L*/t_a, i.e. v_a (t_a = L*/v_a)
+        speed, error = pulse_speed(positions[:, 0], arrivals, strips_across(positions, diameters))
+        speeds[json.loads(attributes["signal"])["amplitude"]] = (speed, error)
+    return speeds
+
+
+def tables(speeds, amplitude):
+    """Table 2 (relative losses of speed, Sec. 4.4) and Table 5 (anisotropy, Eq. 12)
+    at p_a = -amplitude and +amplitude."""
+    def at(mode, experiment):
+        source = speeds["compression"]["undeformed"] if experiment == "undeformed" else speeds[mode][experiment]
+        return np.array([source[-amplitude][0], source[amplitude][0]])
+
+    table2 = {mode: speed_losses(*(at(mode, e) for e in EXPERIMENTS)) for mode in MODES}
+    # c1 along the first principal stress: the extension test's horizontal speed stands for the
+    # compression test's vertical one (Sec. 2.3), c2 is the compression test's horizontal speed
+    table5 = {e: anisotropy(at("extension", e), at("compression", e)) for e in EXPERIMENTS}
+    return table2, table5
+
+
+def _markdown(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_tables(directory, table2, table5):
+    directory.mkdir(parents=True, exist_ok=True)
+    header2 = ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"]
+    rows2 = [[key] + [f"{v:+.3f}" for mode in MODES for v in table2[mode][key]] for key in table2["compression"]]
+    header5 = ["experiment", "p_a<0", "p_a>0"]
+    rows5 = [[e] + [f"{v:+.3f}" for v in table5[e]] for e in EXPERIMENTS]
+    for name, header, rows in (("table2", header2, rows2), ("table5", header5, rows5)):
+        (directory / f"{name}.csv").write_text("\n".join(",".join(map(str, r)) for r in [header] + rows) + "\n")
+        (directory / f"{name}.md").write_text(_markdown(header, rows))
+
+
+def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
+    """Every stage of the pipeline not done yet; returns the summary."""
+    out = Path(out)
+    scene = load_scene(scene_path, overrides={**(overrides or {}), "grains": {
+        **(overrides or {}).get("grains", {}), "n_grains": plan.grains}})
+    out.mkdir(parents=True, exist_ok=True)
+    saved = out / PLAN
+    if saved.exists() and json.loads(saved.read_text()) != json.loads(json.dumps(asdict(plan))):
+        raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
+    saved.write_text(json.dumps(asdict(plan), indent=1))
+    stages = Progress(6, "stages", "paper", quiet)
+    packing = out / "packing"
+    if not (packing / SUMMARY).exists():
+        prepare(scene, packing, quiet=quiet)
+    stages.update(1)
+    runs = {mode: out / mode for mode in MODES}
+    _parallel(_deform, [(scene, packing, runs[m], m, plan.strain, quiet) for m in MODES], plan.workers)
+    stages.update(2)
+    for wave in state_jobs(plan, runs):
+        _parallel(_state, wave, plan.workers)
+    stages.update(3)
+    recordings = {}
+    sweeps = sweep_plan(plan, runs)
+    progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
+    for k, (mode, name, run, options) in enumerate(sweeps):
+        options = dict(options)
+        amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
+        recordings[mode, name] = sweep(run, amplitudes, out / "sweeps" / mode / name, kind=kind,
+                                       workers=plan.workers, **options)
+        progress.update(k + 1)
+    progress.close()
+    stages.update(4)
+    speeds = {mode: {} for mode in MODES}
+    for (mode, name), paths in recordings.items():
+        if name not in ("centre", "centre_undeformed", "sliding"):
+            speeds[mode][name] = sweep_speeds(paths)
+    (out / MEASUREMENTS).write_text(json.dumps(
+        {mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
+         for mode, by_name in speeds.items()}, indent=1))
+    stages.update(5)
+    table2, table5 = tables(speeds, plan.table_amplitude)
+    write_tables(out / "tables", table2, table5)
+    write_figures(out)
+    summary = {
+        "grains": plan.grains,
+        "pulse_speeds": {mode: {name: {f"{a:+.0e}": values[a][0] for a in (-plan.table_amplitude, plan.table_amplitude)}
+                                for name, values in by_name.items()} for mode, by_name in speeds.items()},
+        "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
+        "table5": {k: list(map(float, v)) for k, v in table5.items()},
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    stages.update(6)
+    stages.close()
+    return summary

@@ -1,0 +1,45 @@
+"""The biased random walk with a fence (paper Sec. 3.3, Fig. 6): a model of why a
+pulse suppresses sliding contacts, which then slowly recover.
+
+A walker stands for a contact: its distance below the fence for the contact's
+distance from the Coulomb cap (Eq. 5), so walkers at the fence are sliding
+contacts; the drift stands for the imposed strain rate, the spread for the
+vibrations the contact feels.
+"""
+
+import numpy as np
+
+from .params import ParameterError, check_count, check_number
+
+
+def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=(50, 60), pulse_factor=10.0,
+               seed=1):
+    """Fraction of walkers at the fence after each step (Fig. 6).
+
+    Walkers start at x = 0. The step taken at time t (from t to t + 1) is drawn
+    uniformly in [drift - s, drift + s], with s = spread, or s = pulse_factor
+    spread for pulse[0] <= t < pulse[1]; x = min(x + dx, fence), so a walker at
+    the fence stays there while it draws positive steps.
+
+    Returns (t, fraction): t = 1 ... steps, fraction[i] the fraction at time t[i].
+    """
+    walkers = check_count("walkers", walkers, low=1)
+    steps = check_count("steps", steps, low=1)
+    drift = check_number("drift", drift)
+    spread = check_number("spread", spread, low=0.0, low_open=True)
+    fence = check_number("fence", fence, low=0.0)
+    pulse_factor = check_number("pulse_factor", pulse_factor, low=0.0, low_open=True)
+    seed = check_count("seed", seed, low=0)
+    if len(pulse) != 2:
+        raise ParameterError(f"pulse = {pulse!r}: must be (start, end)")
+    start = check_count("pulse[0]", pulse[0], low=0)
+    check_count("pulse[1]", pulse[1], low=start)  # start == end: no pulse
+    time = np.arange(steps)
+    s = np.where((time >= pulse[0]) & (time < pulse[1]), pulse_factor * spread, spread)
+    rng = np.random.default_rng(seed)
+    x = np.zeros(walkers)
+    fraction = np.empty(steps)
+    for t in time:
+        x = np.minimum(x + rng.uniform(drift - s[t], drift + s[t], walkers), fence)
+        fraction[t] = np.count_nonzero(x == fence) / walkers
+    return time + 1, fraction

@@ -1,0 +1,103 @@
+"""The paper pipeline end to end on a tiny plan: every stage, every figure and table, resuming."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granacoustics.paper import EXPERIMENTS, Plan, load_plan, run_paper
+from granacoustics.paper_figures import FIGURES, speeds
+from granacoustics.params import ParameterError
+
+TINY = dict(grains=64, strain=3e-5, amplitudes=(1e-6,), table_amplitude=1e-6, gammas=(0.5,), stop_times=(2.0,),
+            radiate=1.0, load_strains=(1.5e-5,), duration=2.0, sliding_amplitudes=(1e-5,), sliding_duration=1.0,
+            wavelet_width=0.05, workers=1)
+FAST = {"biaxial": {"strain_rate": 1e-3}}  # 50 x the paper's: three checkpoints in seconds
+
+
+@pytest.fixture(scope="module")
+def paper(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    return out, run_paper(out, Plan(**TINY), overrides=FAST, quiet=True)
+
+
+def test_every_figure_and_table_is_written(paper):
+    out, summary = paper
+    assert sorted(p.stem for p in (out / "figures").glob("*.png")) == sorted(FIGURES)
+    for name in ("table2", "table5"):
+        assert (out / "tables" / f"{name}.csv").read_text().count("\n") == 5
+        assert (out / "tables" / f"{name}.md").read_text().startswith("| ")
+    assert set(summary["table2"]) == {"compression", "extension"}
+    assert set(summary["table5"]) == set(EXPERIMENTS)
+    assert json.loads((out / "summary.json").read_text()) == summary
+
+
+def test_the_pulse_crosses_the_undeformed_packing_slower_than_an_ordered_lattice(paper):
+    out, _ = paper
+    for p_a, (speed, error) in speeds(out)["compression"]["undeformed"].items():
+        # a disordered packing is softer than the triangular lattice of SPEC section 6:
+        # c_L = d sqrt((9 Kn + 3 Kt)/(8 m)) = 1.17 v_a at Kt = Kn/2, and a pulse does get across
+        assert 0.3 < speed < 1.17 and error < 0.2 * speed
+
+
+def test_table_5_of_one_packing_is_zero_before_deformation(paper):
+    # compression and extension start from the same packing: the same undeformed speed
+    _, summary = paper
+    assert summary["table5"]["undeformed"] == [0.0, 0.0]
+
+
+def test_a_finished_pipeline_resumes_without_running_again(paper):
+    out, summary = paper
+    recordings = sorted((out / "sweeps").rglob("*.h5"))
+    stamps = [p.stat().st_mtime_ns for p in recordings]
+    catalogs = [(out / mode / "catalog.json").read_text() for mode in ("compression", "extension")]
+    again = run_paper(out, Plan(**TINY), overrides=FAST, quiet=True)
+    assert again == summary
+    assert [p.stat().st_mtime_ns for p in recordings] == stamps
+    assert [(out / mode / "catalog.json").read_text() for mode in ("compression", "extension")] == catalogs
+
+
+def test_another_plan_in_the_same_directory_is_refused(paper):
+    out, _ = paper
+    with pytest.raises(ParameterError, match="made with another plan"):
+        run_paper(out, Plan(**{**TINY, "amplitudes": (1e-6, 1e-5)}), overrides=FAST, quiet=True)
+
+
+def test_plans_are_checked_before_anything_runs(tmp_path):
+    with pytest.raises(ParameterError, match="table_amplitude = 1e-09: must be one of amplitudes"):
+        Plan(amplitudes=(1e-6,))
+    with pytest.raises(ParameterError, match=r"gammas = 2.0: must be in \(0, 1\]"):
+        Plan(gammas=(2.0,))
+    (tmp_path / "plan.toml").write_text("grains = 64\nstrains = [0.01]\n")
+    with pytest.raises(ParameterError, match="plan key 'strains': unknown"):
+        load_plan(tmp_path / "plan.toml")
+
+
+def test_the_paper_command_resumes_a_directory(paper, tmp_path):
+    out, summary = paper
+    plan = tmp_path / "plan.toml"
+    plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in TINY.items()) + "\n")
+    scene = tmp_path / "scene.toml"
+    scene.write_text((out / "packing" / "scene.toml").read_text())
+    result = subprocess.run([sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene,
+                             "--out", out, "--quiet"], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    printed = json.loads(result.stdout)
+    assert np.allclose(printed["table2"]["compression"]["total"], summary["table2"]["compression"]["total"])
+
+
+def test_the_analysis_scripts_draw_from_the_directory(paper, tmp_path):
+    out, summary = paper
+    analysis = Path(__file__).parent.parent / "analysis"
+    figure = subprocess.run([sys.executable, analysis / "fig09_strip_speed.py", "--dir", out, "--out",
+                             tmp_path / "fig9.png"], capture_output=True, text=True, timeout=300)
+    assert figure.returncode == 0, figure.stderr
+    assert (tmp_path / "fig9.png").stat().st_size > 10_000
+    table = subprocess.run([sys.executable, analysis / "tables.py", "--dir", out], capture_output=True, text=True,
+                           timeout=300)
+    assert table.returncode == 0, table.stderr
+    total = summary["table2"]["compression"]["total"]
+    assert f"| compression | total | {total[0]:+.3f} | {total[1]:+.3f} |" in table.stdout
