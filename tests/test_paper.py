@@ -14,7 +14,7 @@ from granacoustics.params import ParameterError
 
 TINY = dict(grains=64, strain=3e-5, amplitudes=(1e-6,), table_amplitude=1e-6, gammas=(0.5,), stop_times=(2.0,),
             radiate=1.0, load_strains=(1.5e-5,), duration=2.0, sliding_amplitudes=(1e-5,), sliding_duration=1.0,
-            wavelet_width=0.05, workers=1)
+            wavelet_width=0.05, stiffness=8000.0, workers=1)
 FAST = {"biaxial": {"strain_rate": 1e-3}}  # 50 x the paper's: three checkpoints in seconds
 
 
@@ -41,6 +41,15 @@ def test_the_pulse_crosses_the_undeformed_packing_slower_than_an_ordered_lattice
         # a disordered packing is softer than the triangular lattice of SPEC section 6:
         # c_L = d sqrt((9 Kn + 3 Kt)/(8 m)) = 1.17 v_a at Kt = Kn/2, and a pulse does get across
         assert 0.3 < speed < 1.17 and error < 0.2 * speed
+
+
+def test_a_stiffer_packing_carries_the_pulse_at_nearly_the_same_speed_in_v_a(paper):
+    # Fig. 13: in units of v_a (proportional to sqrt(Kn)) the speeds of Kn = 2000 and 4x that nearly agree
+    out, _ = paper
+    measured = speeds(out)
+    for p_a, (soft, soft_error) in measured["compression"]["static"].items():
+        stiff, stiff_error = measured["stiff"]["static"][p_a]
+        assert abs(stiff - soft) < 2 * np.hypot(soft_error, stiff_error) and stiff_error < 0.3 * stiff
 
 
 def test_table_5_of_one_packing_is_zero_before_deformation(paper):

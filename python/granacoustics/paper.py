@@ -58,6 +58,7 @@ class Plan:
     sliding_duration: float = 20.0  # t_a
     radius_change: float = 1e-5  # Fig. 2: the centre grain grows by this fraction
     wavelet_width: float = 0.1  # t_a (Fig. 15; Eq. 14)
+    stiffness: float = 0.0  # Kn / p* of Fig. 13's second curve (the paper: 2e5); 0: not run
     workers: int = 2
     fence_walk: dict = field(default_factory=dict)  # arguments of random_walk.fence_walk (Fig. 6)
 
@@ -81,6 +82,8 @@ class Plan:
         for name in ("duration", "sliding_duration", "wavelet_width", "radius_change"):
             check_number(name, getattr(self, name), low=0.0, low_open=True)
         check_number("radiate", self.radiate, low=0.0)
+        if self.stiffness:
+            check_number("stiffness", self.stiffness, low=100.0, high=1e7)
         check_count("workers", self.workers, low=1)
 
     @property
@@ -176,8 +179,9 @@ def sweep_plan(plan, runs):
     return sweeps
 
 
-def sweep_speeds(paths):
-    """{p_a: (c / v_a, uncertainty)} of a sweep's recordings; paths[0] is the reference."""
+def sweep_speeds(paths, right_half=False):
+    """{p_a: (c / v_a, uncertainty)} of a sweep's recordings; paths[0] is the reference.
+    right_half: fit the strips of the right half only (stiff grains, Sec. 4.6)."""
     reference, attributes = read_recording(paths[0])
     times = reference["time"] / attributes["t_a"]
     positions, diameters = reference["initial_positions"], reference["diameters"]
@@ -187,7 +191,10 @@ def sweep_speeds(paths):
         v_x = perturbed_velocity(data, reference)[:, :, 0]
         arrivals = peak_arrival_times(times, v_x)  # Sec. 4.1: the time of the maximum of |v_x|
         # times in t_a, lengths in L*: the slope is a speed in L*/t_a, i.e. v_a (t_a = L*/v_a)
-        speed, error = pulse_speed(positions[:, 0], arrivals, strips_across(positions, diameters))
+        x = positions[:, 0]
+        x_range = (0.5 * (x.min() + x.max()), x.max()) if right_half else None
+        strips = strips_across(positions, diameters) // (2 if right_half else 1)
+        speed, error = pulse_speed(x, arrivals, strips, x_range=x_range)
         speeds[json.loads(attributes["signal"])["amplitude"]] = (speed, error)
     return speeds
 
@@ -223,11 +230,28 @@ def write_tables(directory, table2, table5):
         (directory / f"{name}.md").write_text(_markdown(header, rows))
 
 
+def _with(overrides, section, **values):
+    return {**overrides, section: {**overrides.get(section, {}), **values}}
+
+
+def stiff_branch(plan, scene, out, quiet):
+    """Fig. 13's second stiffness: its own packing, compression and stopped state
+    (out/stiff/...); the run directory."""
+    packing, run = out / "packing", out / "compression"
+    if not (packing / SUMMARY).exists():
+        prepare(scene, packing, quiet=quiet)
+    _deform(scene, packing, run, "compression", plan.strain, quiet)
+    deformed = Catalog(run).find(strain=plan.strain)["name"]
+    _state(run, plan.slowest, dict(checkpoint=deformed, gamma=min(plan.gammas), add_strain=plan.add_strain))
+    _state(run, plan.static, dict(state=plan.slowest, stop_time=max(plan.stop_times), radiate=plan.radiate))
+    return run
+
+
 def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     """Every stage of the pipeline not done yet; returns the summary."""
     out = Path(out)
-    scene = load_scene(scene_path, overrides={**(overrides or {}), "grains": {
-        **(overrides or {}).get("grains", {}), "n_grains": plan.grains}})
+    overrides = _with(overrides or {}, "grains", n_grains=plan.grains)
+    scene = load_scene(scene_path, overrides=overrides)
     out.mkdir(parents=True, exist_ok=True)
     saved = out / PLAN
     if saved.exists() and json.loads(saved.read_text()) != json.loads(json.dumps(asdict(plan))):
@@ -246,6 +270,11 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     stages.update(3)
     recordings = {}
     sweeps = sweep_plan(plan, runs)
+    if plan.stiffness:
+        stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
+                             out / "stiff", quiet)
+        sweeps.append(("stiff", "static", stiff, dict(
+            amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration, state=plan.static)))
     progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
     for k, (mode, name, run, options) in enumerate(sweeps):
         options = dict(options)
@@ -255,10 +284,10 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
         progress.update(k + 1)
     progress.close()
     stages.update(4)
-    speeds = {mode: {} for mode in MODES}
+    speeds = {mode: {} for mode, _ in recordings}
     for (mode, name), paths in recordings.items():
         if name not in ("centre", "centre_undeformed", "sliding"):
-            speeds[mode][name] = sweep_speeds(paths)
+            speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
     (out / MEASUREMENTS).write_text(json.dumps(
         {mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
          for mode, by_name in speeds.items()}, indent=1))

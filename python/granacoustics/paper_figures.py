@@ -188,8 +188,11 @@ def fig12(out, bins=18):
 
 
 def fig13(out):
-    return acoustic_plots.speed_figure({r"$K_n = 2000\,p_*$": speeds(out)["compression"]["static"]},
-                                       "stopped after 1 % compression (Fig. 13)")
+    measured, scene = speeds(out), _scene(out)
+    curves = {rf"$K_n = {scene.contact.kn_over_p:g}\,p_*$": measured["compression"]["static"]}
+    if "stiff" in measured:  # the plan's second stiffness; its speeds from the right half (Sec. 4.6)
+        curves[rf"$K_n = {_plan(out)['stiffness']:g}\,p_*$"] = measured["stiff"]["static"]
+    return acoustic_plots.speed_figure(curves, "stopped after 1 % compression (Fig. 13)")
 
 
 def fig14(out):
