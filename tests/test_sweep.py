@@ -49,3 +49,14 @@ def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
     assert attributes["complete"] and two["velocity"].shape == one["velocity"].shape
     assert np.abs(two["velocity"] - one["velocity"]).max() <= 1e-9 * np.abs(one["velocity"]).max()
     assert np.allclose(two["sliding_contacts"], one["sliding_contacts"])
+
+
+def test_a_replay_that_fails_in_a_parallel_sweep_fails_the_sweep(run, tmp_path):
+    # whichever process takes it (this one or a spawned one), the error names the recording
+    (tmp_path / "sweep").mkdir()
+    blocked = tmp_path / "sweep" / "delta_+1.000000e-06.h5"
+    blocked.mkdir()  # a directory where the recording should go
+    with pytest.raises(Exception, match="delta_\\+1.000000e-06.h5"):
+        sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
+    # the other replays were done
+    assert (tmp_path / "sweep" / "delta_-1.000000e-06.h5").is_file()

@@ -9,7 +9,8 @@ interrupted sweep continues with the ones it has not finished.
 """
 
 import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+import queue
+import traceback
 from pathlib import Path
 
 import h5py
@@ -51,15 +52,62 @@ def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal
         _mpi_sweep(run, jobs, groups, replay_options)
         return [path for _, path in jobs]
     todo = [(signal, path) for signal, path in jobs if not complete(path)]
-    if workers > 1:
-        # spawned, not forked: this process has MPI initialised (mpi4py), a fork would copy it
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            for future in [pool.submit(_run_one, run, s, p, replay_options) for s, p in todo]:
-                future.result()
+    if workers > 1 and len(todo) > 1:
+        _local_sweep(run, todo, workers, replay_options)
     else:
         for signal, path in todo:
             _run_one(run, signal, path, replay_options)
     return [path for _, path in jobs]
+
+
+def _take_jobs(run, jobs, results, replay_options, report_errors=True):
+    """Replays from the `jobs` queue until its first None; each outcome to `results`
+    (errors too, with their traceback, unless `report_errors` is false: then they raise)."""
+    for signal, path in iter(jobs.get, None):
+        try:
+            _run_one(run, signal, path, replay_options)
+        except Exception:
+            if not report_errors:
+                raise
+            results.put((path, traceback.format_exc()))
+        else:
+            results.put((path, None))
+
+
+def _local_sweep(run, todo, workers, replay_options):
+    """`workers` processes take the replays from one queue: this one and workers - 1
+    spawned ones (not forked: this process has MPI initialised, a fork would copy
+    it). This process starts at once, so a spawned worker's start-up (imports,
+    MPI) is not a stop for the whole sweep."""
+    context = multiprocessing.get_context("spawn")
+    jobs, results = context.Queue(), context.Queue()
+    for job in todo:
+        jobs.put(job)
+    for _ in range(workers):
+        jobs.put(None)  # one stop for each taker, this process included
+    helpers = [context.Process(target=_take_jobs, args=(run, jobs, results, replay_options))
+               for _ in range(workers - 1)]
+    for helper in helpers:
+        helper.start()
+    try:
+        # this process raises its own errors as they are (a bad option: a ParameterError at once)
+        _take_jobs(run, jobs, results, replay_options, report_errors=False)
+        outcomes = []
+        while len(outcomes) < len(todo):
+            try:
+                outcomes.append(results.get(timeout=1.0))
+            except queue.Empty:
+                if not any(helper.is_alive() for helper in helpers) and results.empty():
+                    raise RuntimeError(f"a sweep worker died; {len(todo) - len(outcomes)} replays unaccounted for")
+        failed = [(path, error) for path, error in outcomes if error is not None]
+        if failed:
+            raise RuntimeError(f"replay {failed[0][0]} failed:\n{failed[0][1]}")
+    finally:
+        for helper in helpers:
+            helper.join(timeout=10.0)  # done: each has taken its None
+            if helper.is_alive():
+                helper.terminate()
+                helper.join()
 
 
 def _mpi_sweep(run, jobs, groups, replay_options):
