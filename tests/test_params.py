@@ -36,11 +36,12 @@ def test_polydispersity_range():
         GrainParameters(polydispersity=1.0)
 
 
-def test_timestep_beyond_the_stiffest_contact_is_refused():
+def test_timestep_beyond_the_stiffest_mode_of_a_dense_packing_is_refused():
     masses = units.disk_masses(units.grain_diameters(GrainParameters()))
     with pytest.raises(ParameterError, match=r"timestep_fraction = 0.6: must be in \(0, 0\.\d+\]"):
         units.contact_law(ContactParameters(timestep_fraction=0.6), masses)
-    # the tangential mode, with the rotation it drives, is the stiffest for Kt = Kn/2
+    # the lattice's co-rotation mode (24 kt/m) is the stiffest for Kt = Kn/2: a quarter of
+    # the binary tangential mode's dt^2 (6 kt/m for two disks)
     law = units.contact_law(ContactParameters(), masses)
     limit = law.stable_timestep / law.contact_time
     units.contact_law(ContactParameters(timestep_fraction=0.999 * limit), masses)

@@ -82,3 +82,32 @@ def test_contact_law_in_lammps_numbers():
     assert units.restitution(law.kn, law.gamma_n, m.mean() / 2) == pytest.approx(0.92)
     assert law.timestep == pytest.approx(law.contact_time / 50)
     assert law.timestep < law.stable_timestep
+
+
+def _lattice_stiffness(kn, kt, m, cells=6):
+    """Real-space reference: assemble the stiffness matrix of a periodic triangular
+    lattice of cells x cells disks, contact by contact, in (u_x, u_y, R theta) per disk."""
+    n = cells * cells
+    stiffness = np.zeros((3 * n, 3 * n))
+    index = np.arange(n).reshape(cells, cells)
+    for i in range(cells):
+        for j in range(cells):
+            for (di, dj), angle in (((1, 0), 0.0), ((0, 1), math.pi / 3), ((-1, 1), 2 * math.pi / 3)):
+                a, b = index[i, j], index[(i + di) % cells, (j + dj) % cells]
+                normal = np.array([math.cos(angle), math.sin(angle)])
+                tangent = np.array([-normal[1], normal[0]])
+                dofs = np.r_[3 * a:3 * a + 3, 3 * b:3 * b + 3]
+                # the contact's displacement, b minus a: normal, and tangential with both rotations
+                for spring, row in ((kn, np.r_[-normal, 0.0, normal, 0.0]), (kt, np.r_[-tangent, -1.0, tangent, -1.0])):
+                    stiffness[np.ix_(dofs, dofs)] += spring * np.outer(row, row)
+    inertia = np.tile([m, m, m / 2], n)
+    return stiffness / np.sqrt(np.outer(inertia, inertia))
+
+
+@pytest.mark.parametrize("kt_over_kn", [0.0, 0.1, 0.5, 1.0])
+def test_the_lattice_frequency_is_the_top_of_the_lattice_spectrum(kt_over_kn):
+    kn, m = 3.0, 0.7
+    reference = np.linalg.eigvalsh(_lattice_stiffness(kn, kt_over_kn * kn, m)).max()
+    assert units.lattice_frequency(kn, kt_over_kn * kn, m) ** 2 == pytest.approx(reference, rel=1e-12)
+    # the two modes that bound it: normal at the M point, co-rotation at Gamma
+    assert reference >= max(6 * kn / m, 24 * kt_over_kn * kn / m) * (1 - 1e-12)

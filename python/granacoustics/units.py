@@ -105,6 +105,33 @@ def stability_limit(k, gamma, m_eff):
     return 2.0 / omega * (math.sqrt(1.0 + zeta**2) - zeta)
 
 
+def lattice_frequency(kn, kt, m, samples=48):
+    """Highest angular frequency of a triangular lattice of equal disks of mass m
+    (the densest packing of disks: six contacts each) with normal springs kn,
+    tangential springs kt and free rotations (I = m R^2 / 2; R drops out).
+
+    The dynamical matrix of (u_x, u_y, theta) is sampled over the Brillouin zone
+    on a grid that holds its special points (Gamma, M, K). Two modes bound it: the
+    normal one at M, omega^2 = 6 kn/m, and at Gamma every disk turning the same way,
+    shearing all six contacts, omega^2 = 24 kt/m: four times the binary modes'.
+    """
+    s, t = np.meshgrid(np.arange(samples) / samples, np.arange(samples) / samples)
+    # phases q.a of the three bond directions a1, a2, a2 - a1 (b_i . a_j = 2 pi delta_ij)
+    phases = 2.0 * np.pi * np.stack([s.ravel(), t.ravel(), t.ravel() - s.ravel()], axis=1)
+    hessian = np.zeros((len(phases), 3, 3), dtype=complex)
+    for k, angle in enumerate((0.0, np.pi / 3.0, 2.0 * np.pi / 3.0)):
+        n = np.array([np.cos(angle), np.sin(angle)])
+        for sign in (1.0, -1.0):  # the bond and its opposite
+            shift = np.exp(1j * sign * phases[:, k])[:, None]
+            # contact displacements (neighbour minus this disk) as linear forms on (u_x, u_y, R theta)
+            normal = (shift - 1.0) * np.array([sign * n[0], sign * n[1], 0.0])
+            tangential = np.column_stack([(shift - 1.0) * -sign * n[1], (shift - 1.0) * sign * n[0], -(1.0 + shift)])
+            hessian += 0.5 * (kn * normal.conj()[:, :, None] * normal[:, None, :]
+                              + kt * tangential.conj()[:, :, None] * tangential[:, None, :])
+    scale = 1.0 / np.sqrt(np.array([m, m, 0.5 * m]))  # R theta has inertia I / R^2 = m / 2
+    return math.sqrt(np.linalg.eigvalsh(scale[:, None] * hessian * scale[None, :]).max())
+
+
 @dataclass(frozen=True)
 class ContactLaw:
     """The contact law in LAMMPS numbers, with the times that set the timestep."""
@@ -116,7 +143,7 @@ class ContactLaw:
     mu: float
     timestep: float
     contact_time: float  # t_c of the lightest pair, which the timestep is a fraction of
-    stable_timestep: float  # stability limit of the stiffest contact mode
+    stable_timestep: float  # stability limit of the stiffest mode of a dense packing
     reference_mass: float  # effective mass of the pair whose restitution is given
 
     @property
@@ -131,8 +158,9 @@ def contact_law(contact: ContactParameters, masses, units=PaperUnits()):
     gamma_n is chosen so that two grains of the mean mass collide with the
     given restitution; lighter pairs then have a lower restitution. The
     timestep is a fraction of the contact time of the two lightest grains,
-    and must be below the stability limit of their normal and tangential
-    (rolling-coupled) modes.
+    and must be below the stability limit of the stiffest mode of a dense
+    packing of the lightest grains (lattice_frequency): a grain with six
+    contacts vibrates faster than a pair, so this is below the pair's limit.
     """
     masses = np.sort(np.asarray(masses, dtype=float))
     if masses.size < 1 or masses[0] <= 0.0:
@@ -154,16 +182,15 @@ def contact_law(contact: ContactParameters, masses, units=PaperUnits()):
             "(below it the collision of the two lightest grains is overdamped)"
         )
     t_c = contact_time(kn, gamma_n, m_light)
-    # tangential mode: the contact point moves by translation and rotation, R^2/I = 2/m for disks
-    m_tangential = 1.0 / (3.0 * (1.0 / lightest[0] + 1.0 / lightest[1]))
-    stable = stability_limit(kn, gamma_n, m_light)
-    if kt > 0.0:
-        stable = min(stable, stability_limit(kt, gamma_t, m_tangential))
+    omega = lattice_frequency(kn, kt, lightest[0])
+    # the dashpots damp that mode as a spring m omega^2 with the larger of gamma/k of the two
+    damping_time = max(gamma_n / kn, gamma_t / kt if kt > 0.0 else 0.0)
+    stable = stability_limit(lightest[0] * omega**2, damping_time * lightest[0] * omega**2, lightest[0])
     max_fraction = stable / t_c
     if contact.timestep_fraction > max_fraction:
         raise ParameterError(
             f"timestep_fraction = {contact.timestep_fraction!r}: must be in (0, {max_fraction:.4g}] "
-            "(dt / t_c; above it the stiffest contact is unstable under velocity Verlet)"
+            "(dt / t_c; above it the stiffest mode of a dense packing is unstable under velocity Verlet)"
         )
     return ContactLaw(
         kn=kn,
