@@ -99,6 +99,7 @@ class Session:
     """A LAMMPS instance with the plugin loaded; use as a context manager."""
 
     instances_opened = 0  # in this process: the history-ID guard needs it
+    timing_log = None  # profiling.lammps_timing: every run appends its timing breakdown here
 
     def __init__(self, comm=None, log=None, screen=False, plugin=True):
         args = ["-nocite", "-log", token(Path(log)) if log else "none"]
@@ -112,6 +113,8 @@ class Session:
             raise LammpsError("this LAMMPS library was built without C++ exceptions")
         Session.instances_opened += 1
         self.instance_number = Session.instances_opened
+        if Session.timing_log is not None:
+            self.command("log", Session.timing_log, "append")
         if plugin:
             self._require_plugin()
 
@@ -168,7 +171,9 @@ class Session:
         self.command("include", Path(deck))
 
     def run(self, steps, pre=True, post=False):
-        """`run N` without LAMMPS's set-up and timing summary where they are not needed."""
+        """`run N` without LAMMPS's set-up and timing summary where they are not needed
+        (the summary is kept while profiling.lammps_timing is on)."""
+        post = post or Session.timing_log is not None
         self.command("run", int(steps), "pre", "yes" if pre else "no", "post", "yes" if post else "no")
 
     def gather(self, name, count=1):

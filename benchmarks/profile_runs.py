@@ -1,0 +1,67 @@
+"""Where the time goes in a biaxial run and in a replay with recording.
+
+    .venv/bin/python benchmarks/profile_runs.py --packing DIR [--checkpoints 5] [--duration 3]
+
+DIR is a prepared packing (granacoustics prepare). Two profiles: a biaxial
+compression of `checkpoints` checkpoints from it, and a replay of `duration` t_a
+of its first checkpoint recording every 0.005 t_a. For each: LAMMPS's own timing
+breakdown summed over every run the driver makes (Pair, Neigh, Comm, Output,
+Modify: our fixes and LAMMPS's, Other), the time outside LAMMPS's loop (Python,
+set-up, HDF5), and the Python functions that take the most of it (cProfile).
+"""
+
+import argparse
+import cProfile
+import io
+import pstats
+import tempfile
+import time
+from pathlib import Path
+
+from granacoustics.biaxial import biaxial
+from granacoustics.probes import Signal
+from granacoustics.profiling import SECTIONS, lammps_timing, timing_breakdown
+from granacoustics.replay import replay
+from granacoustics.scene import load_scene
+
+
+def profile(function, log):
+    """(wall seconds, LAMMPS totals, top Python functions) of function()."""
+    profiler = cProfile.Profile()
+    with lammps_timing(log):
+        start = time.perf_counter()
+        profiler.runcall(function)
+        wall = time.perf_counter() - start
+    text = io.StringIO()
+    pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(8)
+    return wall, timing_breakdown(log), text.getvalue()
+
+
+def report(name, wall, totals, python):
+    print(f"\n{name}: {wall:.2f} s, {int(totals['steps'])} steps")
+    print(f"  in LAMMPS's loop {totals['Loop']:.2f} s ({100 * totals['Loop'] / wall:.1f} %):",
+          ", ".join(f"{s} {100 * totals[s] / wall:.1f} %" for s in SECTIONS if totals[s] > 0))
+    print(f"  outside it (Python, set-up, files): {wall - totals['Loop']:.2f} s "
+          f"({100 * (wall - totals['Loop']) / wall:.1f} %)")
+    print("  Python, by own time:\n" + "\n".join("    " + line for line in python.splitlines()[-12:] if line.strip()))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--packing", type=Path, required=True)
+    parser.add_argument("--checkpoints", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=3.0, help="t_a")
+    args = parser.parse_args()
+    scene = load_scene(args.packing / "scene.toml")
+    with tempfile.TemporaryDirectory() as tmp:
+        run = Path(tmp) / "run"
+        strain = args.checkpoints * scene.biaxial.checkpoint_strain
+        report("biaxial compression", *profile(lambda: biaxial(scene, args.packing, run, quiet=True,
+                                                                max_strain=strain), Path(tmp) / "biaxial.log"))
+        report("replay with recording", *profile(lambda: replay(run, Signal("delta", 1e-6), duration=args.duration,
+                                                                 out=Path(tmp) / "r.h5", checkpoint="ckpt_00001"),
+                                                 Path(tmp) / "replay.log"))
+
+
+if __name__ == "__main__":
+    main()
