@@ -7,6 +7,7 @@ from conftest import run_on_ranks
 from granacoustics.probes import Signal
 from granacoustics.recording import read_recording
 from granacoustics.replay import replay
+from granacoustics import sweep as sweeps
 from granacoustics.sweep import sweep
 
 
@@ -27,9 +28,13 @@ def test_a_parallel_sweep_gives_the_replays_run_alone_and_resumes(run, tmp_path)
         assert np.array_equal(read_recording(path)[0]["velocity"], alone(run, amplitude, tmp_path)["velocity"])
     # an interrupted sweep: one recording lost, one left incomplete; only those run again
     paths[1].unlink()
+    paths[0].unlink()
     stamp = paths[2].stat().st_mtime_ns
+    workers = [process.pid for process in sweeps._workers.processes]
     sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
-    assert paths[1].exists() and paths[2].stat().st_mtime_ns == stamp
+    assert paths[1].exists() and paths[0].exists() and paths[2].stat().st_mtime_ns == stamp
+    # the spawned worker of the first sweep took part in the second: started once
+    assert [process.pid for process in sweeps._workers.processes] == workers
 
 
 def test_an_mpi_sweep_gives_the_replays_run_alone(run, tmp_path):

@@ -60,54 +60,88 @@ def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal
     return [path for _, path in jobs]
 
 
-def _take_jobs(run, jobs, results, replay_options, report_errors=True):
-    """Replays from the `jobs` queue until its first None; each outcome to `results`
-    (errors too, with their traceback, unless `report_errors` is false: then they raise)."""
-    for signal, path in iter(jobs.get, None):
+def _take_jobs(jobs, results):
+    """A spawned worker: replays from `jobs` until a None; each outcome (an error
+    with its traceback) to `results`."""
+    for run, signal, path, replay_options in iter(jobs.get, None):
         try:
             _run_one(run, signal, path, replay_options)
         except Exception:
-            if not report_errors:
-                raise
             results.put((path, traceback.format_exc()))
         else:
             results.put((path, None))
 
 
+class _Workers:
+    """Spawned processes (not forked: this process has MPI initialised, a fork would
+    copy it) that take replays from one queue. They are kept for the next sweep of
+    this process: their start-up (imports, MPI, about half a second) is paid once."""
+
+    def __init__(self, count):
+        context = multiprocessing.get_context("spawn")
+        self.jobs, self.results = context.Queue(), context.Queue()
+        # daemons: they end with this process
+        self.processes = [context.Process(target=_take_jobs, args=(self.jobs, self.results), daemon=True)
+                          for _ in range(count)]
+        for process in self.processes:
+            process.start()
+
+    def alive(self):
+        return all(process.is_alive() for process in self.processes)
+
+    def close(self):
+        for process in self.processes:
+            process.terminate()
+            process.join()
+
+
+_workers = None
+
+
+def _spawned_workers(count):
+    global _workers
+    if _workers is None or len(_workers.processes) != count or not _workers.alive():
+        if _workers is not None:
+            _workers.close()
+        _workers = _Workers(count)
+    return _workers
+
+
 def _local_sweep(run, todo, workers, replay_options):
-    """`workers` processes take the replays from one queue: this one and workers - 1
-    spawned ones (not forked: this process has MPI initialised, a fork would copy
-    it). This process starts at once, so a spawned worker's start-up (imports,
-    MPI) is not a stop for the whole sweep."""
-    context = multiprocessing.get_context("spawn")
-    jobs, results = context.Queue(), context.Queue()
-    for job in todo:
-        jobs.put(job)
-    for _ in range(workers):
-        jobs.put(None)  # one stop for each taker, this process included
-    helpers = [context.Process(target=_take_jobs, args=(run, jobs, results, replay_options))
-               for _ in range(workers - 1)]
-    for helper in helpers:
-        helper.start()
+    """This process and workers - 1 spawned ones take the replays from one queue;
+    this one starts at once, so the others' start-up does not hold the sweep up."""
+    global _workers
+    helpers = _spawned_workers(workers - 1)
+    for signal, path in todo:
+        helpers.jobs.put((run, signal, path, replay_options))
     try:
-        # this process raises its own errors as they are (a bad option: a ParameterError at once)
-        _take_jobs(run, jobs, results, replay_options, report_errors=False)
-        outcomes = []
-        while len(outcomes) < len(todo):
+        mine = 0
+        while True:
             try:
-                outcomes.append(results.get(timeout=1.0))
+                job = helpers.jobs.get(timeout=0.05)
             except queue.Empty:
-                if not any(helper.is_alive() for helper in helpers) and results.empty():
-                    raise RuntimeError(f"a sweep worker died; {len(todo) - len(outcomes)} replays unaccounted for")
-        failed = [(path, error) for path, error in outcomes if error is not None]
+                break
+            # this process's own errors raise as they are (a bad option: a ParameterError at once)
+            _run_one(*job)
+            mine += 1
+        failed = []
+        for _ in range(len(todo) - mine):
+            while True:
+                try:
+                    path, error = helpers.results.get(timeout=1.0)
+                    break
+                except queue.Empty:
+                    if not helpers.alive():
+                        raise RuntimeError("a sweep worker died before its replays were done") from None
+            if error is not None:
+                failed.append((path, error))
         if failed:
             raise RuntimeError(f"replay {failed[0][0]} failed:\n{failed[0][1]}")
-    finally:
-        for helper in helpers:
-            helper.join(timeout=10.0)  # done: each has taken its None
-            if helper.is_alive():
-                helper.terminate()
-                helper.join()
+    except BaseException:
+        # replays may be left in the queues: these workers are not reused
+        helpers.close()
+        _workers = None
+        raise
 
 
 def _mpi_sweep(run, jobs, groups, replay_options):
