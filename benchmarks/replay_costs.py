@@ -8,7 +8,8 @@ RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
   wall every 0.005 t_a and M_s every 0.05 t_a, against the same replay recording
   once at the end; goal <= 1.10;
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
-  goal >= 1.8.
+  goal >= 1.8. The spawned worker is kept between sweeps (as in any process that
+  runs several): the first parallel sweep pays its start-up, the list shows it.
 """
 
 import argparse
@@ -54,9 +55,11 @@ def main():
     r, b = statistics.median(recorded), statistics.median(bare)
     p, s = statistics.median(parallel), statistics.median(serial)
     print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}), median of {args.repeats}")
-    print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s, once: {b:.2f} s, "
-          f"overhead ratio {r / b:.3f} (goal <= 1.10)")
-    print(f"sweep of 8 replays: 2 workers {p:.2f} s, one after the other {s:.2f} s, speed-up {s / p:.2f} (goal >= 1.8)")
+    runs = lambda times: "[" + ", ".join(f"{t:.2f}" for t in times) + "]"  # noqa: E731
+    print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s {runs(recorded)}, "
+          f"once: {b:.2f} s {runs(bare)}, overhead ratio {r / b:.3f} (goal <= 1.10)")
+    print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, one after the other {s:.2f} s {runs(serial)}, "
+          f"speed-up {s / p:.2f} (goal >= 1.8)")
 
 
 if __name__ == "__main__":
