@@ -23,6 +23,10 @@ from granacoustics.replay import replay
 from granacoustics.sweep import sweep
 
 
+def runs(times):
+    return "[" + ", ".join(f"{t:.2f}" for t in times) + "]"
+
+
 def timed(function):
     start = time.perf_counter()
     function()
@@ -55,7 +59,6 @@ def main():
     r, b = statistics.median(recorded), statistics.median(bare)
     p, s = statistics.median(parallel), statistics.median(serial)
     print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}), median of {args.repeats}")
-    runs = lambda times: "[" + ", ".join(f"{t:.2f}" for t in times) + "]"  # noqa: E731
     print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s {runs(recorded)}, "
           f"once: {b:.2f} s {runs(bare)}, overhead ratio {r / b:.3f} (goal <= 1.10)")
     print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, one after the other {s:.2f} s {runs(serial)}, "
