@@ -9,7 +9,9 @@ import pytest
 from granacoustics.arrivals import peak_arrival_times
 from granacoustics.disks import disk_scene, integrate_commands, sample
 from granacoustics.params import ContactParameters, ParameterError
-from granacoustics.speeds import anisotropy, pulse_speed, speed_losses, strip_arrivals, strips_across
+from granacoustics.speeds import (
+    anisotropy, centre_front_speeds, pulse_speed, speed_losses, strip_arrivals, strips_across,
+)
 from granacoustics.units import contact_law
 from granacoustics.verify import UNIT_MASS, triangular_lattice
 
@@ -172,3 +174,17 @@ def test_as_many_strips_as_grains_across():
     positions = np.column_stack([x, np.zeros_like(x)])
     assert strips_across(positions, np.full(32, 0.03)) == 31
     assert strips_across(positions[:2], np.full(2, 0.03)) == 3  # never fewer than a fit needs
+
+
+def test_a_front_from_the_centre_faster_along_y_than_along_x():
+    # an elliptical front, t = sqrt((x/c_x)^2 + (y/c_y)^2), from a source at the centre, as in
+    # a packing loaded vertically (Fig. 2, compression): both speeds come back
+    rng = np.random.default_rng(3)
+    positions = rng.uniform(-1.0, 1.0, (20000, 2))
+    c_x, c_y = 0.6, 0.9
+    arrivals = np.hypot(positions[:, 0] / c_x, positions[:, 1] / c_y) + rng.normal(0.0, 1e-3, len(positions))
+    positions = np.vstack([positions, [0.0, 0.0]])  # the source grain: the earliest
+    arrivals = np.append(arrivals, -1.0)
+    (speed_x, error_x), (speed_y, error_y) = centre_front_speeds(positions, arrivals, band=0.02, strips=20)
+    assert speed_x == pytest.approx(c_x, rel=0.02) and speed_y == pytest.approx(c_y, rel=0.02)
+    assert error_x < 0.02 * c_x and error_y < 0.02 * c_y

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .arrivals import peak_arrival_times
+from .arrivals import peak_arrival_times, threshold_arrival_times
 from .biaxial import biaxial
 from .catalog import STATES, Catalog
 from .paper_figures import MEASUREMENTS, PLAN, write_figures
@@ -31,7 +31,7 @@ from .prepare import SUMMARY, prepare
 from .progress import Progress
 from .recording import perturbed_velocity, read_recording
 from .scene import load_scene
-from .speeds import anisotropy, pulse_speed, speed_losses, strips_across
+from .speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from .states import INITIAL, make_state
 from .sweep import sweep
 
@@ -199,6 +199,18 @@ def sweep_speeds(paths, right_half=False):
     return speeds
 
 
+def centre_speeds(paths):
+    """((c_x, error), (c_y, error)) in v_a of the front from the centre grain (Fig. 2):
+    arrival when |v| reaches 10 % of its maximum, bands two diameters wide."""
+    reference, attributes = read_recording(paths[0])
+    data, _ = read_recording(paths[1])
+    times = reference["time"] / attributes["t_a"]
+    arrivals = threshold_arrival_times(times, np.linalg.norm(perturbed_velocity(data, reference), axis=2))
+    positions, diameters = reference["initial_positions"], reference["diameters"]
+    return centre_front_speeds(positions, arrivals, band=2 * np.mean(diameters),
+                               strips=strips_across(positions, diameters) // 2)
+
+
 def tables(speeds, amplitude):
     """Table 2 (relative losses of speed, Sec. 4.4) and Table 5 (anisotropy, Eq. 12)
     at p_a = -amplitude and +amplitude."""
@@ -301,6 +313,11 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
                                 for name, values in by_name.items()} for mode, by_name in speeds.items()},
         "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
         "table5": {k: list(map(float, v)) for k, v in table5.items()},
+        # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal stress
+        # in compression, where it is vertical)
+        "centre_front": {f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
+                         for (mode, name), paths in recordings.items() if name.startswith("centre")
+                         for cx, cy in [centre_speeds(paths)]},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     stages.update(6)

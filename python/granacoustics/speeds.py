@@ -62,6 +62,20 @@ def pulse_speed(x, arrival_times, strips, rank=3, x_range=None, v_a=1.0):
     return float(1.0 / abs(slope) / v_a), float(np.sqrt(cov[0, 0]) / slope**2 / v_a)
 
 
+def centre_front_speeds(positions, arrival_times, band, strips, rank=3):
+    """Speeds of the front from a grain near the centre along x and along y (Sec. 2.3,
+    Fig. 2): the grains within `band` of the horizontal (vertical) line through the
+    source, the earliest grain, by the strip method on their distance from it.
+    Returns ((c_x, error), (c_y, error))."""
+    positions = np.asarray(positions, dtype=float)
+    arrival_times = np.asarray(arrival_times, dtype=float)
+    source = positions[np.nanargmin(arrival_times)]
+    distance_x, distance_y = np.abs(positions - source).T
+    along_x, along_y = distance_y < band, distance_x < band
+    return (pulse_speed(distance_x[along_x], arrival_times[along_x], strips, rank),
+            pulse_speed(distance_y[along_y], arrival_times[along_y], strips, rank))
+
+
 def speed_losses(undeformed, non_sliding, static, deforming):
     """Relative losses of sound speed of Table 2, as fractions of the
     undeformed speed c0, from the speeds of the four experiments of Sec. 4.4.
