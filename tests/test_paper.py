@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.paper import EXPERIMENTS, Plan, load_plan, run_paper
+from granacoustics.paper import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
 from granacoustics.paper_figures import FIGURES, speeds
 from granacoustics.params import ParameterError
 
@@ -33,6 +33,8 @@ def test_every_figure_and_table_is_written(paper):
     assert set(summary["table2"]) == {"compression", "extension"}
     assert set(summary["table5"]) == set(EXPERIMENTS)
     assert json.loads((out / "summary.json").read_text()) == summary
+    timings = json.loads((out / "timings.json").read_text())
+    assert list(timings) == list(STAGES) and all(seconds > 0.0 for seconds in timings.values())
 
 
 def test_the_pulse_crosses_the_undeformed_packing_slower_than_an_ordered_lattice(paper):

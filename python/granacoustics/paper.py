@@ -16,7 +16,9 @@ pipeline that stops resumes where it stopped. The layout of DIR:
 import json
 import math
 import multiprocessing
+import time
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -259,6 +261,30 @@ def stiff_branch(plan, scene, out, quiet):
     return run
 
 
+TIMINGS = "timings.json"
+STAGES = ("prepare", "deform", "states", "sweeps", "measure", "draw")
+
+
+class _Stages:
+    """Progress over the stages, and each one's wall time added up over the runs that
+    resumed it, in DIR/timings.json (the reproduction report quotes them)."""
+
+    def __init__(self, out, quiet):
+        self.path = out / TIMINGS
+        self.seconds = json.loads(self.path.read_text()) if self.path.exists() else {}
+        self.progress = Progress(len(STAGES), "stages", "paper", quiet)
+
+    @contextmanager
+    def stage(self, name):
+        start = time.perf_counter()
+        yield
+        self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - start
+        self.path.write_text(json.dumps(self.seconds, indent=1))
+        self.progress.update(STAGES.index(name) + 1)
+        if name == STAGES[-1]:
+            self.progress.close()
+
+
 def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     """Every stage of the pipeline not done yet; returns the summary."""
     out = Path(out)
@@ -269,57 +295,57 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     if saved.exists() and json.loads(saved.read_text()) != json.loads(json.dumps(asdict(plan))):
         raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
     saved.write_text(json.dumps(asdict(plan), indent=1))
-    stages = Progress(6, "stages", "paper", quiet)
-    packing = out / "packing"
-    if not (packing / SUMMARY).exists():
-        prepare(scene, packing, quiet=quiet)
-    stages.update(1)
-    runs = {mode: out / mode for mode in MODES}
-    _parallel(_deform, [(scene, packing, runs[m], m, plan.strain, quiet) for m in MODES], plan.workers)
-    stages.update(2)
-    for wave in state_jobs(plan, runs):
-        _parallel(_state, wave, plan.workers)
-    stages.update(3)
-    recordings = {}
-    sweeps = sweep_plan(plan, runs)
-    if plan.stiffness:
-        stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
-                             out / "stiff", quiet)
-        sweeps.append(("stiff", "static", stiff, dict(
-            amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration, state=plan.static)))
-    progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
-    for k, (mode, name, run, options) in enumerate(sweeps):
-        options = dict(options)
-        amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
-        recordings[mode, name] = sweep(run, amplitudes, out / "sweeps" / mode / name, kind=kind,
-                                       workers=plan.workers, **options)
-        progress.update(k + 1)
-    progress.close()
-    stages.update(4)
-    speeds = {mode: {} for mode, _ in recordings}
-    for (mode, name), paths in recordings.items():
-        if name not in ("centre", "centre_undeformed", "sliding"):
-            speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
-    (out / MEASUREMENTS).write_text(json.dumps(
-        {mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
-         for mode, by_name in speeds.items()}, indent=1))
-    stages.update(5)
-    table2, table5 = tables(speeds, plan.table_amplitude)
-    write_tables(out / "tables", table2, table5)
-    write_figures(out)
-    summary = {
-        "grains": plan.grains,
-        "pulse_speeds": {mode: {name: {f"{a:+.0e}": values[a][0] for a in (-plan.table_amplitude, plan.table_amplitude)}
-                                for name, values in by_name.items()} for mode, by_name in speeds.items()},
-        "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
-        "table5": {k: list(map(float, v)) for k, v in table5.items()},
-        # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal stress
-        # in compression, where it is vertical)
-        "centre_front": {f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
-                         for (mode, name), paths in recordings.items() if name.startswith("centre")
-                         for cx, cy in [centre_speeds(paths)]},
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
-    stages.update(6)
-    stages.close()
+    stages = _Stages(out, quiet)
+    packing, runs = out / "packing", {mode: out / mode for mode in MODES}
+    with stages.stage("prepare"):
+        if not (packing / SUMMARY).exists():
+            prepare(scene, packing, quiet=quiet)
+    with stages.stage("deform"):
+        _parallel(_deform, [(scene, packing, runs[m], m, plan.strain, quiet) for m in MODES], plan.workers)
+    with stages.stage("states"):
+        for wave in state_jobs(plan, runs):
+            _parallel(_state, wave, plan.workers)
+        sweeps = sweep_plan(plan, runs)
+        if plan.stiffness:
+            stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
+                                 out / "stiff", quiet)
+            sweeps.append(("stiff", "static", stiff, dict(
+                amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration,
+                state=plan.static)))
+    with stages.stage("sweeps"):
+        recordings = {}
+        progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
+        for k, (mode, name, run, options) in enumerate(sweeps):
+            options = dict(options)
+            amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
+            recordings[mode, name] = sweep(run, amplitudes, out / "sweeps" / mode / name, kind=kind,
+                                           workers=plan.workers, **options)
+            progress.update(k + 1)
+        progress.close()
+    with stages.stage("measure"):
+        speeds = {mode: {} for mode, _ in recordings}
+        for (mode, name), paths in recordings.items():
+            if name not in ("centre", "centre_undeformed", "sliding"):
+                speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
+        (out / MEASUREMENTS).write_text(json.dumps(
+            {mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
+             for mode, by_name in speeds.items()}, indent=1))
+        table2, table5 = tables(speeds, plan.table_amplitude)
+        write_tables(out / "tables", table2, table5)
+        amplitudes = (-plan.table_amplitude, plan.table_amplitude)
+        summary = {
+            "grains": plan.grains,
+            "pulse_speeds": {mode: {name: {f"{a:+.0e}": values[a][0] for a in amplitudes}
+                                    for name, values in by_name.items()} for mode, by_name in speeds.items()},
+            "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
+            "table5": {k: list(map(float, v)) for k, v in table5.items()},
+            # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal
+            # stress in compression, where it is vertical)
+            "centre_front": {f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
+                             for (mode, name), paths in recordings.items() if name.startswith("centre")
+                             for cx, cy in [centre_speeds(paths)]},
+        }
+        (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    with stages.stage("draw"):
+        write_figures(out)
     return summary
