@@ -112,3 +112,14 @@ def test_the_analysis_scripts_draw_from_the_directory(paper, tmp_path):
     assert table.returncode == 0, table.stderr
     total = summary["table2"]["compression"]["total"]
     assert f"| compression | total | {total[0]:+.3f} | {total[1]:+.3f} |" in table.stdout
+
+
+def test_the_report_sets_our_tables_beside_the_papers(paper, tmp_path):
+    out, summary = paper
+    result = subprocess.run([sys.executable, Path(__file__).parent.parent / "analysis" / "report.py", "--dir", out,
+                             "--out", tmp_path], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    text = (tmp_path / "numbers.md").read_text()
+    total = summary["table2"]["compression"]["total"][0]
+    assert f"| total | {total:+.3f} (-0.527) |" in text  # ours, then the paper's
+    assert len(list((tmp_path / "figures").glob("*.png"))) == len(FIGURES)
