@@ -1,0 +1,183 @@
+"""What accuracy costs: the quantities users care about against timestep,
+stiffness, grain count, strain rate and recording, each with its cost.
+
+    .venv/bin/python benchmarks/accuracy_vs_cost.py --out DIR [--families dt,kn,grains,rate,recording]
+        [--grains 256] [--strain 2e-3] [--rate-factor 10] [--quick]
+
+Around a base setting (the paper's scene with `grains` grains, the strain rate
+times `rate_factor`), one parameter at a time takes each value of its family:
+    dt         timestep / t_c = 1/10, 1/20, 1/50, 1/100, 1/200
+    kn         Kn / p* = 2000, 2e4, 2e5 (results in t_a and v_a, as Fig. 13)
+    grains     16^2, 24^2, 32^2, 48^2, 64^2
+    rate       the paper's strain rate x 1, 3, 10, 30, 100
+    recording  every 0.0025, 0.005, 0.01, 0.02 t_a in float64, and 0.005 t_a in float32
+For each: prepare, compress to `strain`, replay the packing (undeformed) and the
+last checkpoint (deformed) with delta pulses of +-1e-6; measured: the pulse
+speed c / v_a of both (mean of the two signs, strip method), M_s and
+sigma_yy / sigma_xx at the strain; costs: atom-steps, wall time, bytes written.
+The error of a setting is taken against the most accurate one of its family
+(dt 1/200, Kn 2e5, 64^2 grains, rate x 1, every 0.0025 t_a in float64).
+DIR/results.json holds every setting, DIR/pareto.png the error against the wall
+time. Runs already in DIR are not made again.
+"""
+
+import argparse
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from granacoustics.biaxial import SERIES, biaxial
+from granacoustics.catalog import Catalog
+from granacoustics.paper import sweep_speeds
+from granacoustics.prepare import SUMMARY, prepare
+from granacoustics.scene import load_scene
+from granacoustics.series import read_series
+from granacoustics.states import INITIAL
+from granacoustics.sweep import sweep
+
+QUANTITIES = ("c_undeformed", "c_deformed", "sliding_contacts", "stress_ratio")
+
+
+@dataclass(frozen=True)
+class Setting:
+    family: str
+    label: str
+    overrides: dict = field(default_factory=dict)  # scene sections
+    record_interval: float = 0.005
+    precision: str = "float64"
+
+    @property
+    def name(self):
+        return f"{self.family}_{self.label}".replace("/", "_").replace(" ", "_")
+
+
+def families(grains, rate_factor, quick):
+    """The settings of each family; the first of each is its most accurate."""
+    rate = 2e-5 * rate_factor
+
+    def at(family, label, grains=grains, rate=rate, contact=None, **recording):
+        overrides = {"grains": {"n_grains": grains}, "biaxial": {"strain_rate": rate}}
+        if contact:
+            overrides["contact"] = contact
+        return Setting(family, label, overrides, **recording)
+
+    if quick:  # a test of the script, not a measurement
+        return {"dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (100, 50)],
+                "recording": [at("recording", "0.0025"), at("recording", "0.005 float32", precision="float32",
+                                                             record_interval=0.005)]}
+    return {
+        "dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (200, 100, 50, 20, 10)],
+        "kn": [at("kn", f"{kn:g}", contact={"kn_over_p": kn}) for kn in (2e5, 2e4, 2000.0)],
+        "grains": [at("grains", f"{n}^2", grains=n * n) for n in (64, 48, 32, 24, 16)],
+        "rate": [at("rate", f"x{f:g}", rate=2e-5 * f) for f in (1, 3, 10, 30, 100)],
+        "recording": [at("recording", f"{r:g}", record_interval=r) for r in (0.0025, 0.005, 0.01, 0.02)]
+        + [at("recording", "0.005 float32", record_interval=0.005, precision="float32")],
+    }
+
+
+def bytes_under(*directories):
+    return sum(path.stat().st_size for directory in directories for path in Path(directory).rglob("*")
+               if path.is_file())
+
+
+def measure(setting, out, strain, duration):
+    """The quantities and costs of one setting (its runs in out/NAME, reused if there)."""
+    scene = load_scene(overrides=setting.overrides)
+    directory = out / setting.name
+    # one packing for the settings that do not change it (timestep, rate, recording): their
+    # differences are then the integration's, not one packing's against another's
+    unchanged = {"contact": {"kn_over_p": scene.contact.kn_over_p}, "grains": {"n_grains": scene.grains.n_grains}}
+    packing = out / "packings" / f"{scene.grains.n_grains}_{scene.contact.kn_over_p:g}"
+    run = directory / "run"
+    seconds = {}
+    start = time.perf_counter()
+    if not (packing / SUMMARY).exists():
+        prepare(load_scene(overrides=unchanged), packing, quiet=True)
+    seconds["prepare"] = time.perf_counter() - start
+    start = time.perf_counter()
+    catalog = Catalog(run)
+    if catalog.last is None or catalog.last["strain_yy"] < strain:
+        catalog = biaxial(scene, packing, run, resume=catalog.last is not None, quiet=True, max_strain=strain)
+    seconds["biaxial"] = time.perf_counter() - start
+    series = read_series(run / SERIES)[0]
+    options = dict(duration=duration, record_interval=setting.record_interval, precision=setting.precision)
+    speeds = {}
+    start = time.perf_counter()
+    for label, start_at in (("undeformed", INITIAL), ("deformed", catalog.last["name"])):
+        paths = sweep(run, [1e-6, -1e-6], directory / "replays" / label, checkpoint=start_at, **options)
+        speeds[label] = float(np.mean([c for c, _ in sweep_speeds(paths).values()]))
+    seconds["replays"] = time.perf_counter() - start
+    steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * round(duration * scene.acoustic_time / scene.law.timestep)
+    return {
+        "family": setting.family, "label": setting.label,
+        "c_undeformed": speeds["undeformed"], "c_deformed": speeds["deformed"],
+        "sliding_contacts": float(catalog.last["sliding_contacts"]),
+        "stress_ratio": float(series["stress_yy_walls"][-1] / series["stress_xx_walls"][-1]),
+        "atom_steps": steps * scene.grains.n_grains, "seconds": seconds, "bytes": bytes_under(directory, packing),
+    }
+
+
+def errors(results):
+    """Relative error of every quantity against the first (most accurate) setting of its family."""
+    for family in {r["family"] for r in results}:
+        members = [r for r in results if r["family"] == family]
+        for result in members:
+            result["errors"] = {q: abs(result[q] / members[0][q] - 1.0) if members[0][q] else float("nan")
+                                for q in QUANTITIES}
+
+
+def pareto_plot(results, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(QUANTITIES), figsize=(4 * len(QUANTITIES), 3.6), layout="constrained")
+    for ax, quantity in zip(axes, QUANTITIES):
+        for k, family in enumerate(sorted({r["family"] for r in results})):
+            members = [r for r in results if r["family"] == family][1:]  # the reference has no error
+            ax.loglog([sum(r["seconds"].values()) for r in members],
+                      [max(r["errors"][quantity], 1e-6) for r in members], "o-", color=f"C{k}", label=family)
+            for r in members:
+                ax.annotate(r["label"], (sum(r["seconds"].values()), max(r["errors"][quantity], 1e-6)), fontsize=6)
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel(f"relative error of {quantity}")
+    axes[0].legend(fontsize=7)
+    fig.savefig(path, dpi=150)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--families", default="dt,kn,grains,rate,recording")
+    parser.add_argument("--grains", type=int, default=256)
+    parser.add_argument("--strain", type=float, default=2e-3)
+    parser.add_argument("--rate-factor", type=float, default=10.0, help="the base setting's rate / the paper's")
+    parser.add_argument("--duration", type=float, default=3.0, help="t_a recorded by each replay")
+    parser.add_argument("--quick", action="store_true", help="two tiny families: a test of the script")
+    args = parser.parse_args()
+    if args.quick:
+        args.grains, args.strain, args.rate_factor, args.duration = 64, 3e-5, 50.0, 1.5
+    args.out.mkdir(parents=True, exist_ok=True)
+    chosen = families(args.grains, args.rate_factor, args.quick)
+    wanted = chosen if args.quick else {f: chosen[f] for f in args.families.split(",")}
+    results = [measure(setting, args.out, args.strain, args.duration) for settings in wanted.values()
+               for setting in settings]
+    errors(results)
+    (args.out / "results.json").write_text(json.dumps(results, indent=1))
+    pareto_plot(results, args.out / "pareto.png")
+    print(f"{'setting':22s} {'c_u/v_a':>8s} {'c_d/v_a':>8s} {'M_s':>6s} {'s_yy/s_xx':>9s} "
+          f"{'err c_u':>8s} {'err c_d':>8s} {'err M_s':>8s} {'err s':>8s} {'Gatom-steps':>11s} {'s':>7s} {'MB':>7s}")
+    for r in results:
+        e = r["errors"]
+        print(f"{r['family'] + ' ' + r['label']:22s} {r['c_undeformed']:8.4f} {r['c_deformed']:8.4f} "
+              f"{r['sliding_contacts']:6.0f} {r['stress_ratio']:9.4f} {e['c_undeformed']:8.1e} {e['c_deformed']:8.1e} "
+              f"{e['sliding_contacts']:8.1e} {e['stress_ratio']:8.1e} {r['atom_steps'] / 1e9:11.3f} "
+              f"{sum(r['seconds'].values()):7.1f} {r['bytes'] / 1e6:7.1f}")
+
+
+if __name__ == "__main__":
+    main()
