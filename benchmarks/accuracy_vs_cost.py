@@ -110,7 +110,8 @@ def measure(setting, out, strain, duration):
         paths = sweep(run, [1e-6, -1e-6], directory / "replays" / label, checkpoint=start_at, **options)
         speeds[label] = float(np.mean([c for c, _ in sweep_speeds(paths).values()]))
     seconds["replays"] = time.perf_counter() - start
-    steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * round(duration * scene.acoustic_time / scene.law.timestep)
+    replay_steps = round(duration * scene.acoustic_time / scene.law.timestep)
+    steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * replay_steps  # two sweeps of three
     return {
         "family": setting.family, "label": setting.label,
         "c_undeformed": speeds["undeformed"], "c_deformed": speeds["deformed"],
