@@ -1,6 +1,7 @@
 """Prepare and biaxial runs on a small packing: reproducible, consistent, resumable,
 and the same with the plain deck."""
 
+import json
 import os
 import signal
 import subprocess
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import run_on_ranks
 
 from granacoustics.biaxial import SERIES, biaxial, record, record_steps, setup_variables
 from granacoustics.catalog import Catalog
@@ -182,3 +184,21 @@ def test_resuming_with_another_mode_or_scene_is_refused(scene, packing, compress
     other = load_scene(overrides={**SCENE, "biaxial": {**SCENE["biaxial"], "strain_rate": 2e-4}})
     with pytest.raises(ParameterError, match="made with another scene"):
         biaxial(other, packing[0], compression, resume=True, quiet=True)
+
+
+def test_prepare_and_biaxial_under_mpirun_on_two_ranks(packing, tmp_path):
+    # every rank runs the driver, LAMMPS splits the box, rank 0 writes: the files are whole and the
+    # compression of the same packing is the one rank's to rounding (summation order)
+    overrides = {**SCENE, "biaxial": {**SCENE["biaxial"], "max_strain": 2e-5}}
+    result = run_on_ranks("mpi_biaxial.py", 2, json.dumps(overrides), packing[0], tmp_path / "two")
+    assert result["checkpoints"] == 2 and 0.75 < result["packing_fraction"] < 0.9
+    assert json.loads((tmp_path / "two" / "packing" / "packing.json").read_text())["sha256"]
+    catalog = Catalog(tmp_path / "two" / "run")
+    for entry in catalog.entries:
+        catalog.verify(entry)  # the writer hashed the restart files the ranks wrote together
+    one = biaxial(load_scene(overrides=overrides), packing[0], tmp_path / "one", quiet=True)
+    assert len(one.entries) == 2
+    a, b = read_series(tmp_path / "one" / SERIES)[0], read_series(tmp_path / "two" / "run" / SERIES)[0]
+    assert np.array_equal(a["step"], b["step"])
+    for column in ("strain_yy", "stress_xx_walls", "stress_yy_contacts", "kinetic_translation"):
+        assert np.abs(a[column] - b[column]).max() <= 1e-8 * np.abs(a[column]).max()

@@ -7,6 +7,7 @@ of the time series, and every checkpoint_strain writes a checkpoint
 atomically and enters it in the run's catalog.
 """
 
+import contextlib
 import json
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from .params import ParameterError
 from .decks import deck_path
 from .prepare import SUMMARY
 from .progress import Progress
-from .series import Series
+from .series import Series, read_attributes
 from .session import Session, token
 from .strain import strain_increment
 from .walls import wall_state
@@ -102,7 +103,11 @@ def record(session, reference, strain):
 
 
 def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None):
-    """Run the biaxial test from the packing in `prepared` into `directory`."""
+    """Run the biaxial test from the packing in `prepared` into `directory`.
+
+    Under mpirun every rank runs this (LAMMPS decomposes the domain); rank 0 writes
+    the files, and every rank takes the same decisions from the same gathered data.
+    """
     mode = mode or scene.biaxial.mode
     max_strain = max_strain or scene.biaxial.max_strain
     prepared, directory = Path(prepared), Path(directory)
@@ -110,63 +115,76 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
     if directory.exists() and not resume:
         if (directory / "catalog.json").exists():
             raise FileExistsError(f"{directory} holds a run: pass resume=True (--resume) or remove it")
-    checkpoints.mkdir(parents=True, exist_ok=True)
-    for stale in checkpoints.glob("*.tmp"):
-        stale.unlink()  # a checkpoint a crash left half-written
-    catalog = Catalog(directory)
-    packing = json.loads((prepared / SUMMARY).read_text())
-    start = catalog.last
-    saved = directory / "scene.toml"
-    if start is None:
-        restart, strain = prepared / packing["restart"], np.zeros(2)
-        saved.write_text(scene.to_toml())
-    else:
-        if saved.read_text() != scene.to_toml():
-            raise ParameterError(f"{saved}: the run was made with another scene; resume it with that one")
-        restart = catalog.verify(start)
-        strain = np.array([start["strain_xx"], start["strain_yy"]])
-
-    with Session() as session, Series(directory / SERIES, COLUMNS, units=UNITS) as series:
+    with Session() as session:
+        writer = session.writer
+        if writer:
+            checkpoints.mkdir(parents=True, exist_ok=True)
+            for stale in checkpoints.glob("*.tmp"):
+                stale.unlink()  # a checkpoint a crash left half-written
+        session.barrier()
+        catalog = Catalog(directory, writer=writer)
+        packing = json.loads((prepared / SUMMARY).read_text())
+        start = catalog.last
+        saved = directory / "scene.toml"
         if start is None:
-            series.file.attrs.update({"scene": scene.to_toml(), "mode": mode, "lammps_version": session.version,
-                                      "packing": str(prepared / packing["restart"])})
+            restart, strain = prepared / packing["restart"], np.zeros(2)
+            if writer:
+                saved.write_text(scene.to_toml())
         else:
-            if series.file.attrs["mode"] != mode:
-                raise ParameterError(f"mode = {mode!r}: {directory} is a {series.file.attrs['mode']} run")
-            series.truncate_after(start["step"])
-        # the packing's walls set the top wall's velocity, rate x initial height, also on
-        # resuming; the restart file (packing or checkpoint) holds where the walls are now
-        variables = setup_variables(scene, restart, packing["walls"], mode)
-        if start is None:
-            write_variables(directory / "biaxial.vars.lmp", {
-                **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain,
-                "t_a": scene.acoustic_time, "t_star": scene.units.time, "p_star": scene.units.p_star})
-        session.include(deck_path("biaxial_setup.lmp"), **variables)
-        session.run(0)
-        reference = session.gather("x", 3)[:, :2]
-        if start is None:
-            row, _, _ = record(session, reference, strain)
-            series.append(row)
-        progress = Progress(max_strain, "strain", f"biaxial {mode}", quiet, start=abs(strain[1]))
-        while abs(strain[1]) < max_strain:
-            session.run(variables["every"], pre=False)
-            row, x, increment = record(session, reference, strain)
-            series.append(row)
-            progress.update(abs(row["strain_yy"]), checkpoints=len(catalog.entries), M_s=int(row["sliding_contacts"]))
-            if abs(increment[1]) >= scene.biaxial.checkpoint_strain:
-                strain = strain + increment
-                reference = x
-                name = f"ckpt_{len(catalog.entries) + 1:05d}"
-                path = checkpoints / f"{name}.restart"
-                write_atomically(path, lambda tmp: session.command("write_restart", tmp))
-                state = wall_state(session, "walls")
-                catalog.add({
-                    "name": name, "file": str(path.relative_to(directory)), "sha256": sha256(path),
-                    "strain_yy": float(strain[1]), "strain_xx": float(strain[0]),
-                    "time": row["time"], "step": int(row["step"]),
-                    "contacts": row["contacts"], "sliding_contacts": row["sliding_contacts"],
-                    "walls": {side: state[side]["position"] for side in state},
-                })
-                progress.log(f"{name} at strain {strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")
-        progress.close()
+            if saved.read_text() != scene.to_toml():
+                raise ParameterError(f"{saved}: the run was made with another scene; resume it with that one")
+            restart = catalog.verify(start)
+            strain = np.array([start["strain_xx"], start["strain_yy"]])
+            run_mode = read_attributes(directory / SERIES)["mode"]
+            if run_mode != mode:
+                raise ParameterError(f"mode = {mode!r}: {directory} is a {run_mode} run")
+        with Series(directory / SERIES, COLUMNS, units=UNITS) if writer else contextlib.nullcontext() as series:
+            if start is None:
+                if series is not None:
+                    series.file.attrs.update({"scene": scene.to_toml(), "mode": mode,
+                                              "lammps_version": session.version,
+                                              "packing": str(prepared / packing["restart"])})
+            elif series is not None:
+                series.truncate_after(start["step"])
+            # the packing's walls set the top wall's velocity, rate x initial height, also on
+            # resuming; the restart file (packing or checkpoint) holds where the walls are now
+            variables = setup_variables(scene, restart, packing["walls"], mode)
+            if start is None and writer:
+                write_variables(directory / "biaxial.vars.lmp", {
+                    **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain,
+                    "t_a": scene.acoustic_time, "t_star": scene.units.time, "p_star": scene.units.p_star})
+            session.include(deck_path("biaxial_setup.lmp"), **variables)
+            session.run(0)
+            reference = session.gather("x", 3)[:, :2]
+            if start is None:
+                row, _, _ = record(session, reference, strain)
+                if series is not None:
+                    series.append(row)
+            progress = Progress(max_strain, "strain", f"biaxial {mode}", quiet, start=abs(strain[1]), show=writer)
+            while abs(strain[1]) < max_strain:
+                session.run(variables["every"], pre=False)
+                row, x, increment = record(session, reference, strain)
+                if series is not None:
+                    series.append(row)
+                progress.update(abs(row["strain_yy"]), checkpoints=len(catalog.entries),
+                                M_s=int(row["sliding_contacts"]))
+                if abs(increment[1]) >= scene.biaxial.checkpoint_strain:
+                    strain = strain + increment
+                    reference = x
+                    name = f"ckpt_{len(catalog.entries) + 1:05d}"
+                    path = checkpoints / f"{name}.restart"
+                    # write_restart is collective; the writer renames the file and hashes it
+                    write_atomically(path, lambda tmp: session.command("write_restart", tmp), commit=writer)
+                    state = wall_state(session, "walls")
+                    catalog.add({
+                        "name": name, "file": str(path.relative_to(directory)),
+                        "sha256": sha256(path) if writer else None,
+                        "strain_yy": float(strain[1]), "strain_xx": float(strain[0]),
+                        "time": row["time"], "step": int(row["step"]),
+                        "contacts": row["contacts"], "sliding_contacts": row["sliding_contacts"],
+                        "walls": {side: state[side]["position"] for side in state},
+                    })
+                    progress.log(f"{name} at strain {strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")
+            progress.close()
+        session.barrier()  # the files are complete before any rank returns
     return catalog

@@ -12,12 +12,17 @@ from pathlib import Path
 CATALOG = "catalog.json"
 
 
-def write_atomically(path, write):
+def write_atomically(path, write, commit=True):
     """Write through a temporary file in the same directory, then rename over `path`:
-    a crash leaves either the old file or the new one, never half of one."""
+    a crash leaves either the old file or the new one, never half of one.
+
+    commit=False: only take part in `write` (a collective LAMMPS write_restart on a
+    rank that does not write files); the writing rank renames."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     write(tmp)
+    if not commit:
+        return
     with open(tmp, "rb") as f:
         os.fsync(f.fileno())
     os.replace(tmp, path)
@@ -38,14 +43,16 @@ class Catalog:
     """The entries of `directory/catalog.json` (checkpoints, in order of strain), or of
     another catalog file of the run (states.json: states made from checkpoints)."""
 
-    def __init__(self, directory, filename=CATALOG):
+    def __init__(self, directory, filename=CATALOG, writer=True):
         self.path = Path(directory) / filename
+        self.writer = writer  # false on MPI ranks that keep the entries but write no file
         self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
 
     def add(self, entry):
         self.entries.append(entry)
-        text = json.dumps({"checkpoints": self.entries}, indent=1)
-        write_atomically(self.path, lambda tmp: tmp.write_text(text))
+        if self.writer:
+            text = json.dumps({"checkpoints": self.entries}, indent=1)
+            write_atomically(self.path, lambda tmp: tmp.write_text(text))
 
     @property
     def last(self):

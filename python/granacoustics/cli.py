@@ -78,11 +78,19 @@ def _print_scene(args):
     return 0
 
 
+def _first_rank():
+    """False on the ranks of an mpirun other than the first: they print nothing."""
+    from mpi4py import MPI
+
+    return MPI.COMM_WORLD.Get_rank() == 0
+
+
 def _prepare(args):
     from .prepare import prepare
 
     result = prepare(_scene(args), args.out, quiet=args.quiet)
-    print(json.dumps({k: v for k, v in result.items() if k != "walls"}, indent=1))
+    if _first_rank():
+        print(json.dumps({k: v for k, v in result.items() if k != "walls"}, indent=1))
     return 0
 
 
@@ -94,7 +102,8 @@ def _biaxial(args):
     out = args.out or (args.packing / f"biaxial_{mode}")
     catalog = biaxial(scene, args.packing, out, mode=mode, resume=args.resume, quiet=args.quiet)
     last = catalog.last
-    print(f"{out}: {len(catalog.entries)} checkpoints, strain {last['strain_yy']:.6g} at step {last['step']}")
+    if _first_rank():
+        print(f"{out}: {len(catalog.entries)} checkpoints, strain {last['strain_yy']:.6g} at step {last['step']}")
     return 0
 
 

@@ -79,9 +79,7 @@ def summary(session, diameters):
     radius = diameters / 2
     session.command("compute", "touching", "all", "contact/atom")
     session.run(0)
-    grain_contacts = session.numpy.extract_compute("touching", 1, 1)[: len(x)].copy()
-    ids = session.numpy.extract_atom("id")[: len(x)]
-    grain_contacts = grain_contacts[np.argsort(ids)]
+    grain_contacts = session.gather_compute("touching")[:, 0]
     wall_contacts = (
         (x[:, 0] - walls["left"]["position"] < radius).astype(int)
         + (walls["right"]["position"] - x[:, 0] < radius)
@@ -115,7 +113,6 @@ def prepare(scene, directory, quiet=False):
     margin = 0.1 * max(width, height)
     box = ((-margin, width + margin), (-margin, height + margin))
     data = directory / "gas.data"
-    write_data(data, box, positions, diameters, velocities=velocities)
     walls = scene_walls(scene, {"left": 0.0, "bottom": 0.0, "right": width, "top": height}, "pressure")
     check_steps = max(1, round(scene.prepare.check_interval / frictionless.timestep))
     max_checks = math.ceil(scene.prepare.max_time / scene.prepare.check_interval)
@@ -123,6 +120,11 @@ def prepare(scene, directory, quiet=False):
     g = scene.prepare.gravity
 
     with Session() as session:
+        # under mpirun every rank runs this; rank 0 writes the files
+        writer = session.writer
+        if writer:
+            write_data(data, box, positions, diameters, velocities=velocities)
+        session.barrier()
         session.commands(
             *disk_commands(data, frictionless, 0.3 * float(diameters.mean()), periodic=(False, False)),
             *integrate_commands(),
@@ -131,7 +133,7 @@ def prepare(scene, directory, quiet=False):
         )
         if g > 0.0:
             session.command("fix", "gravity", "all", "gravity", g, "vector", -1.0, -1.0, 0.0)
-        progress = Progress(max_checks * scene.prepare.check_interval, "t*", "prepare", quiet)
+        progress = Progress(max_checks * scene.prepare.check_interval, "t*", "prepare", quiet, show=writer)
         checks = 0
 
         def settle(stage):
@@ -158,10 +160,13 @@ def prepare(scene, directory, quiet=False):
         session.command("unfix", "calm")
         session.run(0)
         progress.close()
-        write_atomically(directory / PACKING, lambda tmp: session.command("write_restart", tmp))
+        write_atomically(directory / PACKING, lambda tmp: session.command("write_restart", tmp), commit=writer)
         result = summary(session, diameters)
-    data.unlink()
-    result.update(restart=PACKING, sha256=sha256(directory / PACKING), settle_time=checks * scene.prepare.check_interval)
-    write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
-    (directory / "scene.toml").write_text(scene.to_toml())
+        result.update(restart=PACKING, sha256=None, settle_time=checks * scene.prepare.check_interval)
+        if writer:
+            data.unlink()
+            result["sha256"] = sha256(directory / PACKING)
+            write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
+            (directory / "scene.toml").write_text(scene.to_toml())
+        session.barrier()  # the files are complete before any rank returns
     return result

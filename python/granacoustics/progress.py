@@ -12,8 +12,9 @@ log = logging.getLogger("granacoustics")
 class Progress:
     """Progress towards `total` (in `unit`); `quiet` or no terminal: a log line per `note`."""
 
-    def __init__(self, total, unit, description, quiet=False, start=0.0):
-        self.quiet = quiet or not sys.stderr.isatty()
+    def __init__(self, total, unit, description, quiet=False, start=0.0, show=True):
+        self.show = show  # false: no bar and no lines (an MPI rank other than the writer)
+        self.quiet = quiet or not sys.stderr.isatty() or not show
         self.total, self.unit, self.description = total, unit, description
         self.done, self.started = start, time.perf_counter()
         self.bar = None if self.quiet else tqdm(total=total, initial=start, desc=description, unit=unit,
@@ -34,6 +35,8 @@ class Progress:
             self.note(message)
 
     def note(self, message):
+        if not self.show:
+            return
         if self.bar is not None:
             self.bar.write(message)
         else:

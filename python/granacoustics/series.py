@@ -53,3 +53,9 @@ def read_series(path):
     """All columns of a series file as numpy arrays, with the file's attributes."""
     with h5py.File(path, "r") as f:
         return {name: f[name][:] for name in f}, dict(f.attrs)
+
+
+def read_attributes(path):
+    """The attributes of a series file (mode, scene, LAMMPS version), without its columns."""
+    with h5py.File(path, "r") as f:
+        return dict(f.attrs)

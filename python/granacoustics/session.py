@@ -14,7 +14,7 @@ from pathlib import Path
 
 # lammps.core needs libmpi.so.12 loaded first (SPEC section 4); mpi4py loads the
 # mpich wheel's library, which is also what lammps links to
-from mpi4py import MPI  # noqa: F401  (imported for its side effect)
+from mpi4py import MPI
 
 import lammps  # noqa: E402
 import numpy as np  # noqa: E402
@@ -102,6 +102,8 @@ class Session:
     timing_log = None  # profiling.lammps_timing: every run appends its timing breakdown here
 
     def __init__(self, comm=None, log=None, screen=False, plugin=True):
+        # under mpirun every rank runs the driver; they step together, rank 0 writes the files
+        self.comm = comm if comm is not None else MPI.COMM_WORLD
         args = ["-nocite", "-log", token(Path(log)) if log else "none"]
         if not screen:
             args += ["-screen", "none"]
@@ -184,6 +186,10 @@ class Session:
         """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns) array."""
         return _rows(self.lmp.gather(f"f_{fix_id}", 1, columns), columns)
 
+    def gather_compute(self, compute_id, columns=1):
+        """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""
+        return _rows(self.lmp.gather(f"c_{compute_id}", 1, columns), columns)
+
     def scatter(self, name, values):
         """Set a per-atom double quantity of all atoms, ordered by atom ID, from an (N, count) array."""
         values = np.ascontiguousarray(values, dtype=float)
@@ -211,6 +217,14 @@ class Session:
         if data is None:
             return np.empty((0, max(columns, 1)))
         return np.array(data).reshape(len(data), max(columns, 1))
+
+    @property
+    def writer(self):
+        """True on the one rank of this instance's communicator that writes files."""
+        return self.comm.Get_rank() == 0
+
+    def barrier(self):
+        self.comm.Barrier()
 
     @property
     def numpy(self):
