@@ -29,9 +29,15 @@ from granacoustics.session import Session
 
 
 def bare_run(scene, packing_dir, steps):
+    """Seconds per step of the packing under LAMMPS alone: fixed `fix wall/gran` planes
+    where the walls are, each with the contact law of that wall (the absorbing ones
+    soft and damped, as the packing was made: with the grains' law on every wall it
+    is not at rest and comes apart), no pressure, no motion, no records."""
     law = scene.law
     walls = json.loads((packing_dir / SUMMARY).read_text())["walls"]
     v = setup_variables(scene, packing_dir / PACKING, walls, "compression")
+    planes = {"left": ("xplane", walls["left"], "NULL"), "right": ("xplane", "NULL", walls["right"]),
+              "bottom": ("yplane", walls["bottom"], "NULL"), "top": ("yplane", "NULL", walls["top"])}
     with Session() as session:
         session.commands(
             ("read_restart", packing_dir / PACKING),
@@ -42,12 +48,9 @@ def bare_run(scene, packing_dir, steps):
             ("neighbor", v["skin"], "bin"), ("neigh_modify", "delay", 0, "every", 1, "check", "yes"),
             ("timestep", law.timestep),
             ("fix", "integrate", "all", "nve/sphere", "disc"), ("fix", "plane", "all", "enforce2d"),
-            ("fix", "xwalls", "all", "wall/gran", "granular", "hooke", law.kn, law.gamma_n,
-             "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity",
-             "xplane", walls["left"], walls["right"]),
-            ("fix", "ywalls", "all", "wall/gran", "granular", "hooke", law.kn, law.gamma_n,
-             "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity",
-             "yplane", walls["bottom"], walls["top"]),
+            *(("fix", f"{side}_wall", "all", "wall/gran", "granular", "hooke", v[f"{side}_kn"], v[f"{side}_gamman"],
+               "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity", *plane)
+              for side, plane in planes.items()),
             ("thermo", steps),
         )
         start = time.perf_counter()
