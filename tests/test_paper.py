@@ -72,9 +72,11 @@ def test_a_finished_pipeline_resumes_without_running_again(paper):
 
 
 def test_another_plan_in_the_same_directory_is_refused(paper):
-    out, _ = paper
+    out, summary = paper
     with pytest.raises(ParameterError, match="made with another plan"):
         run_paper(out, Plan(**{**TINY, "amplitudes": (1e-6, 1e-5)}), overrides=FAST, quiet=True)
+    # more workers is the same plan
+    assert run_paper(out, Plan(**{**TINY, "workers": 2}), overrides=FAST, quiet=True)["table2"] == summary["table2"]
 
 
 def test_plans_are_checked_before_anything_runs(tmp_path):

@@ -292,9 +292,13 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     scene = load_scene(scene_path, overrides=overrides)
     out.mkdir(parents=True, exist_ok=True)
     saved = out / PLAN
-    if saved.exists() and json.loads(saved.read_text()) != json.loads(json.dumps(asdict(plan))):
-        raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
-    saved.write_text(json.dumps(asdict(plan), indent=1))
+    chosen = json.loads(json.dumps(asdict(plan)))
+    if saved.exists():
+        made = json.loads(saved.read_text())
+        # the number of workers changes how fast, not what: a resumed run may use others
+        if {**made, "workers": plan.workers} != chosen:
+            raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
+    saved.write_text(json.dumps(chosen, indent=1))
     stages = _Stages(out, quiet)
     packing, runs = out / "packing", {mode: out / mode for mode in MODES}
     with stages.stage("prepare"):
