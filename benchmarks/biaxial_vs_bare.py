@@ -1,7 +1,11 @@
 """Cost of the biaxial scene against bare LAMMPS with stock styles, one run, medians.
 
     .venv/bin/python benchmarks/biaxial_vs_bare.py [--grains 1024] [--steps 40000] [--repeats 3]
-    .venv/bin/python benchmarks/biaxial_vs_bare.py --full --steps 2000000 [--keep RUN]  # the whole 1 % compression
+    .venv/bin/python benchmarks/biaxial_vs_bare.py --full --packing DIR [--segments 10] [--keep RUN]
+
+--full: ours compresses to 1 % in --segments parts, each followed by bare
+LAMMPS for a tenth of its steps on the same core, so that every ratio is taken
+under the same load; the median and the whole-run ratio are printed.
 
 Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
 walls, sliding-contact count, Python records and strain regression between
@@ -22,6 +26,7 @@ import time
 from pathlib import Path
 
 from granacoustics.biaxial import SERIES, biaxial, setup_variables
+from granacoustics.catalog import Catalog
 from granacoustics.prepare import PACKING, SUMMARY, prepare
 from granacoustics.scene import load_scene
 from granacoustics.series import read_series
@@ -72,18 +77,26 @@ def ours_run(scene, packing_dir, steps, keep=None):
     return elapsed / steps_done, series["strain_yy"][-1] / steps_done
 
 
-def full_compression(scene, packing_dir, bare_steps, keep):
-    """Ours: a whole compression to 1 % regression strain; bare: `bare_steps` steps at the
-    start, side by side with ours (one core each), and again once ours is done."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    steps = round(0.01 / scene.biaxial.strain_rate / scene.law.timestep)
-    with ProcessPoolExecutor(2) as pool:
-        ours = pool.submit(ours_run, scene, packing_dir, steps, keep)
-        bare = [pool.submit(bare_run, scene, packing_dir, bare_steps).result()]
-        t_ours = ours.result()[0]
-        bare.append(pool.submit(bare_run, scene, packing_dir, bare_steps).result())
-    return t_ours, bare
+def full_compression(scene, packing_dir, run_dir, strain, segments, bare_fraction):
+    """Ours: the whole compression to `strain` (regression strain), in `segments`
+    resumed parts; after each part, bare LAMMPS for `bare_fraction` of its steps, in
+    this process: each ratio compares the two on one core under the same load.
+    Returns (ours' seconds, ours' steps, bare seconds per step) of each part."""
+    parts = []
+    for k in range(1, segments + 1):
+        catalog = Catalog(run_dir)
+        first = catalog.last["step"] if catalog.last else None
+        start = time.perf_counter()
+        catalog = biaxial(scene, packing_dir, run_dir, quiet=True, resume=first is not None,
+                          max_strain=strain * k / segments)
+        elapsed = time.perf_counter() - start
+        steps = int(catalog.last["step"] - (first if first is not None else read_series(run_dir / SERIES)[0]["step"][0]))
+        if steps == 0:
+            continue  # a part a kept run had done already
+        parts.append((elapsed, steps, bare_run(scene, packing_dir, max(1000, round(bare_fraction * steps)))))
+        print(f"part {k}/{segments}: ours {1e9 * elapsed / steps / scene.grains.n_grains:.0f}, bare "
+              f"{1e9 * parts[-1][2] / scene.grains.n_grains:.0f} ns per atom-step", flush=True)
+    return parts
 
 
 def main():
@@ -93,8 +106,12 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--packing", type=Path, help="a prepared packing for these grains (made if absent)")
     parser.add_argument("--full", action="store_true",
-                        help="ours: a whole compression to 1 %% strain; bare: --steps steps, at its start and end")
-    parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory")
+                        help="ours: a whole compression to 1 %% strain in --segments parts, each followed by bare "
+                             "LAMMPS for --bare-fraction of its steps")
+    parser.add_argument("--segments", type=int, default=10)
+    parser.add_argument("--strain", type=float, default=0.01, help="with --full: the strain to reach")
+    parser.add_argument("--bare-fraction", type=float, default=0.1)
+    parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory (resumed if there)")
     args = parser.parse_args()
     scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
     with tempfile.TemporaryDirectory() as tmp:
@@ -102,13 +119,15 @@ def main():
         if not (packing_dir / PACKING).exists():
             prepare(scene, packing_dir, quiet=True)
         if args.full:
-            start = time.perf_counter()
-            t_ours, bare = full_compression(scene, packing_dir, args.steps, args.keep)
-            t_bare = statistics.mean(bare)
-            print(f"compression of {args.grains} grains to 1 % strain: {(time.perf_counter() - start) / 60:.1f} min")
-            print(f"ours {1e9 * t_ours / args.grains:.0f}, bare {1e9 * t_bare / args.grains:.0f} ns per atom-step "
-                  f"(at the start and the end: {[round(1e9 * t / args.grains) for t in bare]}), "
-                  f"ratio {t_ours / t_bare:.3f} (goal <= 1.15)")
+            parts = full_compression(scene, packing_dir, args.keep or Path(tmp) / "run", args.strain, args.segments,
+                                     args.bare_fraction)
+            wall, steps = sum(p[0] for p in parts), sum(p[1] for p in parts)
+            print(f"compression of {args.grains} grains to {100 * args.strain:g} % strain: {wall / 60:.1f} min, "
+                  f"{steps} steps, {args.grains * steps / wall:.3g} atom-steps per second, set-up included")
+            print("ns per atom-step, ours / bare, each part: " + ", ".join(
+                f"{1e9 * t / n / args.grains:.0f}/{1e9 * b / args.grains:.0f}" for t, n, b in parts))
+            print(f"ratio ours / bare: median of the parts {statistics.median(t / n / b for t, n, b in parts):.3f}, "
+                  f"whole run {wall / sum(n * b for _, n, b in parts):.3f} (goal <= 1.15)")
             return
         ours, bare, rates = [], [], []
         for _ in range(args.repeats):
