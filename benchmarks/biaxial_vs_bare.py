@@ -90,7 +90,8 @@ def full_compression(scene, packing_dir, run_dir, strain, segments, bare_fractio
         catalog = biaxial(scene, packing_dir, run_dir, quiet=True, resume=first is not None,
                           max_strain=strain * k / segments)
         elapsed = time.perf_counter() - start
-        steps = int(catalog.last["step"] - (first if first is not None else read_series(run_dir / SERIES)[0]["step"][0]))
+        begin = first if first is not None else read_series(run_dir / SERIES)[0]["step"][0]
+        steps = int(catalog.last["step"] - begin)
         if steps == 0:
             continue  # a part a kept run had done already
         parts.append((elapsed, steps, bare_run(scene, packing_dir, max(1000, round(bare_fraction * steps)))))
