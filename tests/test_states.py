@@ -94,3 +94,26 @@ def test_state_and_replay_commands(run, tmp_path):
                                "--duration", "0.2", "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert replayed.returncode == 0, replayed.stderr
     assert read_recording(out)[1]["mu"] == 2.0
+
+
+def _add(directory, names, start):
+    catalog = Catalog(directory, "parallel.json")  # read before any process has added
+    start.wait()
+    for name in names:
+        catalog.add({"name": name})
+
+
+def test_catalogs_written_by_processes_side_by_side_keep_every_entry(tmp_path):
+    # the paper pipeline makes states in parallel processes, each adding to states.json
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+    start = context.Barrier(4)
+    processes = [context.Process(target=_add, args=(tmp_path, [f"p{k}_{i}" for i in range(20)], start))
+                 for k in range(4)]
+    for process in processes:
+        process.start()
+    for process in processes:
+        process.join()
+    names = [entry["name"] for entry in Catalog(tmp_path, "parallel.json").entries]
+    assert sorted(names) == sorted(f"p{k}_{i}" for k in range(4) for i in range(20))

@@ -4,9 +4,11 @@ Each entry: name, file, strain (eps_yy, eps_xx), time, step, sha256 of the file,
 contacts and sliding contacts M_s at the checkpoint.
 """
 
+import fcntl
 import hashlib
 import json
 import os
+from contextlib import contextmanager
 from pathlib import Path
 
 CATALOG = "catalog.json"
@@ -39,6 +41,17 @@ def sha256(path):
 STATES = "states.json"
 
 
+@contextmanager
+def _locked(path):
+    """An exclusive lock beside `path`: processes adding to one catalog take turns."""
+    with open(path.with_name(path.name + ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 class Catalog:
     """The entries of `directory/catalog.json` (checkpoints, in order of strain), or of
     another catalog file of the run (states.json: states made from checkpoints)."""
@@ -49,8 +62,13 @@ class Catalog:
         self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
 
     def add(self, entry):
-        self.entries.append(entry)
-        if self.writer:
+        if not self.writer:
+            self.entries.append(entry)
+            return
+        # read again under the lock: states made side by side each add to the same file
+        with _locked(self.path):
+            self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
+            self.entries.append(entry)
             text = json.dumps({"checkpoints": self.entries}, indent=1)
             write_atomically(self.path, lambda tmp: tmp.write_text(text))
 
