@@ -59,3 +59,15 @@ def grey_levels(arrival_times, duration, passes):
     passes = check_count("passes", passes, low=1)
     scaled = passes * np.asarray(arrival_times, dtype=float) / duration  # J tau, tau = t / t_f
     return scaled - np.floor(scaled)  # Eq. 2
+
+
+def centre_arrival_times(times, velocity):
+    """The paper's rule for a disturbance from the centre grain (Sec. 2.3): |v| at 10 %
+    of its maximum; velocity (T, N, 2), the perturbed velocity."""
+    return threshold_arrival_times(times, np.linalg.norm(velocity, axis=2))
+
+
+def pulse_arrival_times(times, velocity):
+    """The paper's rule for a pulse from the right wall (Sec. 4.1): the maximum of |v_x|;
+    velocity (T, N, 2), the perturbed velocity."""
+    return peak_arrival_times(times, velocity[:, :, 0])

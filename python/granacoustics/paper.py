@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .arrivals import peak_arrival_times, threshold_arrival_times
+from .arrivals import centre_arrival_times, pulse_arrival_times
 from .biaxial import biaxial
 from .catalog import STATES, Catalog
 from .paper_figures import MEASUREMENTS, PLAN, write_figures
@@ -89,6 +89,11 @@ class Plan:
         check_count("workers", self.workers, low=1)
 
     @property
+    def pulse_amplitudes(self):
+        """p_a of the pulse sweeps: every amplitude with both signs."""
+        return [sign * a for a in self.amplitudes for sign in (1, -1)]
+
+    @property
     def slowest(self):
         return f"gamma_{min(self.gammas):g}"
 
@@ -131,11 +136,17 @@ def _state(run, name, options):
         make_state(run, name, **options)
 
 
+def deformed_checkpoint(plan, run):
+    """The checkpoint of a run nearest |eps_yy| = plan.strain, in the run's direction."""
+    catalog = Catalog(run)
+    return catalog.find(strain=math.copysign(plan.strain, catalog.last["strain_yy"]))["name"]
+
+
 def state_jobs(plan, runs):
     """(run, name, make_state options) in two waves: the second starts from the first."""
     first, second = [], []
     for mode, run in runs.items():
-        deformed = Catalog(run).find(strain=math.copysign(plan.strain, Catalog(run).last["strain_yy"]))["name"]
+        deformed = deformed_checkpoint(plan, run)
         gammas = plan.gammas if mode == "compression" else (min(plan.gammas),)
         for gamma in gammas:
             first.append((run, f"gamma_{gamma:g}", dict(checkpoint=deformed, gamma=gamma, add_strain=plan.add_strain)))
@@ -151,10 +162,10 @@ def state_jobs(plan, runs):
 
 def sweep_plan(plan, runs):
     """(mode, sweep name, run, sweep options) of every sweep of the paper."""
-    pulses = dict(amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration)
+    pulses = dict(amplitudes=plan.pulse_amplitudes, duration=plan.duration)
     sweeps = []
     for mode, run in runs.items():
-        deformed = Catalog(run).find(strain=math.copysign(plan.strain, Catalog(run).last["strain_yy"]))["name"]
+        deformed = deformed_checkpoint(plan, run)
         starts = {"deforming": dict(checkpoint=deformed), "static": dict(state=plan.static),
                   "non_sliding": dict(state=plan.static, mu=2.0)}
         if mode == "compression":
@@ -168,7 +179,7 @@ def sweep_plan(plan, runs):
         sweeps.append((mode, "centre", run, dict(kind="radius", amplitudes=[plan.radius_change], checkpoint=deformed,
                                                  duration=plan.duration)))
     compression = runs["compression"]
-    deformed = Catalog(compression).find(strain=plan.strain)["name"]
+    deformed = deformed_checkpoint(plan, compression)
     sweeps += [
         ("compression", "centre_undeformed", compression, dict(kind="radius", amplitudes=[plan.radius_change],
                                                               checkpoint=INITIAL, duration=plan.duration)),
@@ -187,17 +198,15 @@ def sweep_speeds(paths, right_half=False):
     reference, attributes = read_recording(paths[0])
     times = reference["time"] / attributes["t_a"]
     positions, diameters = reference["initial_positions"], reference["diameters"]
+    x = positions[:, 0]
+    x_range = (0.5 * (x.min() + x.max()), x.max()) if right_half else None
+    strips = strips_across(positions, diameters) // (2 if right_half else 1)
     speeds = {}
     for path in paths[1:]:
         data, attributes = read_recording(path)
-        v_x = perturbed_velocity(data, reference)[:, :, 0]
-        arrivals = peak_arrival_times(times, v_x)  # Sec. 4.1: the time of the maximum of |v_x|
+        arrivals = pulse_arrival_times(times, perturbed_velocity(data, reference))
         # times in t_a, lengths in L*: the slope is a speed in L*/t_a, i.e. v_a (t_a = L*/v_a)
-        x = positions[:, 0]
-        x_range = (0.5 * (x.min() + x.max()), x.max()) if right_half else None
-        strips = strips_across(positions, diameters) // (2 if right_half else 1)
-        speed, error = pulse_speed(x, arrivals, strips, x_range=x_range)
-        speeds[json.loads(attributes["signal"])["amplitude"]] = (speed, error)
+        speeds[json.loads(attributes["signal"])["amplitude"]] = pulse_speed(x, arrivals, strips, x_range=x_range)
     return speeds
 
 
@@ -207,7 +216,7 @@ def centre_speeds(paths):
     reference, attributes = read_recording(paths[0])
     data, _ = read_recording(paths[1])
     times = reference["time"] / attributes["t_a"]
-    arrivals = threshold_arrival_times(times, np.linalg.norm(perturbed_velocity(data, reference), axis=2))
+    arrivals = centre_arrival_times(times, perturbed_velocity(data, reference))
     positions, diameters = reference["initial_positions"], reference["diameters"]
     return centre_front_speeds(positions, arrivals, band=2 * np.mean(diameters),
                                strips=strips_across(positions, diameters) // 2)
@@ -314,7 +323,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
             stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
                                  out / "stiff", quiet)
             sweeps.append(("stiff", "static", stiff, dict(
-                amplitudes=[s * a for a in plan.amplitudes for s in (1, -1)], duration=plan.duration,
+                amplitudes=plan.pulse_amplitudes, duration=plan.duration,
                 state=plan.static)))
     with stages.stage("sweeps"):
         recordings = {}

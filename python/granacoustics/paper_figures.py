@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import acoustic_plots, plots
-from .arrivals import grey_levels, peak_arrival_times, threshold_arrival_times
+from .arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
 from .biaxial import SERIES
 from .fabric import contact_angles, orientation_histogram, sliding_mask
 from .network import contact_network
@@ -74,7 +74,7 @@ def fig2(out):
     for label, mode, name in (("initial condition", "compression", "centre_undeformed"),
                               ("compression", "compression", "centre"), ("extension", "extension", "centre")):
         times, v, reference = _perturbation(out, mode, name, plan["radius_change"])
-        arrivals = threshold_arrival_times(times, np.linalg.norm(v, axis=2))  # Sec. 2.3: 10 % of the maximum
+        arrivals = centre_arrival_times(times, v)
         panels[label] = (reference["initial_positions"], reference["diameters"],
                          grey_levels(arrivals, times[-1], 4))
     return acoustic_plots.grain_map_figure(panels, "a perturbation from the centre (Fig. 2, J = 4)")
@@ -120,7 +120,7 @@ def fig7(out):
 
 def _pulse_arrivals(out, mode, name, p_a):
     times, v, reference = _perturbation(out, mode, name, p_a)
-    return times, peak_arrival_times(times, v[:, :, 0]), reference  # Sec. 4.1: max of |v_x|
+    return times, pulse_arrival_times(times, v), reference
 
 
 def fig8(out):
@@ -157,7 +157,8 @@ def fig10(out):
 
 
 def _mechanisms(out, mode):
-    measured, undeformed = speeds(out)[mode], speeds(out)["compression"]["undeformed"]
+    everything = speeds(out)
+    measured, undeformed = everything[mode], everything["compression"]["undeformed"]
     return {"deforming": measured["deforming"], "static": measured["static"],
             "non-sliding": measured["non_sliding"], "undeformed": undeformed}
 
