@@ -8,13 +8,18 @@ same functions are the pytest suite (tests/test_verify.py) and the command
 
 import math
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
 from .contact import pair_commands
+from .decks import deck_path
 from .disks import disk_scene, integrate_commands, sample
 from .params import ContactParameters, check_number
+from .scene import load_scene
+from .session import Session
 from .signals import front_speed, peak_times
+from .states import checkpoint_setup
 from .units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
 
 
@@ -453,3 +458,21 @@ def format_table(checks):
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     line = lambda r: "  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip()  # noqa: E731
     return "\n".join([line(header), line(["-" * w for w in widths]), *map(line, rows)])
+
+
+def kinetic_energy_growth(run, dt, contact_times=100, checkpoint="ckpt_00002"):
+    """Largest kinetic energy over the first `contact_times` t_c of a packing stepped at
+    dt (the scene's validator bypassed), relative to the energy it starts with."""
+    run = Path(run)
+    _, _, variables = checkpoint_setup(run, checkpoint)
+    law = load_scene(run / "scene.toml").law
+    steps = max(1, round(contact_times * law.contact_time / dt / 10))
+    with Session() as session:
+        session.include(deck_path("biaxial_setup.lmp"), **{**variables, "dt": dt})
+        session.run(0)
+        start = session.compute_scalar("ke")
+        energies = []
+        for _ in range(10):
+            session.run(steps, pre=False)
+            energies.append(session.compute_scalar("ke"))
+    return max(energies) / start

@@ -1,0 +1,29 @@
+"""Where a packing blows up against the validator's timestep limit.
+
+    .venv/bin/python benchmarks/timestep_limit.py --run RUN [--checkpoint ckpt_00002]
+
+RUN is a biaxial run. The checkpoint is stepped at multiples of the scene's
+stable_timestep (the validator bypassed) for 100 contact times; printed: the
+largest kinetic energy over that time relative to the start.
+"""
+
+import argparse
+from pathlib import Path
+
+from granacoustics.scene import load_scene
+from granacoustics.verify import kinetic_energy_growth
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--run", type=Path, required=True)
+    parser.add_argument("--factors", default="1.0,1.1,1.2,1.3,1.5")
+    args = parser.parse_args()
+    law = load_scene(args.run / "scene.toml").law
+    for factor in map(float, args.factors.split(",")):
+        growth = kinetic_energy_growth(args.run, factor * law.stable_timestep)
+        print(f"dt = {factor:g} x limit: kinetic energy grows {growth:.3g} times")
+
+
+if __name__ == "__main__":
+    main()
