@@ -11,11 +11,18 @@
    used, so a sliding contact gives |F_t| = mu F_n to rounding. At the end of
    a step (where computes run) the velocities have moved on by half a step,
    and a decelerating sliding contact reads gamma_t |dv| / 2 below its cap.
+   The same holds at setup, where the pair style runs with full-step
+   velocities and without updating the springs: about half the sliding
+   contacts would read below their cap. So setup counts only when no count
+   is known; the counts of the last counted step go into restart files and
+   come back with them (if mu is the same), which gives a replay the M_s of
+   its checkpoint at step 0.
 ------------------------------------------------------------------------- */
 
 #include "fix_sliding_contacts.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "neigh_list.h"
@@ -34,7 +41,7 @@ static constexpr int SVECTOR_TANGENTIAL_MAGNITUDE = 3;
 /* ---------------------------------------------------------------------- */
 
 FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}
+    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix sliding/contacts", error);
   if (!atom->radius_flag) error->all(FLERR, "Fix sliding/contacts requires atom attribute radius");
@@ -65,6 +72,7 @@ FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 2;
   global_freq = nevery;
   extvector = 0;    // counts, not divided by the atom count when thermo normalizes
+  restart_global = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -88,7 +96,7 @@ void FixSlidingContacts::init()
 
 void FixSlidingContacts::setup(int /*vflag*/)
 {
-  count();
+  if (!counted) count();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -103,6 +111,30 @@ void FixSlidingContacts::post_force(int /*vflag*/)
 double FixSlidingContacts::compute_vector(int n)
 {
   return counts[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSlidingContacts::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    double list[3] = {mu, counts[0], counts[1]};
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 3, fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSlidingContacts::restart(char *buf)
+{
+  auto list = reinterpret_cast<double *>(buf);
+  // counts made with another friction coefficient say nothing of this one's
+  if (list[0] != mu) return;
+  counts[0] = list[1];
+  counts[1] = list[2];
+  counted = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -159,4 +191,5 @@ void FixSlidingContacts::count()
 
   // each contact is counted on exactly one rank, so the sum over ranks is the total
   MPI_Allreduce(local_counts, counts, 2, MPI_DOUBLE, MPI_SUM, world);
+  counted = true;
 }

@@ -13,7 +13,8 @@ namespace LAMMPS_NS {
 // Every N steps, right after the forces are computed, counts the grain-grain
 // contacts (overlap > 0) and the sliding ones, |F_t| >= mu |F_n| (1 - tol)
 // (the paper's M_s), among pairs with both atoms in the group.
-// Global vector: [1] contacts, [2] sliding contacts.
+// Global vector: [1] contacts, [2] sliding contacts. Setup counts only if no
+// count is known (none made, none restored from a restart file).
 class FixSlidingContacts : public Fix {
  public:
   FixSlidingContacts(class LAMMPS *, int, char **);
@@ -22,11 +23,14 @@ class FixSlidingContacts : public Fix {
   void setup(int) override;
   void post_force(int) override;
   double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
  private:
   double mu;           // the friction coefficient the pair style caps F_t with
   double tolerance;    // relative tolerance of the sliding test
   double counts[2];    // contacts, sliding contacts at the last counted step
+  bool counted;        // counts holds a count (made, or restored with the same mu)
 
   void count();
 };

@@ -9,6 +9,7 @@
    against (GRANACOUSTICS_LAMMPS_VERSION, read from the wheel by CMake).
 ------------------------------------------------------------------------- */
 
+#include "fix_record_scalars.h"
 #include "fix_record_velocities.h"
 #include "fix_rolling_resistance.h"
 #include "fix_sliding_contacts.h"
@@ -87,6 +88,8 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRollingResistance>)},
       {"record/velocities", "granacoustics buffered velocity frames " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordVelocities>)},
+      {"record/scalars", "granacoustics buffered rows of global values " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordScalars>)},
   };
   plugin.style = "fix";
   for (const auto &fix : fixes) {

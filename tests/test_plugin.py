@@ -1,10 +1,11 @@
-"""The plugin: found without a path, refuses a foreign LAMMPS, validates its keywords."""
+"""The plugin: found without a path, refuses a foreign LAMMPS, validates its keywords, records rows."""
 
 import os
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from granacoustics._plugin import plugin_path
@@ -95,3 +96,46 @@ def test_fix_sliding_contacts_validates_its_keywords(arguments, message):
             session.command(*line.split())
         with pytest.raises(LammpsError, match=message):
             session.command("fix", "count", "all", "sliding/contacts", *arguments)
+
+
+def test_fix_record_scalars_keeps_a_ring_of_rows():
+    # one free disc of mass pi/4 (diameter 1, density/disc 1) at v = (0.1, 0): E = pi/800
+    with Session() as session:
+        for line in DECK.strip().splitlines()[:6]:
+            session.command(*line.split())
+        session.commands(("set", "type", 1, "density/disc", 1.0), ("velocity", "all", "set", 0.1, 0, 0),
+                         ("pair_style", "zero", 1.0), ("pair_coeff", "*", "*"), ("fix", "move", "all", "nve/sphere"),
+                         ("compute", "ke", "all", "ke"), ("variable", "s", "equal", "step"),
+                         ("fix", "rows", "all", "record/scalars", 3, 4, "v_s", "c_ke"))
+        session.run(12)
+        assert np.array_equal(session.fix_rows("rows")[:, 0], [3, 6, 9, 12])
+        session.run(6)  # steps 15 and 18 take rows 0 and 1
+        rows = session.fix_rows("rows")
+    assert np.array_equal(rows[:, 0], [15, 18, 9, 12])
+    assert np.allclose(rows[:, 1], np.pi / 800, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        ((0, 4, "c_ke"), "N must be >= 1"),
+        ((1, 0, "c_ke"), "M must be >= 1"),
+        ((1, 4), "needs N .* and at least one value"),
+        ((1, 4, "ke"), "value ke must be c_ID, c_ID.i., f_ID, f_ID.i. or v_name"),
+        ((1, 4, "c_ke[0]"), "the index must be >= 1"),
+        ((1, 4, "v_s[1]"), "malformed index"),
+        ((1, 4, "c_none"), "compute none does not exist"),
+        ((1, 4, "c_ke[1]"), "compute ke has no global vector element 1"),
+        ((2, 4, "f_count[1]"), "N = 2 is not a multiple of the interval 3 of fix count"),
+        ((1, 4, "v_none"), "variable none does not exist"),
+    ],
+)
+def test_fix_record_scalars_validates_its_values(arguments, message):
+    with Session() as session:
+        for line in DECK.strip().splitlines()[:10]:
+            session.command(*line.split())
+        session.commands(("fix", "count", "all", "sliding/contacts", 3, "mu", 0.2), ("compute", "ke", "all", "ke"),
+                         ("variable", "s", "equal", "step"))
+        with pytest.raises(LammpsError, match=message):
+            session.command("fix", "rows", "all", "record/scalars", *arguments)
+            session.run(0)

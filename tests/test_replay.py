@@ -10,6 +10,7 @@ import h5py
 import numpy as np
 import pytest
 
+from granacoustics.catalog import Catalog
 from granacoustics.params import ParameterError
 from granacoustics.probes import Signal, wavelet
 from granacoustics.recording import Recording, perturbed_velocity, read_recording
@@ -62,6 +63,45 @@ def test_a_wavelet_and_a_radius_change_also_perturb(run, tmp_path):
     reference = recorded(run, tmp_path, Signal())[0]
     for signal in (Signal("wavelet", 1e-6, width=0.1, delay=3.0), Signal("radius", 1e-5)):
         assert np.abs(perturbed_velocity(recorded(run, tmp_path, signal)[0], reference)).max() > 0.0
+
+
+def test_the_scalars_of_a_frame_are_those_of_its_velocities(run, tmp_path):
+    # frictionless grains and walls: no torque, so the rotational energy, E minus the
+    # translational energy of the recorded velocities, stays what it was: a row of E
+    # recorded beside the wrong frame would not be. 500 frames: blocks of 200, 200, 100.
+    from granacoustics.scene import load_scene
+
+    data, attributes = read_recording(replay(run, Signal(), duration=2.5, out=tmp_path / "r.h5",
+                                             checkpoint="ckpt_00002", mu=0.0))
+    scene = load_scene(run / "scene.toml")
+    assert np.array_equal(data["diameters"], scene.diameters)  # recorded in the scene's (atom ID) order
+    translation = 0.5 * np.sum(scene.masses * np.sum(data["velocity"] ** 2, axis=2), axis=1)
+    rotation = data["kinetic_energy"] - translation
+    assert len(rotation) == 501 and rotation[0] > 1e-3 * data["kinetic_energy"][0]
+    assert np.ptp(rotation) < 1e-9 * data["kinetic_energy"].max()
+    # the right wall: its displacement between frames is its mean velocity over them
+    dt = np.diff(data["time"])
+    moved = np.diff(data["right_wall_position"])
+    trapezoid = dt * (data["right_wall_velocity"][1:] + data["right_wall_velocity"][:-1]) / 2
+    assert np.abs(moved - trapezoid).max() < 1e-3 * np.abs(moved).max()
+    # M_s every 0.05 t_a: at every tenth frame, from the first
+    assert np.array_equal(data["sliding_time"], data["time"][::10])
+    assert np.all(data["sliding_contacts"] <= data["contacts"]) and np.all(data["contacts"] > 0)
+
+
+def test_a_replay_starts_with_the_sliding_contacts_of_its_checkpoint(run, tmp_path):
+    # counted by the biaxial run during its last step; a count at set-up would see
+    # full-step velocities and find about half the contacts below their cap
+    entry = Catalog(run).find(name="ckpt_00003")
+
+    def start(**options):
+        data = read_recording(replay(run, Signal(), duration=0.1, out=tmp_path / f"{options}.h5",
+                                     checkpoint=entry["name"], **options))[0]
+        return data["sliding_contacts"][0], data["contacts"][0]
+
+    assert start() == (entry["sliding_contacts"], entry["contacts"]) and entry["sliding_contacts"] > 0
+    # with mu = 2 those counts do not hold: counted again, nothing at the new cap
+    assert start(mu=2.0) == (0, entry["contacts"])
 
 
 def test_float32_recordings_cost_a_known_error(run, tmp_path):

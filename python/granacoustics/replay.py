@@ -22,8 +22,9 @@ from .walls import wall_state
 
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers
-# the scalar series, one row per frame (fix ave/time): in the order Recording reads them
+# the scalar series, one row per frame (fix record/scalars): in the order Recording reads them
 SCALAR_SOURCES = ("v_kinetic_energy", "f_walls[6]", "f_walls[7]", "f_walls[8]")
+COUNT_SOURCES = ("f_sliding[2]", "f_sliding[1]")  # M_s, contacts
 
 
 def nearest_to_centre(positions, walls):
@@ -80,19 +81,15 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             # only the size changes: the grain keeps its mass
             session.commands(("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
                              ("set", "atom", grain + 1, "mass", mass))
-        # LAMMPS keeps `block` frames; Python takes them in one gather (no stop per frame)
-        # the scalars of every frame go to a text file that LAMMPS writes as it runs
-        # (rank 0 of this replay's communicator writes it and reads it)
-        scalars_file = out.with_name(out.name + ".scalars.txt")
-        sliding_file = out.with_name(out.name + ".sliding.txt")
+        # LAMMPS keeps `block` frames, their scalars and counts; Python takes each in
+        # one call per block (no stop per frame, no file)
+        count_rows = math.ceil(block * every / count_every)
         # no thermo output: its pair virial would be computed at every count
         session.commands(("thermo", 0),
                          ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
                          ("fix", "frames", "all", "record/velocities", every, block),
-                         ("fix", "scalars", "all", "ave/time", every, 1, every, *SCALAR_SOURCES,
-                          "file", scalars_file),
-                         ("fix", "counts", "all", "ave/time", count_every, 1, count_every,
-                          "f_sliding[2]", "f_sliding[1]", "file", sliding_file))
+                         ("fix", "scalars", "all", "record/scalars", every, block, *SCALAR_SOURCES),
+                         ("fix", "counts", "all", "record/scalars", count_every, count_rows, *COUNT_SOURCES))
         session.run(0)
         attributes = {
             "scene": scene.to_toml(), "signal": asdict(signal), "checkpoint": entry["name"],
@@ -118,18 +115,15 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             done += m
             if recording is None:
                 continue
-            table = np.loadtxt(scalars_file, ndmin=2)  # column 0: the step
             steps = every * np.arange(done - m + 1, done + 1)
-            kinetic, position, velocity, force = table[np.searchsorted(table[:, 0], steps), 1:].T
+            # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
+            kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
             recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2), time=steps * variables["dt"],
                              kinetic_energy=kinetic, right_wall_position=position, right_wall_velocity=velocity,
                              right_wall_force=force)
-            counts = np.loadtxt(sliding_file, ndmin=2)
-            new = counts[(counts[:, 0] > steps[0] - every) & (counts[:, 0] <= steps[-1])]
-            recording.append_sliding(new[:, 0] * variables["dt"], new[:, 1], new[:, 2])
+            counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
+            sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
+            recording.append_sliding(counted * variables["dt"], sliding, contacts)
         if recording is not None:
             recording.finish()
-    if writer:
-        scalars_file.unlink(missing_ok=True)
-        sliding_file.unlink(missing_ok=True)
     return out

@@ -38,6 +38,7 @@ class Expression(str):
 
 PLUGIN_STYLES = (
     ("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"), ("fix", "record/velocities"),
+    ("fix", "record/scalars"),
 )
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
@@ -217,6 +218,13 @@ class Session:
         if data is None:
             return np.empty((0, max(columns, 1)))
         return np.array(data).reshape(len(data), max(columns, 1))
+
+    def fix_rows(self, fix_id):
+        """The local array of a fix on this rank (fix record/scalars: its rows on
+        rank 0, none elsewhere) as a copy."""
+        data = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY)
+        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
+        return np.empty((0, columns)) if data is None else np.array(data)
 
     @property
     def writer(self):
