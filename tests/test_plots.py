@@ -43,3 +43,10 @@ def test_figures_have_labelled_axes():
     s1, s2 = 1.0 + 30 * series["strain_yy"], 1.0
     assert np.allclose(line.get_ydata(), (s1 - s2) / (s1 + s2))
     assert np.allclose(line.get_xdata(), 100 * series["strain_yy"])  # in %
+
+
+def test_amplitudes_are_labelled_as_powers_of_ten():
+    from granacoustics.acoustic_plots import amplitude_label
+
+    assert [amplitude_label(p) for p in (1e-9, -1e-5, 2e-6, -2.5e-3, 0.0)] == \
+        ["10^{-9}", "-10^{-5}", r"2 \times 10^{-6}", r"-2.5 \times 10^{-3}", "0"]

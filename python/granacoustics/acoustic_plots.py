@@ -10,13 +10,25 @@ matplotlib.use("Agg")  # figures go to files; no screen needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
 
-def grain_map_figure(panels, title):
+def amplitude_label(p_a):
+    """p_a in the paper's notation: 10^-9, -2 x 10^-6 (mathtext)."""
+    if p_a == 0:
+        return "0"
+    exponent = int(np.floor(np.log10(abs(p_a)) + 1e-12))
+    mantissa = p_a / 10.0 ** exponent
+    if np.isclose(abs(mantissa), 1.0):
+        return f"{'-' if p_a < 0 else ''}10^{{{exponent}}}"
+    return rf"{mantissa:g} \times 10^{{{exponent}}}"
+
+
+def grain_map_figure(panels, title, passes):
     """Figs. 2 and 8: every grain drawn at its place, its grey level from its arrival
-    time (Eq. 2); grains the signal never reached in red. panels: {label: (positions,
-    diameters, grey)}."""
-    fig, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 3.6), layout="constrained",
+    time (Eq. 2, `passes` white-to-black passes); grains the signal never reached in
+    red. panels: {label: (positions, diameters, grey)}."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 4.0), layout="constrained",
                              squeeze=False)
     greys = plt.get_cmap("Greys").with_extremes(bad="tab:red")
     for ax, (label, (positions, diameters, grey)) in zip(axes[0], panels.items()):
@@ -31,6 +43,9 @@ def grain_map_figure(panels, title):
         ax.set_xlabel(r"$x$ ($L_*$)")
         ax.set_ylabel(r"$y$ ($L_*$)")
         ax.set_title(label, fontsize=10)
+    bar = fig.colorbar(disks, ax=axes[0], shrink=0.8, pad=0.02)
+    bar.set_label(f"grey level (Eq. 2): arrival time, {passes} passes white to black", fontsize=8)
+    fig.legend(handles=[Patch(color="tab:red", label="not reached")], loc="outside lower center", fontsize=8)
     fig.suptitle(title)
     return fig
 
@@ -75,7 +90,7 @@ def arrival_strips_figure(panels, title):
 
 def speed_figure(curves, title, ylabel=r"pulse speed $c$ ($v_a$)"):
     """Figs. 10, 11, 13, 14, 15: speed against |p_a|; curves: {label: {p_a: (c, error)}}."""
-    fig, ax = plt.subplots(figsize=(5.5, 4), layout="constrained")
+    fig, ax = plt.subplots(figsize=(5.5, 4.6), layout="constrained")
     for k, (label, speeds) in enumerate(curves.items()):
         colour, marker = f"C{k % 10}", "osD^v<>p*h"[k % 10]
         for sign, fill in ((1, colour), (-1, "none")):
@@ -86,8 +101,9 @@ def speed_figure(curves, title, ylabel=r"pulse speed $c$ ($v_a$)"):
     ax.set_xscale("log")
     ax.set_xlabel(r"$|p_a|$ (filled, solid: $p_a > 0$; open, dashed: $p_a < 0$)")
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
-    ax.set_title(title)
+    # below the axes: curves of many states fill the whole range of speeds
+    fig.legend(loc="outside lower center", ncol=min(4, len(curves)), fontsize=8)
+    fig.suptitle(title)
     return fig
 
 
@@ -95,7 +111,7 @@ def sliding_after_pulse_figure(curves, title):
     """Fig. 5: M_s after pulses; curves: {p_a: (t / t_a, M_s)}."""
     fig, ax = plt.subplots(figsize=(5.5, 3.8), layout="constrained")
     for p_a, (times, sliding) in sorted(curves.items()):
-        ax.plot(times, sliding, lw=0.9, label=rf"$p_a = {p_a:.0e}$")
+        ax.plot(times, sliding, lw=0.9, label=f"$p_a = {amplitude_label(p_a)}$")
     ax.set_xlabel(r"$t$ ($t_a$)")
     ax.set_ylabel(r"sliding contacts $M_s$")
     ax.legend(fontsize=8)
@@ -104,11 +120,11 @@ def sliding_after_pulse_figure(curves, title):
 
 
 def random_walk_figure(steps, fraction, pulse, title):
-    """Fig. 6: the fraction of walkers at the fence; the pulse between vertical lines."""
+    """Fig. 6: the fraction of walkers at the fence; the pulse shaded."""
     fig, ax = plt.subplots(figsize=(5.5, 3.5), layout="constrained")
     ax.plot(steps, fraction, lw=1.0)
-    for t in pulse:
-        ax.axvline(t, color="0.5", lw=0.8, ls=":")
+    ax.axvspan(*pulse, color="0.9", label="pulse")
+    ax.legend(fontsize=8, loc="lower right")
     ax.set_xlabel("step $t$")
     ax.set_ylabel("fraction at the fence")
     ax.set_ylim(0.0, 1.0)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import acoustic_plots, plots
+from .acoustic_plots import amplitude_label
 from .arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
 from .biaxial import SERIES
 from .fabric import contact_angles, orientation_histogram, sliding_mask
@@ -70,14 +71,15 @@ def fig1(out):
 
 def fig2(out):
     plan = _plan(out)
+    passes = 4  # J, the paper's
     panels = {}
     for label, mode, name in (("initial condition", "compression", "centre_undeformed"),
                               ("compression", "compression", "centre"), ("extension", "extension", "centre")):
         times, v, reference = _perturbation(out, mode, name, plan["radius_change"])
         arrivals = centre_arrival_times(times, v)
         panels[label] = (reference["initial_positions"], reference["diameters"],
-                         grey_levels(arrivals, times[-1], 4))
-    return acoustic_plots.grain_map_figure(panels, "a perturbation from the centre (Fig. 2, J = 4)")
+                         grey_levels(arrivals, times[-1], passes))
+    return acoustic_plots.grain_map_figure(panels, "a perturbation from the centre (Fig. 2)", passes)
 
 
 def fig3(out):
@@ -115,7 +117,7 @@ def fig7(out):
                  "centre": band[np.argmin(np.abs(x[band] - np.median(x)))],
                  "near the left wall": band[np.argmin(x[band])]}
         columns[label] = (times, {row: v[:, k, 0] for row, k in picks.items()})
-    return acoustic_plots.perturbed_velocity_figure(columns, rf"perturbed velocity, $p_a = {p_a:.0e}$ (Fig. 7)")
+    return acoustic_plots.perturbed_velocity_figure(columns, f"perturbed velocity, $p_a = {amplitude_label(p_a)}$ (Fig. 7)")
 
 
 def _pulse_arrivals(out, mode, name, p_a):
@@ -125,11 +127,13 @@ def _pulse_arrivals(out, mode, name, p_a):
 
 def fig8(out):
     p_a = _plan(out)["table_amplitude"]
+    passes = 6  # J, the paper's
     panels = {}
     for label, name in (("undeformed", "undeformed"), ("deforming, 1 %", "deforming"), ("stopped, 1 %", "static")):
         times, arrivals, reference = _pulse_arrivals(out, "compression", name, p_a)
-        panels[label] = (reference["initial_positions"], reference["diameters"], grey_levels(arrivals, times[-1], 6))
-    return acoustic_plots.grain_map_figure(panels, rf"pulse arrival, $p_a = {p_a:.0e}$ (Fig. 8, J = 6)")
+        panels[label] = (reference["initial_positions"], reference["diameters"],
+                         grey_levels(arrivals, times[-1], passes))
+    return acoustic_plots.grain_map_figure(panels, f"pulse arrival, $p_a = {amplitude_label(p_a)}$ (Fig. 8)", passes)
 
 
 def fig9(out):
@@ -142,7 +146,7 @@ def fig9(out):
         strip_x, strip_t = strip_arrivals(x, arrivals, strips_across(reference["initial_positions"],
                                                                       reference["diameters"]))
         panels[label] = (x, arrivals, strip_x, strip_t, measured[name][p_a][0])
-    return acoustic_plots.arrival_strips_figure(panels, rf"pulse speed by strips, $p_a = {p_a:.0e}$ (Fig. 9)")
+    return acoustic_plots.arrival_strips_figure(panels, f"pulse speed by strips, $p_a = {amplitude_label(p_a)}$ (Fig. 9)")
 
 
 def fig10(out):
