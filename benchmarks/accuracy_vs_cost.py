@@ -18,7 +18,8 @@ sigma_yy / sigma_xx at the strain; costs: atom-steps, wall time, bytes written.
 The error of a setting is taken against the most accurate one of its family
 (dt 1/200, Kn 2e5, 64^2 grains, rate x 1, every 0.0025 t_a in float64).
 DIR/results.json holds every setting, DIR/pareto.png the error against the wall
-time. Runs already in DIR are not made again.
+time of the compression and the replays (the packing, shared where it can be,
+is left out). Runs already in DIR are not made again.
 """
 
 import argparse
@@ -121,6 +122,12 @@ def measure(setting, out, strain, duration):
     }
 
 
+def wall_time(result):
+    """What a setting costs: its compression and replays; the packing is shared
+    by the settings that do not change it, so its preparation is left out."""
+    return result["seconds"]["biaxial"] + result["seconds"]["replays"]
+
+
 def errors(results):
     """Relative error of every quantity against the first (most accurate) setting of its family."""
     for family in {r["family"] for r in results}:
@@ -140,11 +147,11 @@ def pareto_plot(results, path):
     for ax, quantity in zip(axes, QUANTITIES):
         for k, family in enumerate(sorted({r["family"] for r in results})):
             members = [r for r in results if r["family"] == family][1:]  # the reference has no error
-            ax.loglog([sum(r["seconds"].values()) for r in members],
+            ax.loglog([wall_time(r) for r in members],
                       [max(r["errors"][quantity], 1e-6) for r in members], "o-", color=f"C{k}", label=family)
             for r in members:
-                ax.annotate(r["label"], (sum(r["seconds"].values()), max(r["errors"][quantity], 1e-6)), fontsize=6)
-        ax.set_xlabel("wall time (s)")
+                ax.annotate(r["label"], (wall_time(r), max(r["errors"][quantity], 1e-6)), fontsize=6)
+        ax.set_xlabel("wall time, compression and replays (s)")
         ax.set_ylabel(f"relative error of {quantity}")
     axes[0].legend(fontsize=7)
     fig.savefig(path, dpi=150)
@@ -177,7 +184,7 @@ def main():
         print(f"{r['family'] + ' ' + r['label']:22s} {r['c_undeformed']:8.4f} {r['c_deformed']:8.4f} "
               f"{r['sliding_contacts']:6.0f} {r['stress_ratio']:9.4f} {e['c_undeformed']:8.1e} {e['c_deformed']:8.1e} "
               f"{e['sliding_contacts']:8.1e} {e['stress_ratio']:8.1e} {r['atom_steps'] / 1e9:11.3f} "
-              f"{sum(r['seconds'].values()):7.1f} {r['bytes'] / 1e6:7.1f}")
+              f"{wall_time(r):7.1f} {r['bytes'] / 1e6:7.1f}")
 
 
 if __name__ == "__main__":

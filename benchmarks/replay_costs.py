@@ -64,7 +64,8 @@ def main():
               f"once: {b:.2f} s {runs(bare)}, overhead ratio {r / b:.3f} (goal <= 1.10)")
     if parallel:
         p, s = statistics.median(parallel), statistics.median(serial)
-        print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, one after the other {s:.2f} s {runs(serial)}, "
+        print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, "
+              f"one after the other {s:.2f} s {runs(serial)}, "
               f"speed-up {s / p:.2f} (goal >= 1.8)")
 
 

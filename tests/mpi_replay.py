@@ -1,4 +1,5 @@
-"""Run under mpiexec by test_sweep.py: one replay over all ranks (domain decomposition)."""
+"""Run under mpiexec by test_sweep.py: one replay over all ranks (domain decomposition),
+as `mpirun granacoustics replay` makes it: no communicator given, rank 0 writes."""
 
 import json
 import sys
@@ -9,6 +10,6 @@ from granacoustics.probes import Signal
 from granacoustics.replay import replay
 
 run, out = sys.argv[1], sys.argv[2]
-replay(run, Signal("delta", 1e-6), duration=0.3, out=out, checkpoint="ckpt_00002", comm=MPI.COMM_WORLD)
+replay(run, Signal("delta", 1e-6), duration=0.3, out=out, checkpoint="ckpt_00002")
 if MPI.COMM_WORLD.rank == 0:
     print(json.dumps({"ranks": MPI.COMM_WORLD.Get_size()}))

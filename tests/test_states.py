@@ -96,6 +96,33 @@ def test_state_and_replay_commands(run, tmp_path):
     assert read_recording(out)[1]["mu"] == 2.0
 
 
+def test_state_and_replay_commands_under_mpirun(run, tmp_path):
+    # rank 0 writes the restart, the entry and the recording; the other ranks only compute
+    import os
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    directory, _ = run
+    bin_dir = Path(sys.executable).parent
+    mpiexec = [shutil.which("mpiexec", path=os.path.dirname(sys.executable)), "-n", "2"]
+    made = subprocess.run([*mpiexec, str(bin_dir / "granacoustics"), "state", "--run", str(directory), "--name",
+                           "two_ranks", "--checkpoint", "ckpt_00002", "--radiate", "0.1"],
+                          capture_output=True, text=True, timeout=300)
+    assert made.returncode == 0, made.stderr
+    states = Catalog(directory, STATES)
+    assert [e["name"] for e in states.entries].count("two_ranks") == 1
+    states.verify(states.find(name="two_ranks"))
+    out = tmp_path / "two.h5"
+    replayed = subprocess.run([*mpiexec, str(bin_dir / "granacoustics"), "replay", "--run", str(directory),
+                               "--state", "two_ranks", "--duration", "0.2", "--out", str(out)],
+                              capture_output=True, text=True, timeout=300)
+    assert replayed.returncode == 0, replayed.stderr
+    data, attributes = read_recording(out)
+    assert attributes["complete"] and len(data["time"]) == 41
+
+
 def _add(directory, names, start):
     catalog = Catalog(directory, "parallel.json")  # read before any process has added
     start.wait()

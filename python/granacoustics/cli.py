@@ -115,7 +115,8 @@ def _replay(args):
     out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
                  strain=args.strain, state=args.state, record_interval=args.record_interval,
                  sliding_interval=args.sliding_interval, precision=args.precision, mu=args.mu)
-    print(out)
+    if _first_rank():
+        print(out)
     return 0
 
 
@@ -125,7 +126,8 @@ def _state(args):
     state = make_state(args.run_dir, args.name, checkpoint=args.checkpoint, strain=args.strain, gamma=args.gamma,
                        add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu,
                        state=args.state)
-    print(json.dumps(state, indent=1))
+    if _first_rank():
+        print(json.dumps(state, indent=1))
     return 0
 
 
@@ -138,9 +140,7 @@ def _sweep(args):
                   state=args.state, duration=args.duration, record_interval=args.record_interval,
                   sliding_interval=args.sliding_interval,
                   precision=args.precision, mu=args.mu)
-    from mpi4py import MPI
-
-    if MPI.COMM_WORLD.Get_rank() == 0:
+    if _first_rank():
         print("\n".join(str(p) for p in paths))
     return 0
 

@@ -117,7 +117,8 @@ def fig7(out):
                  "centre": band[np.argmin(np.abs(x[band] - np.median(x)))],
                  "near the left wall": band[np.argmin(x[band])]}
         columns[label] = (times, {row: v[:, k, 0] for row, k in picks.items()})
-    return acoustic_plots.perturbed_velocity_figure(columns, f"perturbed velocity, $p_a = {amplitude_label(p_a)}$ (Fig. 7)")
+    title = f"perturbed velocity, $p_a = {amplitude_label(p_a)}$ (Fig. 7)"
+    return acoustic_plots.perturbed_velocity_figure(columns, title)
 
 
 def _pulse_arrivals(out, mode, name, p_a):
@@ -146,7 +147,8 @@ def fig9(out):
         strip_x, strip_t = strip_arrivals(x, arrivals, strips_across(reference["initial_positions"],
                                                                       reference["diameters"]))
         panels[label] = (x, arrivals, strip_x, strip_t, measured[name][p_a][0])
-    return acoustic_plots.arrival_strips_figure(panels, f"pulse speed by strips, $p_a = {amplitude_label(p_a)}$ (Fig. 9)")
+    title = f"pulse speed by strips, $p_a = {amplitude_label(p_a)}$ (Fig. 9)"
+    return acoustic_plots.arrival_strips_figure(panels, title)
 
 
 def fig10(out):

@@ -66,7 +66,6 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
 
     # a replay counts its own time: step 0, time 0 at the checkpoint
     wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, 0, 0.0)
-    writer = comm is None or comm.Get_rank() == 0
     block = min(frames, FRAMES_PER_BLOCK)
     with Session(comm=comm) as session:
         if isinstance(wall_pressure, Expression):
@@ -98,7 +97,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "mu": variables["mu"], "lammps_version": session.version,
         }
         diameters = 2.0 * session.gather("radius", 1)[:, 0]
-        recording = Recording(out, positions, diameters, precision, attributes) if writer else None
+        recording = Recording(out, positions, diameters, precision, attributes) if session.writer else None
         walls = wall_state(session, "walls")["right"]
         velocity = session.gather("v", 3)[:, :2]
         start = (0.0, session.lmp.extract_variable("kinetic_energy"),

@@ -10,6 +10,8 @@ import math
 import re
 from pathlib import Path
 
+from mpi4py import MPI
+
 from .catalog import STATES, Catalog, sha256, write_atomically
 from .decks import deck_path
 from .params import ParameterError, check_number
@@ -80,7 +82,7 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
         check_number("stop_time", stop_time, low=0.0, low_open=True)
     if mu is not None:
         check_number("mu", mu, low=0.0)
-    states = Catalog(run, STATES)
+    states = Catalog(run, STATES, writer=MPI.COMM_WORLD.Get_rank() == 0)
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, checkpoint, strain, state)
@@ -116,10 +118,11 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
             session.run(math.ceil(radiate * t_a / dt), pre=False)
         path = run / "states" / f"{name}.restart"
         path.parent.mkdir(exist_ok=True)
-        write_atomically(path, lambda tmp: session.command("write_restart", tmp))
+        # write_restart is collective (under mpirun): rank 0 renames, hashes and enters it
+        write_atomically(path, lambda tmp: session.command("write_restart", tmp), commit=session.writer)
         walls = wall_state(session, "walls")
         states.add({
-            "name": name, "file": str(path.relative_to(run)), "sha256": sha256(path),
+            "name": name, "file": str(path.relative_to(run)), "sha256": sha256(path) if session.writer else None,
             "source": source["name"], "gamma": gamma, "add_strain": float(added), "stop_time": stop_time,
             "radiate": radiate, "strain_yy": source["strain_yy"] + float(added),
             "time": session.lmp.get_thermo("time"), "step": int(session.lmp.get_thermo("step")),
@@ -128,4 +131,5 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
             # what a replay of this state sets up: the imposed velocity now, the friction
             "variables": {"top_velocity": velocity, "mu": variables["mu"]},
         })
+        session.barrier()  # the state is entered before any rank returns
     return states.last
