@@ -113,8 +113,9 @@ def test_float32_recordings_cost_a_known_error(run, tmp_path):
     assert 0.0 < error < 1e-7  # float32 rounding: 2^-24 = 6e-8
 
 
-def test_an_unfinished_recording_says_so(tmp_path):
-    recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3))
+@pytest.mark.parametrize("frames", [None, 5])  # growing, or laid out for 5 frames
+def test_an_unfinished_recording_says_so(tmp_path, frames):
+    recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=frames)
     recording.append(np.ones((3, 2)), time=0.0, sliding_contacts=0, contacts=2, kinetic_energy=0.0,
                      right_wall_position=1.0, right_wall_velocity=0.0, right_wall_force=1.0)
     recording.file.close()  # as if killed: never finished

@@ -2,7 +2,10 @@
 every record interval, with M_s, E and the right wall; written as they go.
 
 The file says whether it is complete (attribute `complete`), so a replay that
-was killed leaves a readable file that says it is not.
+was killed leaves a readable file that says it is not. The frames written are
+as many as the rows of `time`: a recording that knows how many frames it will
+hold lays the velocities out contiguously (half the writing time of chunks),
+and the rows after the last written one are not data.
 """
 
 import json
@@ -20,7 +23,7 @@ UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energ
 
 
 class Recording:
-    def __init__(self, path, positions, diameters, precision="float64", attributes=None):
+    def __init__(self, path, positions, diameters, precision="float64", attributes=None, frames=None):
         if precision not in PRECISIONS:
             raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
         n = len(positions)
@@ -31,10 +34,14 @@ class Recording:
             self.file.attrs[key] = value if isinstance(value, (str, int, float)) else json.dumps(value)
         self.file["initial_positions"] = np.asarray(positions, dtype="f8")
         self.file["diameters"] = np.asarray(diameters, dtype="f8")
-        frames_per_chunk = max(1, CHUNK_BYTES // (2 * n * dtype.itemsize))
+        if frames is None:
+            frames_per_chunk = max(1, CHUNK_BYTES // (2 * n * dtype.itemsize))
+            velocity = self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2),
+                                                chunks=(frames_per_chunk, n, 2), dtype=dtype)
+        else:
+            velocity = self.file.create_dataset("velocity", shape=(frames, n, 2), dtype=dtype)
         # handles kept: looking a dataset up by name costs more than writing a block of frames
-        self.datasets = {"velocity": self.file.create_dataset(
-            "velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(frames_per_chunk, n, 2), dtype=dtype)}
+        self.datasets = {"velocity": velocity}
         for name in SCALARS + SLIDING:
             self.datasets[name] = self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,),
                                                            dtype="f8")
@@ -49,7 +56,8 @@ class Recording:
             velocity = velocity[None]
         k, m = len(self.datasets["time"]), len(velocity)
         for name, values in (("velocity", velocity), *((name, np.atleast_1d(scalars[name])) for name in SCALARS)):
-            self.datasets[name].resize(k + m, axis=0)
+            if self.datasets[name].maxshape[0] is None:
+                self.datasets[name].resize(k + m, axis=0)
             self.datasets[name][k:k + m] = values
         self.file.flush()
 
@@ -70,9 +78,9 @@ class Recording:
 def read_recording(path):
     """Datasets and attributes of a recording; velocity as float64."""
     with h5py.File(path, "r") as f:
-        data = {name: f[name][:] for name in f}
+        data = {name: f[name][:] for name in f if name != "velocity"}
+        data["velocity"] = f["velocity"][: len(data["time"])].astype("f8")
         attributes = dict(f.attrs)
-    data["velocity"] = data["velocity"].astype("f8")
     return data, attributes
 
 
