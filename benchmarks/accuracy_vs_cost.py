@@ -8,7 +8,7 @@ Around a base setting (the paper's scene with `grains` grains, the strain rate
 times `rate_factor`), one parameter at a time takes each value of its family:
     dt         timestep / t_c = 1/10, 1/20, 1/50, 1/100, 1/200
     kn         Kn / p* = 2000, 2e4, 2e5 (results in t_a and v_a, as Fig. 13)
-    grains     16^2, 24^2, 32^2, 48^2, 64^2
+    grains     16x16, 24x24, 32x32, 48x48, 64x64
     rate       the paper's strain rate x 1, 3, 10, 30, 100
     recording  every 0.0025, 0.005, 0.01, 0.02 t_a in float64, and 0.005 t_a in float32
 For each: prepare, compress to `strain`, replay the packing (undeformed) and the
@@ -16,14 +16,17 @@ last checkpoint (deformed) with delta pulses of +-1e-6; measured: the pulse
 speed c / v_a of both (mean of the two signs, strip method), M_s and
 sigma_yy / sigma_xx at the strain; costs: atom-steps, wall time, bytes written.
 The error of a setting is taken against the most accurate one of its family
-(dt 1/200, Kn 2e5, 64^2 grains, rate x 1, every 0.0025 t_a in float64).
+(dt 1/200, Kn 2e5, 64x64 grains, rate x 1, every 0.0025 t_a in float64).
 DIR/results.json holds every setting, DIR/pareto.png the error against the wall
 time of the compression and the replays (the packing, shared where it can be,
-is left out). Runs already in DIR are not made again.
+is left out). A setting measured once (DIR/NAME/result.json) is not measured
+again; one that was interrupted is measured again from the start.
 """
 
 import argparse
 import json
+import re
+import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,7 +34,6 @@ from pathlib import Path
 import numpy as np
 
 from granacoustics.biaxial import SERIES, biaxial
-from granacoustics.catalog import Catalog
 from granacoustics.paper import sweep_speeds
 from granacoustics.prepare import SUMMARY, prepare
 from granacoustics.scene import load_scene
@@ -52,7 +54,8 @@ class Setting:
 
     @property
     def name(self):
-        return f"{self.family}_{self.label}".replace("/", "_").replace(" ", "_")
+        # a directory LAMMPS can be given: letters, digits and _ . + - only
+        return re.sub(r"[^A-Za-z0-9_.+-]", "_", f"{self.family}_{self.label}")
 
 
 def families(grains, rate_factor, quick):
@@ -72,7 +75,7 @@ def families(grains, rate_factor, quick):
     return {
         "dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (200, 100, 50, 20, 10)],
         "kn": [at("kn", f"{kn:g}", contact={"kn_over_p": kn}) for kn in (2e5, 2e4, 2000.0)],
-        "grains": [at("grains", f"{n}^2", grains=n * n) for n in (64, 48, 32, 24, 16)],
+        "grains": [at("grains", f"{n}x{n}", grains=n * n) for n in (64, 48, 32, 24, 16)],
         "rate": [at("rate", f"x{f:g}", rate=2e-5 * f) for f in (1, 3, 10, 30, 100)],
         "recording": [at("recording", f"{r:g}", record_interval=r) for r in (0.0025, 0.005, 0.01, 0.02)]
         + [at("recording", "0.005 float32", record_interval=0.005, precision="float32")],
@@ -85,9 +88,14 @@ def bytes_under(*directories):
 
 
 def measure(setting, out, strain, duration):
-    """The quantities and costs of one setting (its runs in out/NAME, reused if there)."""
-    scene = load_scene(overrides=setting.overrides)
+    """The quantities and costs of one setting, kept in out/NAME/result.json: a
+    setting measured once is not measured again (its costs were taken then)."""
     directory = out / setting.name
+    kept = directory / "result.json"
+    if kept.exists():
+        return json.loads(kept.read_text())
+    shutil.rmtree(directory, ignore_errors=True)  # an interrupted setting: its costs start again
+    scene = load_scene(overrides=setting.overrides)
     # one packing for the settings that do not change it (timestep, rate, recording): their
     # differences are then the integration's, not one packing's against another's
     unchanged = {"contact": {"kn_over_p": scene.contact.kn_over_p}, "grains": {"n_grains": scene.grains.n_grains}}
@@ -99,9 +107,7 @@ def measure(setting, out, strain, duration):
         prepare(load_scene(overrides=unchanged), packing, quiet=True)
     seconds["prepare"] = time.perf_counter() - start
     start = time.perf_counter()
-    catalog = Catalog(run)
-    if catalog.last is None or catalog.last["strain_yy"] < strain:
-        catalog = biaxial(scene, packing, run, resume=catalog.last is not None, quiet=True, max_strain=strain)
+    catalog = biaxial(scene, packing, run, quiet=True, max_strain=strain)
     seconds["biaxial"] = time.perf_counter() - start
     series = read_series(run / SERIES)[0]
     options = dict(duration=duration, record_interval=setting.record_interval, precision=setting.precision)
@@ -113,13 +119,15 @@ def measure(setting, out, strain, duration):
     seconds["replays"] = time.perf_counter() - start
     replay_steps = round(duration * scene.acoustic_time / scene.law.timestep)
     steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * replay_steps  # two sweeps of three
-    return {
+    result = {
         "family": setting.family, "label": setting.label,
         "c_undeformed": speeds["undeformed"], "c_deformed": speeds["deformed"],
         "sliding_contacts": float(catalog.last["sliding_contacts"]),
         "stress_ratio": float(series["stress_yy_walls"][-1] / series["stress_xx_walls"][-1]),
         "atom_steps": steps * scene.grains.n_grains, "seconds": seconds, "bytes": bytes_under(directory, packing),
     }
+    kept.write_text(json.dumps(result, indent=1))
+    return result
 
 
 def wall_time(result):
