@@ -1,6 +1,8 @@
 """What replays cost: recording every grain's velocity, and running a sweep in parallel.
 
     .venv/bin/python benchmarks/replay_costs.py --run RUN [--checkpoint ckpt_00001] [--duration 3] [--repeats 3]
+        [--measure recording|sweep|both]
+    .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/replay_costs.py --run RUN --measure recording
 
 RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
@@ -10,6 +12,8 @@ RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
   goal >= 1.8. The spawned worker is kept between sweeps (as in any process that
   runs several): the first parallel sweep pays its start-up, the list shows it.
+Under mpiexec each replay runs over all the ranks (domain decomposition), as
+`mpirun granacoustics replay` does; only the recording overhead is measured.
 """
 
 import argparse
@@ -17,6 +21,8 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+
+from mpi4py import MPI
 
 from granacoustics.probes import Signal
 from granacoustics.replay import replay
@@ -43,6 +49,9 @@ def main():
     parser.add_argument("--measure", choices=("recording", "sweep", "both"), default="both",
                         help="recording alone takes one core, the sweep two")
     args = parser.parse_args()
+    ranks = MPI.COMM_WORLD.Get_size()
+    if ranks > 1 and args.measure != "recording":
+        parser.error(f"under mpiexec ({ranks} ranks) only --measure recording: a sweep spreads its own processes")
     options = dict(checkpoint=args.checkpoint, duration=args.duration)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -57,7 +66,10 @@ def main():
         for k in range(args.repeats if args.measure != "recording" else 0):
             parallel.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"p{k}", workers=2, **options)))
             serial.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"s{k}", workers=1, **options)))
-    print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}), median of {args.repeats}")
+    if MPI.COMM_WORLD.Get_rank() > 0:
+        return
+    print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}) on {ranks} rank(s), "
+          f"median of {args.repeats}")
     if recorded:
         r, b = statistics.median(recorded), statistics.median(bare)
         print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s {runs(recorded)}, "

@@ -173,6 +173,8 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                     reference = x
                     name = f"ckpt_{len(catalog.entries) + 1:05d}"
                     path = checkpoints / f"{name}.restart"
+                    if series is not None:
+                        series.commit()  # the rows up to the checkpoint are on disk before it
                     # write_restart is collective; the writer renames the file and hashes it
                     write_atomically(path, lambda tmp: session.command("write_restart", tmp), commit=writer)
                     state = wall_state(session, "walls")

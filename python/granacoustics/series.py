@@ -1,7 +1,10 @@
 """Time series in HDF5, appended as a run goes and readable after a crash.
 
-Each column is a resizable, chunked float64 dataset; every append is flushed.
-The file's attributes hold the units, the scene (TOML) and the LAMMPS version.
+Each column is a resizable, chunked float64 dataset. Rows are kept in memory
+until `commit` (a driver commits at each checkpoint: rows after the last one are
+dropped on resuming anyway) and on closing; each commit is one write per column
+and a flush. The file's attributes hold the units, the scene (TOML) and the
+LAMMPS version.
 """
 
 import h5py
@@ -19,20 +22,29 @@ class Series:
                     self.file[name].attrs["units"] = units[name]
         # handles kept: a lookup by name costs more than the write (10 ms a row for 17 columns)
         self.datasets = {name: self.file[name] for name in self.columns}
+        self.rows = []
         self.file.flush()
 
     def __len__(self):
-        return len(self.datasets[self.columns[0]])
+        return len(self.datasets[self.columns[0]]) + len(self.rows)
 
     def append(self, row):
-        n = len(self)
+        self.rows.append(row)
+
+    def commit(self):
+        """Write the rows appended since the last commit (3.6 ms a row written one by one)."""
+        if not self.rows:
+            return
+        n = len(self.datasets[self.columns[0]])
         for name, dataset in self.datasets.items():
-            dataset.resize((n + 1,))
-            dataset[n] = row[name]
+            dataset.resize((n + len(self.rows),))
+            dataset[n:] = [row[name] for row in self.rows]
+        self.rows = []
         self.file.flush()
 
     def truncate_after(self, step):
         """Drop the rows after `step` (resuming from the checkpoint at that step)."""
+        self.commit()
         steps = self.datasets["step"][:]
         keep = int(np.searchsorted(steps, step, side="right"))
         for dataset in self.datasets.values():
@@ -40,6 +52,7 @@ class Series:
         self.file.flush()
 
     def close(self):
+        self.commit()
         self.file.close()
 
     def __enter__(self):
