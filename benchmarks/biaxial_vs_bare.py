@@ -2,10 +2,16 @@
 
     .venv/bin/python benchmarks/biaxial_vs_bare.py [--grains 1024] [--steps 40000] [--repeats 3]
     .venv/bin/python benchmarks/biaxial_vs_bare.py --full --packing DIR [--segments 10] [--keep RUN]
+    .venv/bin/python benchmarks/biaxial_vs_bare.py --states RUN --packing DIR [--segments 5] [--steps 40000]
 
 --full: ours compresses to 1 % in --segments parts, each followed by bare
-LAMMPS for a tenth of its steps on the same core, so that every ratio is taken
-under the same load; the median and the whole-run ratio are printed.
+LAMMPS for a tenth of its steps on the same core, from the checkpoint where
+ours stopped, so that every ratio is taken under the same load and on the same
+state of the packing (a packing at 1 % strain costs 13 % more per step than at
+rest, in bare LAMMPS too); the median and the whole-run ratio are printed.
+--states RUN: the same comparison on checkpoints of a kept run, without making
+the run again: at each of --segments checkpoints spread over it, ours resumes
+for --steps and bare runs as long from the same checkpoint, --repeats times.
 
 Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
 walls, sliding-contact count, Python records and strain regression between
@@ -20,6 +26,7 @@ to 1 % strain extrapolated from ours.
 
 import argparse
 import json
+import shutil
 import statistics
 import tempfile
 import time
@@ -33,19 +40,20 @@ from granacoustics.series import read_series
 from granacoustics.session import Session
 
 
-def bare_run(scene, packing_dir, steps):
+def bare_run(scene, packing_dir, steps, state=None):
     """Seconds per step of the packing under LAMMPS alone: fixed `fix wall/gran` planes
     where the walls are, each with the contact law of that wall (the absorbing ones
     soft and damped, as the packing was made: with the grains' law on every wall it
-    is not at rest and comes apart), no pressure, no motion, no records."""
+    is not at rest and comes apart), no pressure, no motion, no records.
+    state: (restart file, walls) of a checkpoint to start from instead of the packing."""
     law = scene.law
-    walls = json.loads((packing_dir / SUMMARY).read_text())["walls"]
-    v = setup_variables(scene, packing_dir / PACKING, walls, "compression")
+    restart, walls = state or (packing_dir / PACKING, json.loads((packing_dir / SUMMARY).read_text())["walls"])
+    v = setup_variables(scene, restart, walls, "compression")
     planes = {"left": ("xplane", walls["left"], "NULL"), "right": ("xplane", "NULL", walls["right"]),
               "bottom": ("yplane", walls["bottom"], "NULL"), "top": ("yplane", "NULL", walls["top"])}
     with Session() as session:
         session.commands(
-            ("read_restart", packing_dir / PACKING),
+            ("read_restart", restart),
             ("comm_modify", "vel", "yes"),
             ("pair_style", "granular"),
             ("pair_coeff", "*", "*", "hooke", law.kn, law.gamma_n, "tangential", "linear_history",
@@ -94,10 +102,42 @@ def full_compression(scene, packing_dir, run_dir, strain, segments, bare_fractio
         steps = int(catalog.last["step"] - begin)
         if steps == 0:
             continue  # a part a kept run had done already
-        parts.append((elapsed, steps, bare_run(scene, packing_dir, max(1000, round(bare_fraction * steps)))))
+        # bare from where ours stopped: a deformed packing costs more per step than the packing at rest
+        state = (run_dir / catalog.last["file"], catalog.last["walls"])
+        parts.append((elapsed, steps, bare_run(scene, packing_dir, max(1000, round(bare_fraction * steps)), state)))
         print(f"part {k}/{segments}: ours {1e9 * elapsed / steps / scene.grains.n_grains:.0f}, bare "
               f"{1e9 * parts[-1][2] / scene.grains.n_grains:.0f} ns per atom-step", flush=True)
     return parts
+
+
+def state_pairs(scene, packing_dir, run_dir, segments, steps, repeats):
+    """(checkpoint, ours' seconds per step, bare's) at `segments` checkpoints of a kept
+    run: ours resumes a copy of the run cut at the checkpoint, for about `steps`."""
+    entries = Catalog(run_dir).entries
+    chosen = [entries[round(k * (len(entries) - 1) / max(1, segments - 1))] for k in range(segments)]
+    strain_per_step = scene.biaxial.strain_rate * scene.law.timestep
+    pairs = []
+    for entry in chosen:
+        ours, bare = [], []
+        for _ in range(repeats):
+            with tempfile.TemporaryDirectory() as tmp:
+                copy = Path(tmp) / "run"
+                (copy / "checkpoints").mkdir(parents=True)
+                for name in ("scene.toml", "biaxial.vars.lmp", SERIES):
+                    shutil.copy(run_dir / name, copy / name)
+                shutil.copy(run_dir / entry["file"], copy / entry["file"])
+                cut = entries[: entries.index(entry) + 1]
+                (copy / "catalog.json").write_text(json.dumps({"checkpoints": cut}))
+                start = time.perf_counter()
+                catalog = biaxial(scene, packing_dir, copy, quiet=True, resume=True,
+                                  max_strain=entry["strain_yy"] + steps * strain_per_step)
+                ours.append((time.perf_counter() - start) / (catalog.last["step"] - entry["step"]))
+            bare.append(bare_run(scene, packing_dir, steps, (run_dir / entry["file"], entry["walls"])))
+        pairs.append((entry, statistics.median(ours), statistics.median(bare)))
+        n = scene.grains.n_grains
+        print(f"{entry['name']} (strain {entry['strain_yy']:.2e}): ours {1e9 * pairs[-1][1] / n:.0f}, "
+              f"bare {1e9 * pairs[-1][2] / n:.0f} ns per atom-step", flush=True)
+    return pairs
 
 
 def main():
@@ -113,12 +153,18 @@ def main():
     parser.add_argument("--strain", type=float, default=0.01, help="with --full: the strain to reach")
     parser.add_argument("--bare-fraction", type=float, default=0.1)
     parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory (resumed if there)")
+    parser.add_argument("--states", type=Path, help="a kept run: compare on --segments of its checkpoints")
     args = parser.parse_args()
     scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
     with tempfile.TemporaryDirectory() as tmp:
         packing_dir = args.packing or Path(tmp) / "packing"
         if not (packing_dir / PACKING).exists():
             prepare(scene, packing_dir, quiet=True)
+        if args.states:
+            pairs = state_pairs(scene, packing_dir, args.states, args.segments, args.steps, args.repeats)
+            print(f"ratio ours / bare on the same checkpoints, median: "
+                  f"{statistics.median(o / b for _, o, b in pairs):.3f} (goal <= 1.15)")
+            return
         if args.full:
             parts = full_compression(scene, packing_dir, args.keep or Path(tmp) / "run", args.strain, args.segments,
                                      args.bare_fraction)
