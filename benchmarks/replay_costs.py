@@ -7,8 +7,10 @@
 RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
 - recording overhead: a replay of `duration` t_a recording velocities, energy and
-  wall every 0.005 t_a and M_s every 0.05 t_a, against the same replay recording
-  once at the end; goal <= 1.10;
+  wall every 0.005 t_a, against the same replay recording once at the end; goal
+  <= 1.10. And the same with M_s counted every --sliding-interval t_a (a count is
+  a pass over all contacts through the pair style, dearer than a step): what the
+  counts add, apart;
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
   goal >= 1.8. The spawned worker is kept between sweeps (as in any process that
   runs several): the first parallel sweep pays its start-up, the list shows it.
@@ -30,7 +32,7 @@ from granacoustics.sweep import sweep
 
 
 def runs(times):
-    return "[" + ", ".join(f"{t:.2f}" for t in times) + "]"
+    return "[" + ", ".join(f"{t:.3f}" for t in times) + "]"
 
 
 def timed(function):
@@ -55,10 +57,12 @@ def main():
     options = dict(checkpoint=args.checkpoint, duration=args.duration)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        recorded, bare, parallel, serial = [], [], [], []
+        recorded, counted, bare, parallel, serial = [], [], [], [], []
         for k in range(args.repeats if args.measure != "sweep" else 0):
             recorded.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5",
-                                                 sliding_interval=args.sliding_interval, **options)))
+                                                 sliding_interval=args.duration, **options)))
+            counted.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"c{k}.h5",
+                                                sliding_interval=args.sliding_interval, **options)))
             bare.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"b{k}.h5",
                                              record_interval=args.duration, sliding_interval=args.duration,
                                              **options)))
@@ -71,9 +75,10 @@ def main():
     print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}) on {ranks} rank(s), "
           f"median of {args.repeats}")
     if recorded:
-        r, b = statistics.median(recorded), statistics.median(bare)
-        print(f"recording every 0.005 t_a (M_s every {args.sliding_interval} t_a): {r:.2f} s {runs(recorded)}, "
-              f"once: {b:.2f} s {runs(bare)}, overhead ratio {r / b:.3f} (goal <= 1.10)")
+        r, c, b = statistics.median(recorded), statistics.median(counted), statistics.median(bare)
+        print(f"recording every 0.005 t_a: {r:.3f} s {runs(recorded)}, once: {b:.3f} s {runs(bare)}, "
+              f"overhead ratio {r / b:.3f} (goal <= 1.10)")
+        print(f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}")
     if parallel:
         p, s = statistics.median(parallel), statistics.median(serial)
         print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, "

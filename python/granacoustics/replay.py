@@ -110,11 +110,12 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         while done < frames:
             m = min(block, frames - done)
             session.run(m * every, pre=False)
-            # every rank takes part in the gathers; rank 0 writes
-            buffer = session.gather_fix("frames", 2 * block)[:, : 2 * m]
+            # every rank sends its grains' frames; rank 0 writes
+            buffer = session.gather_fix("frames")
             done += m
             if recording is None:
                 continue
+            buffer = buffer[:, : 2 * m]
             steps = every * np.arange(done - m + 1, done + 1)
             # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
             kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T

@@ -19,7 +19,7 @@ from mpi4py import MPI
 import lammps  # noqa: E402
 import numpy as np  # noqa: E402
 from lammps import (  # noqa: E402
-    LMP_SIZE_COLS, LMP_STYLE_GLOBAL, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR,
+    LMP_SIZE_COLS, LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR,
 )
 
 from ._plugin import plugin_path  # noqa: E402
@@ -183,9 +183,28 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
-    def gather_fix(self, fix_id, columns):
-        """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns) array."""
-        return _rows(self.lmp.gather(f"f_{fix_id}", 1, columns), columns)
+    def gather_fix(self, fix_id):
+        """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns)
+        array on the writing rank, None on the others: sent to rank 0 alone (LAMMPS's
+        own gather sums a full copy on every rank: 3-4 ms for 200 frames of 1024
+        grains where this takes 0.5-0.8)."""
+        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_SIZE_COLS)
+        local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
+        local = np.empty((0, columns)) if local is None else np.ascontiguousarray(local)
+        # extract_atom's array runs on into the ghost atoms
+        ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
+        if self.comm.Get_size() > 1:
+            counts = self.comm.gather(len(ids), root=0)
+            every_id = np.empty(sum(counts), dtype=np.int64) if self.writer else None
+            values = np.empty((sum(counts), columns)) if self.writer else None
+            self.comm.Gatherv(ids, (every_id, counts) if self.writer else None, root=0)
+            self.comm.Gatherv(local, (values, [c * columns for c in counts]) if self.writer else None, root=0)
+            ids, local = every_id, values
+        if not self.writer:
+            return None
+        ordered = np.empty_like(local)
+        ordered[ids - 1] = local
+        return ordered
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""
