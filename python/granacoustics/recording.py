@@ -9,6 +9,7 @@ and the rows after the last written one are not data.
 """
 
 import json
+from concurrent.futures import ThreadPoolExecutor
 
 import h5py
 import numpy as np
@@ -23,7 +24,12 @@ UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energ
 
 
 class Recording:
-    def __init__(self, path, positions, diameters, precision="float64", attributes=None, frames=None):
+    """background: appends are written by a thread of their own, in order, while the
+    caller goes on (a replay's LAMMPS runs the next block meanwhile: the ctypes call
+    releases the GIL); a failed write is raised at the next append or at finish."""
+
+    def __init__(self, path, positions, diameters, precision="float64", attributes=None, frames=None,
+                 background=False):
         if precision not in PRECISIONS:
             raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
         n = len(positions)
@@ -48,9 +54,27 @@ class Recording:
         for name, unit in UNITS.items():
             self.file[name].attrs["units"] = unit
         self.file.flush()
+        self.writes = ThreadPoolExecutor(max_workers=1) if background else None
+        self.pending = []
+
+    def _submit(self, write, *args, **kwargs):
+        if self.writes is None:
+            return write(*args, **kwargs)
+        for done in [f for f in self.pending if f.done()]:
+            self.pending.remove(done)
+            done.result()
+        self.pending.append(self.writes.submit(write, *args, **kwargs))
 
     def append(self, velocity, **scalars):
-        """Frames: velocity (frames, N, 2), each scalar (frames,); or one frame, (N, 2) and numbers."""
+        """Frames: velocity (frames, N, 2), each scalar (frames,); or one frame, (N, 2) and numbers.
+        The arrays must not change until written (background)."""
+        self._submit(self._append, velocity, **scalars)
+
+    def append_sliding(self, times, sliding, contacts):
+        """Counts of sliding contacts M_s and of contacts, at their own times."""
+        self._submit(self._append_sliding, times, sliding, contacts)
+
+    def _append(self, velocity, **scalars):
         velocity = np.asarray(velocity)
         if velocity.ndim == 2:
             velocity = velocity[None]
@@ -61,8 +85,7 @@ class Recording:
             self.datasets[name][k:k + m] = values
         self.file.flush()
 
-    def append_sliding(self, times, sliding, contacts):
-        """Counts of sliding contacts M_s and of contacts, at their own times."""
+    def _append_sliding(self, times, sliding, contacts):
         for name, values in zip(SLIDING, (times, sliding, contacts)):
             values = np.atleast_1d(values)
             k = len(self.datasets[name])
@@ -71,6 +94,10 @@ class Recording:
         self.file.flush()
 
     def finish(self):
+        if self.writes is not None:
+            self.writes.shutdown(wait=True)
+            for write in self.pending:
+                write.result()
         self.file.attrs["complete"] = True
         self.file.close()
 

@@ -97,7 +97,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "mu": variables["mu"], "lammps_version": session.version,
         }
         diameters = 2.0 * session.gather("radius", 1)[:, 0]
-        recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1)
+        # written in the background while LAMMPS runs the next block
+        recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
                      if session.writer else None)
         walls = wall_state(session, "walls")["right"]
         velocity = session.gather("v", 3)[:, :2]
