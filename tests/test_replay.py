@@ -125,6 +125,17 @@ def test_an_unfinished_recording_says_so(tmp_path, frames):
         assert f["velocity"].attrs["units"] == "L*/t*"
 
 
+def test_a_failed_write_in_the_background_is_raised(tmp_path):
+    recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=5, background=True)
+    recording.append(np.ones((3, 2)), time=0.0, kinetic_energy=0.0, right_wall_position=1.0,
+                     right_wall_velocity=0.0, right_wall_force=1.0)
+    recording.append(np.ones((4, 2)), time=1.0, kinetic_energy=0.0, right_wall_position=1.0,  # 4 grains, not 3
+                     right_wall_velocity=0.0, right_wall_force=1.0)
+    with pytest.raises(TypeError, match="broadcast"):
+        recording.finish()
+    assert not read_recording(tmp_path / "r.h5")[1]["complete"]
+
+
 def test_the_wavelet_is_the_papers_fourth_derivative_of_a_gaussian():
     assert wavelet(0.0) == 3.0
     for root in (math.sqrt(3 - math.sqrt(6)), math.sqrt(3 + math.sqrt(6))):

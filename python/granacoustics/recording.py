@@ -94,12 +94,15 @@ class Recording:
         self.file.flush()
 
     def finish(self):
-        if self.writes is not None:
-            self.writes.shutdown(wait=True)
-            for write in self.pending:
-                write.result()
-        self.file.attrs["complete"] = True
-        self.file.close()
+        """Mark the recording complete once every write has succeeded; close it in any case."""
+        try:
+            if self.writes is not None:
+                self.writes.shutdown(wait=True)
+                for write in self.pending:
+                    write.result()
+            self.file.attrs["complete"] = True
+        finally:
+            self.file.close()
 
 
 def read_recording(path):
