@@ -203,7 +203,7 @@ class Session:
         if not self.writer:
             return None
         ordered = np.empty_like(local)
-        ordered[ids - 1] = local
+        ordered[ids - 1] = local  # IDs 1 .. N, as LAMMPS's own gather requires
         return ordered
 
     def gather_compute(self, compute_id, columns=1):
