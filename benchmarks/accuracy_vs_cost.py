@@ -17,7 +17,8 @@ speed c / v_a of both (mean of the two signs, strip method), M_s and
 sigma_yy / sigma_xx at the strain; costs: atom-steps, wall time, bytes written.
 The error of a setting is taken against the most accurate one of its family
 (dt 1/200, Kn 2e5, 64x64 grains, rate x 1, every 0.0025 t_a in float64).
-DIR/results.json holds every setting, DIR/pareto.png the error against the wall
+DIR/results.json holds every setting, DIR/table.md the table (also printed),
+DIR/pareto.png the error against the wall
 time of the compression and the replays (the packing, shared where it can be,
 is left out). A setting measured once (DIR/NAME/result.json) is not measured
 again; one that was interrupted is measured again from the start.
@@ -185,14 +186,23 @@ def main():
     errors(results)
     (args.out / "results.json").write_text(json.dumps(results, indent=1))
     pareto_plot(results, args.out / "pareto.png")
-    print(f"{'setting':22s} {'c_u/v_a':>8s} {'c_d/v_a':>8s} {'M_s':>6s} {'s_yy/s_xx':>9s} "
-          f"{'err c_u':>8s} {'err c_d':>8s} {'err M_s':>8s} {'err s':>8s} {'Gatom-steps':>11s} {'s':>7s} {'MB':>7s}")
+    table = markdown_table(results)
+    (args.out / "table.md").write_text(table)
+    print(table)
+
+
+def markdown_table(results):
+    """Every setting's quantities, errors against its family's reference, and costs."""
+    lines = ["| setting | c/v_a undeformed | c/v_a deformed | M_s | s_yy/s_xx | error c undef. | error c def. "
+             "| error M_s | error s_yy/s_xx | atom-steps | wall time (s) | MB written |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         e = r["errors"]
-        print(f"{r['family'] + ' ' + r['label']:22s} {r['c_undeformed']:8.4f} {r['c_deformed']:8.4f} "
-              f"{r['sliding_contacts']:6.0f} {r['stress_ratio']:9.4f} {e['c_undeformed']:8.1e} {e['c_deformed']:8.1e} "
-              f"{e['sliding_contacts']:8.1e} {e['stress_ratio']:8.1e} {r['atom_steps'] / 1e9:11.3f} "
-              f"{wall_time(r):7.1f} {r['bytes'] / 1e6:7.1f}")
+        lines.append(f"| {r['family']} {r['label']} | {r['c_undeformed']:.4f} | {r['c_deformed']:.4f} "
+                     f"| {r['sliding_contacts']:.0f} | {r['stress_ratio']:.4f} | {e['c_undeformed']:.1e} "
+                     f"| {e['c_deformed']:.1e} | {e['sliding_contacts']:.1e} | {e['stress_ratio']:.1e} "
+                     f"| {r['atom_steps']:.3g} | {wall_time(r):.1f} | {r['bytes'] / 1e6:.1f} |")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
