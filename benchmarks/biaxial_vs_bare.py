@@ -155,7 +155,9 @@ def main():
     parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory (resumed if there)")
     parser.add_argument("--states", type=Path, help="a kept run: compare on --segments of its checkpoints")
     args = parser.parse_args()
-    scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
+    # a kept run resumes only with its own scene
+    scene = load_scene(args.states / "scene.toml") if args.states else load_scene(
+        overrides={"grains": {"n_grains": args.grains}})
     with tempfile.TemporaryDirectory() as tmp:
         packing_dir = args.packing or Path(tmp) / "packing"
         if not (packing_dir / PACKING).exists():

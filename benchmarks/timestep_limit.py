@@ -1,8 +1,8 @@
 """Where a packing blows up against the validator's timestep limit.
 
-    .venv/bin/python benchmarks/timestep_limit.py --run RUN [--checkpoint ckpt_00002]
+    .venv/bin/python benchmarks/timestep_limit.py --run RUN [--factors 1.0,1.1,1.2,1.3,1.5]
 
-RUN is a biaxial run. The checkpoint is stepped at multiples of the scene's
+RUN is a biaxial run. Its checkpoint ckpt_00002 is stepped at multiples of the scene's
 stable_timestep (the validator bypassed) for 100 contact times; printed: the
 largest kinetic energy over that time relative to the start.
 """

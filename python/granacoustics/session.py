@@ -231,19 +231,20 @@ class Session:
     def local_array(self, compute_id):
         """The local data of a compute on this rank as an (rows, columns) array;
         a compute of one value has one column."""
-        columns = self.lmp.extract_compute(compute_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
-        kind = LMP_TYPE_ARRAY if columns else LMP_TYPE_VECTOR
-        data = self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_LOCAL, kind)
+        return self._local(self.lmp.extract_compute, self.lmp.numpy.extract_compute, compute_id)
+
+    def fix_rows(self, fix_id):
+        """The local data of a fix on this rank, as local_array (fix record/scalars:
+        its rows on rank 0, none elsewhere)."""
+        return self._local(self.lmp.extract_fix, self.lmp.numpy.extract_fix, fix_id)
+
+    @staticmethod
+    def _local(size_of, extract, source_id):
+        columns = size_of(source_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
+        data = extract(source_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY if columns else LMP_TYPE_VECTOR)
         if data is None:
             return np.empty((0, max(columns, 1)))
         return np.array(data).reshape(len(data), max(columns, 1))
-
-    def fix_rows(self, fix_id):
-        """The local array of a fix on this rank (fix record/scalars: its rows on
-        rank 0, none elsewhere) as a copy."""
-        data = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY)
-        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
-        return np.empty((0, columns)) if data is None else np.array(data)
 
     @property
     def writer(self):
