@@ -4,8 +4,8 @@ every record interval, with M_s, E and the right wall; written as they go.
 The file says whether it is complete (attribute `complete`), so a replay that
 was killed leaves a readable file that says it is not. The frames written are
 as many as the rows of `time`: a recording that knows how many frames it will
-hold lays the velocities out contiguously (half the writing time of chunks),
-and the rows after the last written one are not data.
+hold lays the velocities out contiguously (half the writing time of chunks in
+a scratch measurement), and the rows after the last written one are not data.
 """
 
 import json

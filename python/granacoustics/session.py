@@ -187,7 +187,7 @@ class Session:
         """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns)
         array on the writing rank, None on the others: sent to rank 0 alone (LAMMPS's
         own gather sums a full copy on every rank: 3-4 ms for 200 frames of 1024
-        grains where this takes 0.5-0.8)."""
+        grains where this takes 0.5-0.8, in a scratch measurement)."""
         columns = self.lmp.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_SIZE_COLS)
         local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
         local = np.empty((0, columns)) if local is None else np.ascontiguousarray(local)
