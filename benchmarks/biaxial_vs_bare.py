@@ -16,7 +16,7 @@ for --steps and bare runs as long from the same checkpoint, --repeats times.
 Ours: `granacoustics biaxial` (plugin walls under pressure and velocity, absorbing
 walls, sliding-contact count, Python records and strain regression between
 chunks, HDF5 series, checkpoints) at the paper's strain rate. Bare: the same
-packing and grain contact law (pair granular), `fix wall/gran` planes at the
+packing and grain contact law (LAMMPS's pair granular), `fix wall/gran` planes at the
 same positions, nve/sphere, plain `run` - what LAMMPS alone would do, without
 pressure, absorption, strain or records. Both run about the same number of steps
 (ours ends on a checkpoint), alternately, `repeats` times, set-up included; the
@@ -34,6 +34,7 @@ from pathlib import Path
 
 from granacoustics.biaxial import SERIES, biaxial, setup_variables
 from granacoustics.catalog import Catalog
+from granacoustics.contact import stock_pair_commands
 from granacoustics.prepare import PACKING, SUMMARY, prepare
 from granacoustics.scene import load_scene
 from granacoustics.series import read_series
@@ -55,9 +56,7 @@ def bare_run(scene, packing_dir, steps, state=None):
         session.commands(
             ("read_restart", restart),
             ("comm_modify", "vel", "yes"),
-            ("pair_style", "granular"),
-            ("pair_coeff", "*", "*", "hooke", law.kn, law.gamma_n, "tangential", "linear_history",
-             law.kt, law.xgammat, law.mu, "damping", "velocity"),
+            *stock_pair_commands(law),
             ("neighbor", v["skin"], "bin"), ("neigh_modify", "delay", 0, "every", 1, "check", "yes"),
             ("timestep", law.timestep),
             ("fix", "integrate", "all", "nve/sphere", "disc"), ("fix", "plane", "all", "enforce2d"),

@@ -61,7 +61,9 @@ add_library(granacousticsplugin MODULE
   fix_wall_biaxial.cpp
   fix_rolling_resistance.cpp
   fix_record_velocities.cpp
-  fix_record_scalars.cpp)
+  fix_record_scalars.cpp
+  fix_disk_history.cpp
+  pair_gran_hooke_disk.cpp)
 # LAMMPS loads files named *plugin.so from LAMMPS_PLUGIN_PATH
 set_target_properties(granacousticsplugin PROPERTIES PREFIX "" SUFFIX "plugin.so" OUTPUT_NAME "granacoustics")
 target_include_directories(granacousticsplugin PRIVATE

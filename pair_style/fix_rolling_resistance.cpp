@@ -8,8 +8,9 @@
      F_r = -k xi - gamma v_roll,  |F_r| <= mu |F_n|,  torque_i = R_eff n x F_r,
    with the same slip rule and frame rotation as LAMMPS, so that both agree
    to rounding. The cap needs F_n: the fix computes the paper's Eq. 3,
-   F_n = kn delta - gamman v_n (pair granular's `hooke` with `damping
-   velocity`), from its own kn and gamman, which must be the pair style's.
+   F_n = kn delta - gamman v_n (pair gran/hooke/disk, or pair granular's
+   `hooke` with `damping velocity`), from its own kn and gamman, which must
+   be the pair style's.
    It does not call the pair style's single(): for a sliding contact that
    rewrites the pair style's tangential history (LAMMPS 22Jul2025).
 
@@ -112,8 +113,9 @@ int FixRollingResistance::setmask()
 
 void FixRollingResistance::init()
 {
-  if (!force->pair_match("^granular", 0))
-    error->all(FLERR, "Fix rolling/resistance requires pair style granular (hooke, damping velocity)");
+  if (!force->pair_match("^granular", 0) && !force->pair_match("gran/hooke/disk", 1))
+    error->all(FLERR, "Fix rolling/resistance requires pair style gran/hooke/disk, or granular with "
+               "hooke and damping velocity");
   // a full list, so every owned disk sees all its contacts; occasional, built when
   // the pair style's list is, so that the pair style's own list (and so the order
   // of its force sums) is the same with and without this fix

@@ -9,11 +9,13 @@
    against (GRANACOUSTICS_LAMMPS_VERSION, read from the wheel by CMake).
 ------------------------------------------------------------------------- */
 
+#include "fix_disk_history.h"
 #include "fix_record_scalars.h"
 #include "fix_record_velocities.h"
 #include "fix_rolling_resistance.h"
 #include "fix_sliding_contacts.h"
 #include "fix_wall_biaxial.h"
+#include "pair_gran_hooke_disk.h"
 
 #include "comm.h"
 #include "lammps.h"
@@ -50,6 +52,11 @@ void lammpsplugin_init(void *lmp, void *handle, void *regfunc);
 }
 
 using namespace LAMMPS_NS;
+
+static Pair *gran_hooke_disk_creator(LAMMPS *lmp)
+{
+  return new PairGranHookeDisk(lmp);
+}
 
 template <class Style> static Fix *fix_creator(LAMMPS *lmp, int argc, char **argv)
 {
@@ -90,6 +97,9 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordVelocities>)},
       {"record/scalars", "granacoustics buffered rows of global values " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordScalars>)},
+      // the contact springs of pair gran/hooke/disk, which creates it
+      {"DISK_HISTORY", "granacoustics contact springs of pair gran/hooke/disk " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixDiskHistory>)},
   };
   plugin.style = "fix";
   for (const auto &fix : fixes) {
@@ -98,4 +108,10 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
     plugin.creator.v2 = fix.creator;
     (*register_plugin)(&plugin, lmp);
   }
+
+  plugin.style = "pair";
+  plugin.name = "gran/hooke/disk";
+  plugin.info = "granacoustics contact law of the paper for disks (Eqs. 3-5) " GRANACOUSTICS_VERSION;
+  plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(&gran_hooke_disk_creator);
+  (*register_plugin)(&plugin, lmp);
 }

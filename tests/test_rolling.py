@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.contact import pair_commands
+from granacoustics.contact import pair_commands, stock_pair_commands
 from granacoustics.disks import disk_scene, integrate_commands, sample
 from granacoustics.params import ContactParameters
 from granacoustics.session import LammpsError, Session
@@ -24,7 +24,7 @@ def rolling_tokens(k, gamma, mu, law=LAW, fix_id="rolling"):
 
 def sds_pair(k, gamma, mu):
     """LAMMPS's own law: pair granular with `rolling sds`."""
-    style, coeff = pair_commands(LAW)
+    style, coeff = stock_pair_commands(LAW)
     return style, (*coeff, "rolling", "sds", k, gamma, mu)
 
 

@@ -51,7 +51,7 @@ def setup_variables(scene, packing, walls, mode):
     sign = -1.0 if mode == "compression" else 1.0
     variables = dict(
         packing=Path(packing), dt=law.timestep, skin=0.3 * float(scene.diameters.mean()), every=record_steps(scene),
-        kn=law.kn, gamman=law.gamma_n, kt=law.kt, xgammat=law.xgammat, mu=law.mu,
+        kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu,
         pressure=scene.units.p_star, wall_mass=scene.wall_mass, top_velocity=sign * scene.biaxial.strain_rate * height,
         x_left=walls["left"], x_right=walls["right"], y_bottom=walls["bottom"], y_top=walls["top"],
         rolling=int(scene.rolling.enabled), rolling_k=scene.rolling.k_over_kn * law.kn,

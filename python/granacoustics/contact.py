@@ -1,11 +1,17 @@
-"""The paper's contact law (Eqs. 3-5) as LAMMPS `pair_style granular` commands.
+"""The paper's contact law (Eqs. 3-5) as LAMMPS commands.
 
-- Eq. 3, F_n = -Kn D_n - gamma_n dD_n/dt with a constant gamma_n: `hooke` with
-  `damping velocity` (LAMMPS's default `mass_velocity` and the gran/* styles
-  multiply gamma_n by the pair's effective mass instead).
-- Eq. 4, F_t = -Kt D_t - gamma_t dD_t/dt: `tangential linear_history`, whose
-  damping is xgammat times the normal damping coefficient.
-- Eq. 5, the Coulomb cap |F_t| <= mu F_n: the same, with F_n including damping.
+- Eq. 3, F_n = -Kn D_n - gamma_n dD_n/dt with a constant gamma_n.
+- Eq. 4, F_t = -Kt D_t - gamma_t dD_t/dt, D_t the tangential spring.
+- Eq. 5, the Coulomb cap |F_t| <= mu F_n, with F_n including damping.
+
+The scenes use the plugin's `pair_style gran/hooke/disk`: this law for disks
+in the plane, with LAMMPS's conventions, about 3.5 times cheaper a step than
+LAMMPS's own `pair_style granular` with `hooke`, `tangential linear_history`
+and `damping velocity` (`stock_pair_commands`), with which it agrees to
+rounding (tests/test_pair_disk.py). (LAMMPS's default `mass_velocity` damping
+and the gran/* styles multiply gamma_n by the pair's effective mass instead.)
+gran/hooke/disk needs newton pair off: `newton off on` keeps newton bond as it
+is, which LAMMPS does not let change once the box exists.
 
 Where LAMMPS differs from the paper: when a contact slides, the paper resets
 the spring to D_t = -F_t / Kt, LAMMPS to xi = -(F_t + gamma_t v_t) / Kt, so
@@ -19,7 +25,17 @@ from .units import ContactLaw
 
 
 def pair_commands(law: ContactLaw):
-    """pair_style and pair_coeff for grain-grain contacts, as token tuples for Session.commands."""
+    """newton, pair_style and pair_coeff for grain-grain contacts, as token tuples for Session.commands."""
+    return (
+        ("newton", "off", "on"),
+        ("pair_style", "gran/hooke/disk", "kn", law.kn, "gamman", law.gamma_n, "kt", law.kt,
+         "gammat", law.gamma_t, "mu", law.mu),
+        ("pair_coeff", "*", "*"),
+    )
+
+
+def stock_pair_commands(law: ContactLaw):
+    """The same law with LAMMPS's own pair granular: the reference of tests and benchmarks."""
     return (
         ("pair_style", "granular"),
         (

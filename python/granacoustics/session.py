@@ -38,7 +38,7 @@ class Expression(str):
 
 PLUGIN_STYLES = (
     ("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"), ("fix", "record/velocities"),
-    ("fix", "record/scalars"),
+    ("fix", "record/scalars"), ("pair", "gran/hooke/disk"),
 )
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the

@@ -390,7 +390,11 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
     conserves its energy: the drift is the least-squares trend of the total
     energy over the run, times its duration, relative to the mean energy
     (velocity Verlet's bounded O(dt^2) fluctuations, about 5e-7 here, are not
-    drift).
+    drift). The bound, 1e-5: the drift is a random walk of the small energy
+    errors of contacts opening and closing, and scatters from one realisation
+    to the next (seeds 1-7: 2e-8 .. 5.2e-6 with pair gran/hooke/disk, 7e-8 ..
+    1.2e-6 with LAMMPS's pair granular), while a dashpot as weak as
+    restitution 0.9999 drifts by 3.6e-3.
 
     The packing: a triangular lattice of disks with diameters spread by 5 %,
     relaxed with damping to a compressed static state, then set vibrating with
@@ -421,7 +425,7 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
         energy = sample(session, samples, steps // samples, read)
     trend = np.polyfit(np.linspace(0.0, 1.0, samples), energy, 1)[0]
     drift = abs(trend) / energy.mean()
-    return [Check(f"energy: relative drift over {steps} steps, frictionless undamped packing", drift, 1e-6, 0.0,
+    return [Check(f"energy: relative drift over {steps} steps, frictionless undamped packing", drift, 1e-5, 0.0,
                   "at_most")]
 
 

@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_DISK_HISTORY_H
+#define LMP_FIX_DISK_HISTORY_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// fix ID all DISK_HISTORY (created by pair gran/hooke/disk, not by users)
+// Per disk, the tangential springs of its contacts with its neighbours
+// (partner tags, 2 components each, seen from this disk). Both disks of a
+// contact hold it, so a disk takes its springs along when it moves to
+// another rank or into a restart file, and the store is current after every
+// force computation: nothing to gather before an exchange or a restart.
+class FixDiskHistory : public Fix {
+ public:
+  FixDiskHistory(class LAMMPS *, int, char **);
+  ~FixDiskHistory() override;
+  int setmask() override;
+  void setup_post_neighbor() override;
+  void post_neighbor() override;
+  void min_post_neighbor() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // neighbours within contact + skin a disk can have; 2D dense packings have 4-8
+  static constexpr int CAPACITY = 32;
+
+  class PairGranHookeDisk *pair;
+  int *npartner;
+  tagint **partner;
+  double **spring;    // 2 per partner: the tangential spring D_t (Eq. 4)
+
+ private:
+  int nonzero(int i) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,477 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   The paper's contact law (Eqs. 3-5) for disks, in the plane:
+     F_n = kn delta - gamman v_n                         (Eq. 3)
+     D_t += v_t dt,  F_t = -kt D_t - gammat v_t           (Eq. 4)
+     |F_t| <= mu |F_n|                                    (Eq. 5)
+   with LAMMPS's conventions, so that it agrees with pair granular `hooke
+   KN GN tangential linear_history KT GT/GN MU damping velocity` to rounding:
+   the spring is turned into the current tangent line keeping its length;
+   when the cap acts the spring is reset to -(F_t + gammat v_t)/kt, so that
+   it keeps the dashpot's share; a new contact whose dashpot alone exceeds
+   the cap carries no tangential force; at set-up the springs do not
+   advance; the torque arm is the distance to the middle of the overlap.
+
+   Why its own style: pair granular evaluates a general 3D model through
+   sub-model objects and a neighbour-history fix; this loop does the 2D law
+   alone, and reads each contact's spring in place (fix DISK_HISTORY).
+   Newton pair off: a contact with a ghost disk is computed by both ranks,
+   each keeping its own disk's copy of the spring; the two copies stay
+   equal and opposite because every operation below changes sign exactly
+   when the two disks swap.
+------------------------------------------------------------------------- */
+
+#include "pair_gran_hooke_disk.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_disk_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+static const char HISTORY_ID[] = "GRANACOUSTICS_DISK_HISTORY";
+// LAMMPS granular models turn a spring into the tangent plane above this
+static constexpr double FRAME_EPSILON = 1.0e-10;
+// single(): the tangential force (x, y, z) and its magnitude, as pair granular's first four
+static constexpr int SINGLE_EXTRA = 4;
+
+namespace {
+// the tangential force of one contact from its spring h (Eqs. 4-5); advances and
+// turns the spring when `advance`, and resets it at the cap when `reset`
+struct Tangential {
+  double fx, fy;
+};
+
+inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap,
+                                   double kt, double gammat, double dt, bool advance, bool reset)
+{
+  if (advance) {
+    const double along = h[0] * nx + h[1] * ny;
+    if (std::fabs(along) * kt > FRAME_EPSILON * cap) {
+      const double length = std::sqrt(h[0] * h[0] + h[1] * h[1]);
+      h[0] -= along * nx;
+      h[1] -= along * ny;
+      const double projected = std::sqrt(h[0] * h[0] + h[1] * h[1]);
+      const double scale = (projected > 0.0) ? length / projected : 0.0;
+      h[0] *= scale;
+      h[1] *= scale;
+    }
+    h[0] += dt * vtx;
+    h[1] += dt * vty;
+  }
+  Tangential fs{-kt * h[0] - gammat * vtx, -kt * h[1] - gammat * vty};
+  const double magnitude = std::sqrt(fs.fx * fs.fx + fs.fy * fs.fy);
+  if (magnitude > cap) {
+    if (h[0] != 0.0 || h[1] != 0.0) {
+      const double scale = cap / magnitude;
+      fs.fx *= scale;
+      fs.fy *= scale;
+      // without a spring (kt = 0) the dashpot alone carries the force
+      if (reset && kt > 0.0) {
+        h[0] = -(fs.fx + gammat * vtx) / kt;
+        h[1] = -(fs.fy + gammat * vty) / kt;
+      }
+    } else {
+      fs.fx = fs.fy = 0.0;
+    }
+  }
+  return fs;
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
+    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0),
+    history(nullptr), offset(nullptr), partner_slot(nullptr), maxlocal(0), maxpairs(0),
+    new_partners(nullptr)
+{
+  single_enable = 1;
+  no_virial_fdotr_compute = 1;
+  finitecutflag = 1;
+  restartinfo = 1;
+  one_coeff = 1;
+  single_extra = SINGLE_EXTRA;
+  svector = new double[SINGLE_EXTRA];
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairGranHookeDisk::~PairGranHookeDisk()
+{
+  if (copymode) return;
+  delete[] svector;
+  svector = nullptr;
+  if (history) {
+    history->pair = nullptr;
+    modify->delete_fix(HISTORY_ID);
+  }
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+  memory->destroy(offset);
+  memory->destroy(partner_slot);
+  memory->destroy(new_partners);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n, n, "pair:cutsq");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::settings(int narg, char **arg)
+{
+  double *targets[] = {&kn, &gamman, &kt, &gammat, &mu};
+  const char *names[] = {"kn", "gamman", "kt", "gammat", "mu"};
+  for (double *target : targets) *target = -1.0;
+
+  int iarg = 0;
+  while (iarg < narg) {
+    int which = -1;
+    for (int k = 0; k < 5; k++)
+      if (strcmp(arg[iarg], names[k]) == 0) which = k;
+    if (which < 0) error->all(FLERR, "Unknown pair gran/hooke/disk keyword: {}", arg[iarg]);
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("pair gran/hooke/disk {}", arg[iarg]), error);
+    const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (value < 0.0) error->all(FLERR, "Pair gran/hooke/disk {} must be >= 0, got {}", names[which], value);
+    *targets[which] = value;
+    iarg += 2;
+  }
+  for (int k = 0; k < 5; k++)
+    if (*targets[k] < 0.0) error->all(FLERR, "Pair gran/hooke/disk requires the keyword {}", names[k]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::coeff(int narg, char **arg)
+{
+  if (narg != 2) error->all(FLERR, "Pair gran/hooke/disk takes its law in pair_style: use pair_coeff * *");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) setflag[i][j] = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::init_style()
+{
+  if (domain->dimension != 2) error->all(FLERR, "Pair gran/hooke/disk requires dimension 2");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair gran/hooke/disk requires atom style sphere");
+  if (comm->ghost_velocity == 0) error->all(FLERR, "Pair gran/hooke/disk requires comm_modify vel yes");
+  if (force->newton_pair) error->all(FLERR, "Pair gran/hooke/disk requires newton pair off");
+
+  neighbor->add_request(this, NeighConst::REQ_SIZE);
+
+  Fix *fix = modify->get_fix_by_id(HISTORY_ID);
+  if (fix == nullptr) fix = modify->add_fix(fmt::format("{} all DISK_HISTORY", HISTORY_ID));
+  if (strcmp(fix->style, "DISK_HISTORY") != 0) error->all(FLERR, "Fix ID {} is reserved for pair gran/hooke/disk", HISTORY_ID);
+  history = dynamic_cast<FixDiskHistory *>(fix);
+  history->pair = this;
+
+  // the largest disk sets the cutoff (the neighbour list then uses each pair's radii)
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) local = MAX(local, atom->radius[i]);
+  MPI_Allreduce(&local, &maxradius, 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairGranHookeDisk::init_one(int /*i*/, int /*j*/)
+{
+  return 2.0 * maxradius;
+}
+
+/* ----------------------------------------------------------------------
+   lay each disk's store out in the order of the new half list: its own
+   entries first, then the entries of other owned disks in which it is j;
+   springs carried over by partner tag, zero for a pair not seen before
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::map_history()
+{
+  const int nlocal = atom->nlocal;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const tagint *tag = atom->tag;
+  constexpr int capacity = FixDiskHistory::CAPACITY;
+  int *npartner = history->npartner;
+  tagint **partner = history->partner;
+  double **spring = history->spring;
+
+  if (nlocal > maxlocal) {
+    maxlocal = atom->nmax;
+    memory->destroy(offset);
+    memory->destroy(new_partners);
+    memory->create(offset, maxlocal, "pair:offset");
+    memory->create(new_partners, static_cast<bigint>(maxlocal) * capacity, "pair:new_partners");
+  }
+  // count[a]: entries of disk a laid out so far (npartner is still the old store's)
+  int *count = new int[nlocal];
+  int pairs = 0;
+  for (int a = 0; a < nlocal; a++) count[a] = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    offset[i] = pairs;
+    pairs += numneigh[i];
+    count[i] = numneigh[i];
+    if (numneigh[i] > capacity)
+      error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
+                 tag[i], capacity);
+  }
+  if (pairs > maxpairs) {
+    maxpairs = pairs;
+    memory->destroy(partner_slot);
+    memory->create(partner_slot, maxpairs, "pair:partner_slot");
+  }
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    tagint *mine = &new_partners[static_cast<bigint>(i) * capacity];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      mine[jj] = tag[j];
+      if (j < nlocal) {
+        const int slot = count[j]++;
+        if (slot >= capacity)
+          error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
+                     tag[j], capacity);
+        new_partners[static_cast<bigint>(j) * capacity + slot] = tag[i];
+        partner_slot[offset[i] + jj] = slot;
+      } else {
+        partner_slot[offset[i] + jj] = -1;
+      }
+    }
+  }
+
+  double carried[2 * capacity];
+  for (int a = 0; a < nlocal; a++) {
+    const tagint *wanted = &new_partners[static_cast<bigint>(a) * capacity];
+    for (int s = 0; s < count[a]; s++) {
+      carried[2 * s] = carried[2 * s + 1] = 0.0;
+      for (int p = 0; p < npartner[a]; p++)
+        if (partner[a][p] == wanted[s]) {
+          carried[2 * s] = spring[a][2 * p];
+          carried[2 * s + 1] = spring[a][2 * p + 1];
+          break;
+        }
+    }
+    npartner[a] = count[a];
+    for (int s = 0; s < count[a]; s++) {
+      partner[a][s] = wanted[s];
+      spring[a][2 * s] = carried[2 * s];
+      spring[a][2 * s + 1] = carried[2 * s + 1];
+    }
+  }
+  delete[] count;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double **spring = history->spring;
+  const double dt = update->dt;
+  // set-up recomputes forces without advancing the springs, as LAMMPS's granular styles
+  const bool advance = update->setupflag == 0;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1];
+    const double vxi = v[i][0], vyi = v[i][1], wi = omega[i][2];
+    const double radi = radius[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const int *slots = &partner_slot[offset[i]];
+    double *own = spring[i];
+    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double *h = &own[2 * jj];
+      double *mirror = (slots[jj] >= 0) ? &spring[j][2 * slots[jj]] : nullptr;
+
+      const double dx = xi - x[j][0];
+      const double dy = yi - x[j][1];
+      const double rsq = dx * dx + dy * dy;
+      const double radj = radius[j];
+      const double radsum = radi + radj;
+      if (rsq >= radsum * radsum) {
+        // an open contact forgets its spring
+        h[0] = h[1] = 0.0;
+        if (mirror) mirror[0] = mirror[1] = 0.0;
+        continue;
+      }
+
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double nx = dx * rinv, ny = dy * rinv;
+      const double delta = radsum - r;
+      const double vrx = vxi - v[j][0], vry = vyi - v[j][1];
+      const double vn = vrx * nx + vry * ny;    // > 0 when the disks separate
+      // relative velocity of the contact points, tangential part
+      const double wr = radi * wi + radj * omega[j][2];
+      const double vtx = vrx - vn * nx + wr * ny;
+      const double vty = vry - vn * ny - wr * nx;
+
+      const double fn = kn * delta - gamman * vn;    // Eq. 3
+      const Tangential fs = tangential_force(h, nx, ny, vtx, vty, mu * std::fabs(fn), kt, gammat, dt, advance, true);
+      if (mirror) {
+        mirror[0] = -h[0];
+        mirror[1] = -h[1];
+      }
+
+      const double fx = fn * nx + fs.fx;
+      const double fy = fn * ny + fs.fy;
+      // both disks turn the same way: the force on j is opposite, and so is its arm
+      const double tz = ny * fs.fx - nx * fs.fy;
+      fxi += fx;
+      fyi += fy;
+      tzi += (radi - 0.5 * delta) * tz;
+      if (j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        torque[j][2] += (radj - 0.5 * delta) * tz;
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, dx, dy, 0.0);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    torque[i][2] += tzi;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   F_n / r in fforce (damping included) and the capped tangential force in
+   svector, from the spring as it is: the springs are not touched
+------------------------------------------------------------------------- */
+
+double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, double rsq, double /*factor_coul*/,
+                                 double /*factor_lj*/, double &fforce)
+{
+  for (int k = 0; k < SINGLE_EXTRA; k++) svector[k] = 0.0;
+  fforce = 0.0;
+  const double radsum = atom->radius[i] + atom->radius[j];
+  if (rsq >= radsum * radsum) return 0.0;
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const double r = std::sqrt(rsq);
+  const double nx = (x[i][0] - x[j][0]) / r, ny = (x[i][1] - x[j][1]) / r;
+  const double vrx = v[i][0] - v[j][0], vry = v[i][1] - v[j][1];
+  const double vn = vrx * nx + vry * ny;
+  const double wr = atom->radius[i] * omega[i][2] + atom->radius[j] * omega[j][2];
+  const double vtx = vrx - vn * nx + wr * ny;
+  const double vty = vry - vn * ny - wr * nx;
+  const double fn = kn * (radsum - r) - gamman * vn;
+
+  double h[2] = {0.0, 0.0};
+  const tagint jtag = atom->tag[j];
+  for (int p = 0; p < history->npartner[i]; p++)
+    if (history->partner[i][p] == jtag) {
+      h[0] = history->spring[i][2 * p];
+      h[1] = history->spring[i][2 * p + 1];
+      break;
+    }
+  const Tangential fs = tangential_force(h, nx, ny, vtx, vty, mu * std::fabs(fn), kt, gammat, 0.0, false, false);
+
+  fforce = fn / r;
+  svector[0] = fs.fx;
+  svector[1] = fs.fy;
+  svector[3] = std::sqrt(fs.fx * fs.fx + fs.fy * fs.fy);
+  return 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) fwrite(&setflag[i][j], sizeof(int), 1, fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (comm->me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::write_restart_settings(FILE *fp)
+{
+  const double law[5] = {kn, gamman, kt, gammat, mu};
+  fwrite(law, sizeof(double), 5, fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::read_restart_settings(FILE *fp)
+{
+  double law[5];
+  if (comm->me == 0) utils::sfread(FLERR, law, sizeof(double), 5, fp, nullptr, error);
+  MPI_Bcast(law, 5, MPI_DOUBLE, 0, world);
+  kn = law[0];
+  gamman = law[1];
+  kt = law[2];
+  gammat = law[3];
+  mu = law[4];
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairGranHookeDisk::memory_usage()
+{
+  return static_cast<double>(maxlocal) * (sizeof(int) + FixDiskHistory::CAPACITY * sizeof(tagint)) +
+      static_cast<double>(maxpairs) * sizeof(int);
+}

@@ -1,0 +1,57 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_PAIR_GRAN_HOOKE_DISK_H
+#define LMP_PAIR_GRAN_HOOKE_DISK_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+// pair_style gran/hooke/disk kn KN gamman GN kt KT gammat GT mu MU
+// pair_coeff * *
+// The paper's contact law (Eqs. 3-5) for disks in a 2D simulation: Hooke
+// normal spring with a constant dashpot, tangential spring-dashpot with
+// history capped at mu |F_n|. The same law, slip rule and frame rotation as
+// pair granular `hooke KN GN tangential linear_history KT GT/GN MU damping
+// velocity`, in two dimensions and with each contact's spring kept by the
+// two disks (fix DISK_HISTORY), so that a step costs what the law needs.
+// Requires newton pair off.
+class PairGranHookeDisk : public Pair {
+ public:
+  PairGranHookeDisk(class LAMMPS *);
+  ~PairGranHookeDisk() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  double memory_usage() override;
+
+  void map_history();    // called by fix DISK_HISTORY after each neighbour list build
+
+ private:
+  double kn, gamman, kt, gammat, mu;
+  double maxradius;    // largest disk radius over all ranks, for the cutoff
+  class FixDiskHistory *history;
+
+  // aligned with the half list, rebuilt with it: where entry k of atom i
+  // starts (offset[i] + jj), and the slot of that contact in j's own store
+  // (-1 if j is a ghost: its owner keeps that copy)
+  int *offset;
+  int *partner_slot;
+  int maxlocal, maxpairs;
+  tagint *new_partners;    // scratch for map_history, maxlocal x capacity
+
+  void allocate();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,195 @@
+"""pair gran/hooke/disk (the plugin's contact law for disks) against LAMMPS's own pair granular.
+
+Its physics is tested against analytic results through the scenes that use it
+(tests/test_verify.py: restitution, Coulomb cap, slip rule, chain and lattice
+wave speeds, energy conservation). Here: it computes the law pair granular
+computes (hooke, tangential linear_history, damping velocity) on a squeezed,
+rotating, sliding gas; its springs survive a restart file and a move between
+ranks; bad input is refused by name.
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granacoustics.session import LammpsError, Session
+
+LMP = Path(sys.executable).parent / "lmp"
+MU = 0.5
+
+# 300 disks of 12 sizes, spinning, in a periodic box squeezed to 56 % of its area
+# within 600 steps (atoms cross the box and the ranks' boundary); newton pair off
+# for both styles, so that both sum the same pairs in the same order
+CREATE = """
+units           lj
+dimension       2
+atom_style      sphere
+atom_modify     map array
+newton          off on
+boundary        p p p
+region          box block 0 20 0 20 -0.5 0.5
+create_box      1 box
+create_atoms    1 random 300 12345 NULL overlap 0.9 maxtry 200
+variable        d atom 0.8+0.4*(id%12)/11
+set             type 1 diameter v_d
+set             type 1 density/disc 1.0
+velocity        all create 1.0 4928 loop geom
+set             type 1 omega 0 0 0.5
+write_data      {data}
+"""
+
+LOAD = """
+units           lj
+dimension       2
+atom_style      sphere
+atom_modify     map array
+newton          off on
+comm_modify     vel yes
+boundary        p p p
+read_data       {data}
+"""
+
+STOCK = f"pair_style granular\npair_coeff * * hooke 1000 5 tangential linear_history 800 0.6 {MU} damping velocity"
+DISK = f"pair_style gran/hooke/disk kn 1000 gamman 5 kt 800 gammat 3 mu {MU}\npair_coeff * *"
+
+STEPPING = """
+fix             plane all enforce2d
+fix             integrate all nve/sphere disc
+# the box edges at constant speed: a restarted run continues the same squeeze
+fix             squeeze all deform 1 x vel -4.1666666666666667 y vel -4.1666666666666667 remap x
+neighbor        0.3 bin
+neigh_modify    delay 0 every 1 check yes
+timestep        0.002
+fix             sliding all sliding/contacts 1 mu {mu}
+compute         virial all pressure NULL pair
+thermo_style    custom step f_sliding[1] f_sliding[2] c_virial[1] c_virial[2] c_virial[4]
+thermo_modify   format float %.17g
+"""
+
+FINISH = """
+run             {steps}
+write_dump      all custom {{dump}} id x y vx vy omegaz fx fy tqz modify format float %.17g sort id
+"""
+
+
+@pytest.fixture(scope="module")
+def start(tmp_path_factory):
+    """The gas, written once on one rank (a data file holds velocities and spins)."""
+    directory = tmp_path_factory.mktemp("gas")
+    deck = directory / "in.create"
+    deck.write_text(CREATE.replace("{data}", str(directory / "gas.data")))
+    subprocess.run([str(LMP), "-in", str(deck), "-log", "none", "-nocite"], cwd=directory, check=True,
+                   capture_output=True, timeout=120)
+    return directory / "gas.data"
+
+
+def run_deck(tmp_path, text, name, ranks=1):
+    """Run a deck with lmp (on `ranks` ranks); the per-atom dump it writes and its last thermo line."""
+    deck = tmp_path / f"in.{name}"
+    deck.write_text(text.replace("{dump}", str(tmp_path / f"{name}.dump")))
+    command = [str(LMP), "-in", str(deck), "-log", "none", "-nocite"]
+    if ranks > 1:
+        command = [shutil.which("mpiexec", path=os.path.dirname(sys.executable)), "-n", str(ranks), *command]
+    run = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    lines = run.stdout.splitlines()
+    last = lines[next(k for k in range(len(lines) - 1, -1, -1) if lines[k].startswith("Loop time")) - 1]
+    return np.loadtxt(tmp_path / f"{name}.dump", skiprows=9), np.array(last.split(), dtype=float)
+
+
+def squeezed(start, tmp_path, pair, name, steps=300, ranks=1):
+    deck = LOAD.replace("{data}", str(start)) + pair + STEPPING.format(mu=MU) + FINISH.format(steps=steps)
+    return run_deck(tmp_path, deck, name, ranks)
+
+
+def assert_same_motion(a, b, tolerance):
+    """Positions, velocities, spins, forces and torques equal to `tolerance` of each column's scale."""
+    assert np.array_equal(a[:, 0], b[:, 0])
+    for column, name in enumerate(("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz"), start=1):
+        scale = np.abs(a[:, column]).max()
+        assert np.abs(a[:, column] - b[:, column]).max() <= tolerance * scale, name
+
+
+def test_agrees_with_pair_granular_while_squeezed_sliding_and_spinning(start, tmp_path):
+    stock, stock_thermo = squeezed(start, tmp_path, STOCK, "stock")
+    disk, disk_thermo = squeezed(start, tmp_path, DISK, "disk")
+    contacts, sliding = disk_thermo[1:3]
+    # the cap, the frame rotation and the rotation coupling are all at work
+    assert contacts > 200 and sliding > 20, disk_thermo
+    assert np.abs(stock[:, 5]).max() > 0.1
+    # 300 steps of a chaotic gas: rounding differences grow to ~1e-12 (observed), a
+    # different law (say torque arm r instead of r - delta/2) shows at 1e-5
+    assert_same_motion(stock, disk, 1e-9)
+    assert np.array_equal(stock_thermo[1:3], disk_thermo[1:3])
+    # pair virial (compute pressure ... pair): ev_tally_xyz as pair granular's
+    assert disk_thermo[3:] == pytest.approx(stock_thermo[3:], rel=1e-9)
+
+
+def test_springs_survive_a_restart_file(start, tmp_path):
+    """Run 300 steps and 300 more, in one LAMMPS or with a restart file and a new LAMMPS between.
+
+    Each second run starts with a set-up, whose forces use full-step velocities (the
+    dashpots see other velocities than in a run that goes on): both have it."""
+    loaded = LOAD.replace("{data}", str(start)) + DISK + STEPPING.format(mu=MU)
+    straight, _ = run_deck(tmp_path, loaded + "run 300\n" + FINISH.format(steps=300), "straight")
+    restart = tmp_path / "half.restart"
+    subprocess.run([str(LMP), "-log", "none", "-nocite"], input=loaded + f"run 300\nwrite_restart {restart}\n",
+                   cwd=tmp_path, check=True, capture_output=True, text=True, timeout=120)
+    # a new LAMMPS: the pair style comes back from the restart file, the springs with
+    # it; newton pair does not (LAMMPS's read_restart leaves it on)
+    resumed_deck = f"read_restart {restart}\nnewton off on\n" + STEPPING.format(mu=MU) + FINISH.format(steps=300)
+    resumed, _ = run_deck(tmp_path, resumed_deck, "resumed")
+    # the same springs, summed after a fresh neighbour list: rounding differences only
+    assert_same_motion(straight, resumed, 1e-8)
+    # the test can fail: the same law with fresh springs (the restored ones dropped
+    # with the first pair style, after a run has used them) moves the disks otherwise
+    forgetful, _ = run_deck(tmp_path, resumed_deck.replace(
+        "newton off on\n", f"newton off on\nrun 0\npair_style none\n{DISK}\n", 1), "forgetful")
+    assert np.abs(forgetful[:, 3] - straight[:, 3]).max() > 1e-4 * np.abs(straight[:, 3]).max()
+
+
+def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
+    """Disks cross between the ranks with their springs; contacts across the boundary
+    are computed by both ranks, each keeping its own copy of the spring."""
+    one, one_thermo = squeezed(start, tmp_path, DISK, "one", steps=600)
+    two, two_thermo = squeezed(start, tmp_path, DISK, "two", steps=600, ranks=2)
+    assert_same_motion(one, two, 1e-8)
+    assert np.array_equal(one_thermo[1:3], two_thermo[1:3])
+
+
+@pytest.mark.parametrize("settings, message", [
+    ("kn 1000 gamman 5 kt 800 gammat 3", "requires the keyword mu"),
+    ("kn 1000 gamman 5 kt 800 gammat -3 mu 0.5", "gammat must be >= 0"),
+    ("kn -1 gamman 5 kt 800 gammat 3 mu 0.5", "kn must be >= 0"),
+    ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 xgammat 1", "Unknown pair gran/hooke/disk keyword: xgammat"),
+])
+def test_refuses_bad_settings_by_name(settings, message):
+    with Session() as session:
+        session.commands(("dimension", 2), ("atom_style", "sphere"))
+        with pytest.raises(LammpsError, match=message):
+            session.command("pair_style", "gran/hooke/disk", *settings.split())
+
+
+TWO_DISKS = (
+    ("dimension", 2), ("atom_style", "sphere"), ("newton", "off", "on"), ("comm_modify", "vel", "yes"),
+    ("region", "box", "block", -5, 5, -5, 5, -0.5, 0.5), ("create_box", 1, "box"),
+    ("create_atoms", 1, "single", 0, 0, 0), ("create_atoms", 1, "single", 0.99, 0, 0),
+    ("set", "type", 1, "density/disc", 1.0), ("pair_coeff", "*", "*"),
+)
+
+
+@pytest.mark.parametrize("change, message", [
+    (("newton", "on"), "requires newton pair off"),
+    (("comm_modify", "vel", "no"), "requires comm_modify vel yes"),
+])
+def test_refuses_a_setting_it_cannot_honour(change, message):
+    with Session() as session:
+        session.commands(*TWO_DISKS[:-1], ("pair_style", "gran/hooke/disk", *DISK.split()[2:12]), TWO_DISKS[-1],
+                         change)
+        with pytest.raises(LammpsError, match=message):
+            session.command("run", 0)
