@@ -4,9 +4,12 @@
    The contact springs of pair gran/hooke/disk, kept per disk. After each
    neighbour list build the pair style lays each disk's store out in the
    order of its half list (own entries first, then the contacts in which it
-   is the second disk), so the force loop reads and writes the springs in
-   place. Exchange and restart records hold only the springs that are not
-   zero: a contact that is open, or new, has none.
+   is the second disk) and copies them into its own list-ordered array, on
+   which the force loop works. Whatever reads or moves a disk's springs here
+   (copy_arrays, pack_exchange, restart records) first has the pair style
+   store them back (a no-op when they are current). Exchange and restart
+   records hold only the springs that are not zero: a contact that is open,
+   or new, has none.
 ------------------------------------------------------------------------- */
 
 #include "fix_disk_history.h"
@@ -90,6 +93,7 @@ void FixDiskHistory::grow_arrays(int nmax)
 
 void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
+  current();
   npartner[j] = npartner[i];
   for (int p = 0; p < npartner[i]; p++) {
     partner[j][p] = partner[i][p];
@@ -103,6 +107,13 @@ void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 void FixDiskHistory::set_arrays(int i)
 {
   npartner[i] = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixDiskHistory::current()
+{
+  if (pair) pair->store_history();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -121,6 +132,7 @@ int FixDiskHistory::nonzero(int i) const
 
 int FixDiskHistory::pack_exchange(int i, double *buf)
 {
+  current();
   int m = 1;
   for (int p = 0; p < npartner[i]; p++) {
     if (spring[i][2 * p] == 0.0 && spring[i][2 * p + 1] == 0.0) continue;
@@ -167,6 +179,7 @@ void FixDiskHistory::unpack_restart(int nlocal, int nth)
 
 int FixDiskHistory::size_restart(int i)
 {
+  current();
   return 2 + 3 * nonzero(i);
 }
 

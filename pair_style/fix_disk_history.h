@@ -13,8 +13,8 @@ namespace LAMMPS_NS {
 // Per disk, the tangential springs of its contacts with its neighbours
 // (partner tags, 2 components each, seen from this disk). Both disks of a
 // contact hold it, so a disk takes its springs along when it moves to
-// another rank or into a restart file, and the store is current after every
-// force computation: nothing to gather before an exchange or a restart.
+// another rank or into a restart file; the pair style brings them up to
+// date whenever this fix is about to read or move them.
 class FixDiskHistory : public Fix {
  public:
   FixDiskHistory(class LAMMPS *, int, char **);
@@ -44,6 +44,7 @@ class FixDiskHistory : public Fix {
   double **spring;    // 2 per partner: the tangential spring D_t (Eq. 4)
 
  private:
+  void current();    // have the pair style store its springs here
   int nonzero(int i) const;
 };
 

@@ -270,7 +270,8 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
       const int a = w.axis, b = 1 - w.axis;
       const double overlap = radius[i] - w.inward * (x[i][a] - w.position);
       if (overlap <= 0.0) {
-        if (advance_springs) tangential[i][k] = 0.0;
+        // most grains touch no wall: read, and write only a spring to forget
+        if (advance_springs && tangential[i][k] != 0.0) tangential[i][k] = 0.0;
         continue;
       }
       // normal n = inward along axis a; tangent t = z x n, along axis b

@@ -15,7 +15,14 @@
 
    Why its own style: pair granular evaluates a general 3D model through
    sub-model objects and a neighbour-history fix; this loop does the 2D law
-   alone, and reads each contact's spring in place (fix DISK_HISTORY).
+   alone, on springs laid out in the order of the neighbour list, which it
+   streams through. Each disk keeps its own copy of its contacts' springs
+   (fix DISK_HISTORY) for moves between ranks and restart files; the copies
+   are brought up to date only when something reads or moves them (the
+   first per-disk call of the fix, single()), not at every step: writing
+   the other disk's copy at every step costs an L2 miss per contact once
+   the disks outgrow the cache (16384 disks: 63 ns per disk-step against
+   39 at 1024).
    Newton pair off: a contact with a ghost disk is computed by both ranks,
    each keeping its own disk's copy of the spring; the two copies stay
    equal and opposite because every operation below changes sign exactly
@@ -38,6 +45,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -95,8 +103,8 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
     Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0),
-    history(nullptr), offset(nullptr), partner_slot(nullptr), maxlocal(0), maxpairs(0),
-    new_partners(nullptr)
+    history(nullptr), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
+    partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -122,7 +130,10 @@ PairGranHookeDisk::~PairGranHookeDisk()
     memory->destroy(setflag);
     memory->destroy(cutsq);
   }
+  memory->destroy(springs);
   memory->destroy(offset);
+  memory->destroy(own);
+  memory->destroy(mirror);
   memory->destroy(partner_slot);
   memory->destroy(new_partners);
 }
@@ -208,13 +219,41 @@ double PairGranHookeDisk::init_one(int /*i*/, int /*j*/)
 }
 
 /* ----------------------------------------------------------------------
+   write the springs of the last list back to both disks of each contact;
+   valid until a disk moves in memory, which only happens after the fix has
+   called this (its copy_arrays, pack_exchange)
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::store_history()
+{
+  if (!pending) return;
+  double **spring = history->spring;
+  for (int a = 0; a < mapped_nlocal; a++) {
+    const double *mine = &springs[2 * offset[a]];
+    for (int s = 0; s < 2 * own[a]; s++) spring[a][s] = mine[s];
+  }
+  const int pairs = mapped_nlocal > 0 ? offset[mapped_nlocal - 1] + own[mapped_nlocal - 1] : 0;
+  for (int k = 0; k < pairs; k++) {
+    if (mirror[k] < 0) continue;
+    double *copy = &spring[mirror[k]][2 * partner_slot[k]];
+    copy[0] = -springs[2 * k];
+    copy[1] = -springs[2 * k + 1];
+  }
+  pending = false;
+}
+
+/* ----------------------------------------------------------------------
    lay each disk's store out in the order of the new half list: its own
    entries first, then the entries of other owned disks in which it is j;
-   springs carried over by partner tag, zero for a pair not seen before
+   springs carried over by partner tag, zero for a pair not seen before;
+   then copy the own entries into the list-ordered springs
 ------------------------------------------------------------------------- */
 
 void PairGranHookeDisk::map_history()
 {
+  // the disks have not moved since the last force computation, or the fix stored them
+  store_history();
+
   const int nlocal = atom->nlocal;
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -229,26 +268,33 @@ void PairGranHookeDisk::map_history()
   if (nlocal > maxlocal) {
     maxlocal = atom->nmax;
     memory->destroy(offset);
+    memory->destroy(own);
     memory->destroy(new_partners);
     memory->create(offset, maxlocal, "pair:offset");
+    memory->create(own, maxlocal, "pair:own");
     memory->create(new_partners, static_cast<bigint>(maxlocal) * capacity, "pair:new_partners");
   }
-  // count[a]: entries of disk a laid out so far (npartner is still the old store's)
-  int *count = new int[nlocal];
-  int pairs = 0;
-  for (int a = 0; a < nlocal; a++) count[a] = 0;
+  // offsets in the order of atom indices, so that store_history needs no list
+  std::vector<int> count(nlocal, 0);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    offset[i] = pairs;
-    pairs += numneigh[i];
-    count[i] = numneigh[i];
+    own[i] = count[i] = numneigh[i];
     if (numneigh[i] > capacity)
       error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
                  tag[i], capacity);
   }
+  int pairs = 0;
+  for (int a = 0; a < nlocal; a++) {
+    offset[a] = pairs;
+    pairs += own[a];
+  }
   if (pairs > maxpairs) {
     maxpairs = pairs;
+    memory->destroy(springs);
+    memory->destroy(mirror);
     memory->destroy(partner_slot);
+    memory->create(springs, 2 * maxpairs, "pair:springs");
+    memory->create(mirror, maxpairs, "pair:mirror");
     memory->create(partner_slot, maxpairs, "pair:partner_slot");
   }
 
@@ -258,16 +304,17 @@ void PairGranHookeDisk::map_history()
     tagint *mine = &new_partners[static_cast<bigint>(i) * capacity];
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
+      const int k = offset[i] + jj;
       mine[jj] = tag[j];
+      mirror[k] = -1;
       if (j < nlocal) {
         const int slot = count[j]++;
         if (slot >= capacity)
           error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
                      tag[j], capacity);
         new_partners[static_cast<bigint>(j) * capacity + slot] = tag[i];
-        partner_slot[offset[i] + jj] = slot;
-      } else {
-        partner_slot[offset[i] + jj] = -1;
+        mirror[k] = j;
+        partner_slot[k] = slot;
       }
     }
   }
@@ -290,8 +337,9 @@ void PairGranHookeDisk::map_history()
       spring[a][2 * s] = carried[2 * s];
       spring[a][2 * s + 1] = carried[2 * s + 1];
     }
+    for (int s = 0; s < 2 * own[a]; s++) springs[2 * offset[a] + s] = carried[s];
   }
-  delete[] count;
+  mapped_nlocal = nlocal;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -311,7 +359,6 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  double **spring = history->spring;
   const double dt = update->dt;
   // set-up recomputes forces without advancing the springs, as LAMMPS's granular styles
   const bool advance = update->setupflag == 0;
@@ -323,14 +370,12 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
     const double radi = radius[i];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    const int *slots = &partner_slot[offset[i]];
-    double *own = spring[i];
+    double *hi = &springs[2 * offset[i]];
     double fxi = 0.0, fyi = 0.0, tzi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      double *h = &own[2 * jj];
-      double *mirror = (slots[jj] >= 0) ? &spring[j][2 * slots[jj]] : nullptr;
+      double *h = &hi[2 * jj];
 
       const double dx = xi - x[j][0];
       const double dy = yi - x[j][1];
@@ -340,7 +385,6 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       if (rsq >= radsum * radsum) {
         // an open contact forgets its spring
         h[0] = h[1] = 0.0;
-        if (mirror) mirror[0] = mirror[1] = 0.0;
         continue;
       }
 
@@ -357,10 +401,6 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
 
       const double fn = kn * delta - gamman * vn;    // Eq. 3
       const Tangential fs = tangential_force(h, nx, ny, vtx, vty, mu * std::fabs(fn), kt, gammat, dt, advance, true);
-      if (mirror) {
-        mirror[0] = -h[0];
-        mirror[1] = -h[1];
-      }
 
       const double fx = fn * nx + fs.fx;
       const double fy = fn * ny + fs.fy;
@@ -380,6 +420,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
     f[i][1] += fyi;
     torque[i][2] += tzi;
   }
+  pending = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -407,6 +448,7 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   const double vty = vry - vn * ny - wr * nx;
   const double fn = kn * (radsum - r) - gamman * vn;
 
+  store_history();
   double h[2] = {0.0, 0.0};
   const tagint jtag = atom->tag[j];
   for (int p = 0; p < history->npartner[i]; p++)
@@ -472,6 +514,6 @@ void PairGranHookeDisk::read_restart_settings(FILE *fp)
 
 double PairGranHookeDisk::memory_usage()
 {
-  return static_cast<double>(maxlocal) * (sizeof(int) + FixDiskHistory::CAPACITY * sizeof(tagint)) +
-      static_cast<double>(maxpairs) * sizeof(int);
+  return static_cast<double>(maxlocal) * (2 * sizeof(int) + FixDiskHistory::CAPACITY * sizeof(tagint)) +
+      static_cast<double>(maxpairs) * (2 * sizeof(double) + 2 * sizeof(int));
 }

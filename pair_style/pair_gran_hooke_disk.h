@@ -34,19 +34,25 @@ class PairGranHookeDisk : public Pair {
   double single(int, int, int, int, double, double, double, double &) override;
   double memory_usage() override;
 
-  void map_history();    // called by fix DISK_HISTORY after each neighbour list build
+  void map_history();      // by fix DISK_HISTORY after each neighbour list build
+  void store_history();    // by fix DISK_HISTORY before its per-disk springs are read or moved
 
  private:
   double kn, gamman, kt, gammat, mu;
   double maxradius;    // largest disk radius over all ranks, for the cutoff
   class FixDiskHistory *history;
 
-  // aligned with the half list, rebuilt with it: where entry k of atom i
-  // starts (offset[i] + jj), and the slot of that contact in j's own store
-  // (-1 if j is a ghost: its owner keeps that copy)
-  int *offset;
-  int *partner_slot;
-  int maxlocal, maxpairs;
+  // the springs in the order of the half list, 2 per entry (entry k = offset[i] + jj),
+  // which the force loop reads and writes in place; rebuilt from the disks' stores
+  // after each list build, written back to them (both disks' copies) when asked
+  double *springs;
+  bool pending;    // springs hold values the disks' stores do not have yet
+  // where each entry goes back: disk i keeps entries offset[i] .. + own[i] as its
+  // first partners; the other disk (mirror, -1 if a ghost: its owner keeps that
+  // copy) at partner_slot
+  int *offset, *own;
+  int *mirror, *partner_slot;
+  int mapped_nlocal, maxlocal, maxpairs;
   tagint *new_partners;    // scratch for map_history, maxlocal x capacity
 
   void allocate();

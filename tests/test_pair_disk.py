@@ -65,6 +65,12 @@ fix             squeeze all deform 1 x vel -4.1666666666666667 y vel -4.16666666
 neighbor        0.3 bin
 neigh_modify    delay 0 every 1 check yes
 timestep        0.002
+"""
+
+# counts through single() at every step, which also brings the disks' copies of the
+# springs up to date: the restart and rank tests leave it out, so that they test
+# the copies the pair style brings up to date by itself
+COUNTS = """
 fix             sliding all sliding/contacts 1 mu {mu}
 compute         virial all pressure NULL pair
 thermo_style    custom step f_sliding[1] f_sliding[2] c_virial[1] c_virial[2] c_virial[4]
@@ -102,8 +108,9 @@ def run_deck(tmp_path, text, name, ranks=1):
     return np.loadtxt(tmp_path / f"{name}.dump", skiprows=9), np.array(last.split(), dtype=float)
 
 
-def squeezed(start, tmp_path, pair, name, steps=300, ranks=1):
-    deck = LOAD.replace("{data}", str(start)) + pair + STEPPING.format(mu=MU) + FINISH.format(steps=steps)
+def squeezed(start, tmp_path, pair, name, steps=300, ranks=1, counts=False):
+    stepping = STEPPING + (COUNTS.format(mu=MU) if counts else "")
+    deck = LOAD.replace("{data}", str(start)) + pair + stepping + FINISH.format(steps=steps)
     return run_deck(tmp_path, deck, name, ranks)
 
 
@@ -116,8 +123,8 @@ def assert_same_motion(a, b, tolerance):
 
 
 def test_agrees_with_pair_granular_while_squeezed_sliding_and_spinning(start, tmp_path):
-    stock, stock_thermo = squeezed(start, tmp_path, STOCK, "stock")
-    disk, disk_thermo = squeezed(start, tmp_path, DISK, "disk")
+    stock, stock_thermo = squeezed(start, tmp_path, STOCK, "stock", counts=True)
+    disk, disk_thermo = squeezed(start, tmp_path, DISK, "disk", counts=True)
     contacts, sliding = disk_thermo[1:3]
     # the cap, the frame rotation and the rotation coupling are all at work
     assert contacts > 200 and sliding > 20, disk_thermo
@@ -135,14 +142,14 @@ def test_springs_survive_a_restart_file(start, tmp_path):
 
     Each second run starts with a set-up, whose forces use full-step velocities (the
     dashpots see other velocities than in a run that goes on): both have it."""
-    loaded = LOAD.replace("{data}", str(start)) + DISK + STEPPING.format(mu=MU)
+    loaded = LOAD.replace("{data}", str(start)) + DISK + STEPPING
     straight, _ = run_deck(tmp_path, loaded + "run 300\n" + FINISH.format(steps=300), "straight")
     restart = tmp_path / "half.restart"
     subprocess.run([str(LMP), "-log", "none", "-nocite"], input=loaded + f"run 300\nwrite_restart {restart}\n",
                    cwd=tmp_path, check=True, capture_output=True, text=True, timeout=120)
     # a new LAMMPS: the pair style comes back from the restart file, the springs with
     # it; newton pair does not (LAMMPS's read_restart leaves it on)
-    resumed_deck = f"read_restart {restart}\nnewton off on\n" + STEPPING.format(mu=MU) + FINISH.format(steps=300)
+    resumed_deck = f"read_restart {restart}\nnewton off on\n" + STEPPING + FINISH.format(steps=300)
     resumed, _ = run_deck(tmp_path, resumed_deck, "resumed")
     # the same springs, summed after a fresh neighbour list: rounding differences only
     assert_same_motion(straight, resumed, 1e-8)
@@ -156,10 +163,9 @@ def test_springs_survive_a_restart_file(start, tmp_path):
 def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
     """Disks cross between the ranks with their springs; contacts across the boundary
     are computed by both ranks, each keeping its own copy of the spring."""
-    one, one_thermo = squeezed(start, tmp_path, DISK, "one", steps=600)
-    two, two_thermo = squeezed(start, tmp_path, DISK, "two", steps=600, ranks=2)
+    one, _ = squeezed(start, tmp_path, DISK, "one", steps=600)
+    two, _ = squeezed(start, tmp_path, DISK, "two", steps=600, ranks=2)
     assert_same_motion(one, two, 1e-8)
-    assert np.array_equal(one_thermo[1:3], two_thermo[1:3])
 
 
 @pytest.mark.parametrize("settings, message", [

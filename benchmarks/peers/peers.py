@@ -10,7 +10,7 @@ PACK is a directory of `granacoustics prepare` (made with --grains if it holds
 no packing). Run it on a quiet machine: every code runs serially, and a busy
 core makes all of them slower by different amounts. At 1024 grains the default
 steps take about 20 s of bare LAMMPS per round; YADE is expected to take 4-5
-times that, ours about twice (see below).
+times that, ours about as long (about twice the steps, see below).
 
   bare      bare.lmp: the packing's restart, pair granular hooke + linear_history
             (damping velocity), a fix wall/gran plane at each wall with the law the
@@ -72,12 +72,11 @@ LMP = Path(sys.executable).parent / "lmp"
 
 # from the issue: bare LAMMPS measured on this machine, what the peers are expected to cost
 EXPECTED = {"bare": "85-106 ns per particle-step", "liggghts": "about 1.2 x bare", "yade": "4-5 x bare"}
-# (code, reference, sense, bound) on the ratio of their costs per particle-step
+# (code, reference, sense, bound) on the ratio of their costs per particle-step: the
+# issue's goals for our scene (the peers against bare LAMMPS are expectations, above)
 GOALS = (
     ("ours", "bare", "<=", 1.10),
-    ("liggghts", "bare", ">=", 1.2),
     ("liggghts", "ours", ">=", 1.2),
-    ("yade", "bare", ">=", 4.0),
     ("yade", "ours", ">=", 4.0),
 )
 
