@@ -130,6 +130,8 @@ def prepare(scene, directory, quiet=False):
             *integrate_commands(),
             wall_fix_command("walls", "all", walls),
             ("fix", "calm", "all", "viscous", scene.prepare.damping * float(masses.mean())),
+            # the gas shrinks towards the fixed walls: under mpirun, keep the grains per rank even
+            ("fix", "balance", "all", "balance", 1000, 1.05, "shift", "xy", 10, 1.02),
         )
         if g > 0.0:
             session.command("fix", "gravity", "all", "gravity", g, "vector", -1.0, -1.0, 0.0)
