@@ -21,7 +21,10 @@ from .states import checkpoint_setup
 from .walls import wall_state
 
 
-FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers
+FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
+# and at most this many bytes of them: at 16384 grains (32 frames) the writer thread
+# writes a block while LAMMPS runs the next; one 200-frame block would be written at the end
+BLOCK_BYTES = 8 * 2**20
 # the scalar series, one row per frame (fix record/scalars): in the order Recording reads them
 SCALAR_SOURCES = ("v_kinetic_energy", "f_walls[6]", "f_walls[7]", "f_walls[8]")
 COUNT_SOURCES = ("f_sliding[2]", "f_sliding[1]")  # M_s, contacts
@@ -66,7 +69,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
 
     # a replay counts its own time: step 0, time 0 at the checkpoint
     wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, 0, 0.0)
-    block = min(frames, FRAMES_PER_BLOCK)
+    block = max(1, min(frames, FRAMES_PER_BLOCK, BLOCK_BYTES // (2 * 8 * len(scene.diameters))))
     with Session(comm=comm) as session:
         if isinstance(wall_pressure, Expression):
             session.command("variable", "signal", "equal", wall_pressure)
@@ -112,15 +115,14 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             m = min(block, frames - done)
             session.run(m * every, pre=False)
             # every rank sends its grains' frames; rank 0 writes
-            buffer = session.gather_fix("frames")
+            velocities = session.gather_frames("frames", m)
             done += m
             if recording is None:
                 continue
-            buffer = buffer[:, : 2 * m]
             steps = every * np.arange(done - m + 1, done + 1)
             # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
             kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
-            recording.append(buffer.reshape(len(buffer), m, 2).transpose(1, 0, 2), time=steps * variables["dt"],
+            recording.append(velocities, time=steps * variables["dt"],
                              kinetic_energy=kinetic, right_wall_position=position, right_wall_velocity=velocity,
                              right_wall_force=force)
             counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every

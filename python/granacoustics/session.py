@@ -183,27 +183,34 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
-    def gather_fix(self, fix_id):
-        """A fix's per-atom array of all atoms, ordered by atom ID, as an (N, columns)
-        array on the writing rank, None on the others: sent to rank 0 alone (LAMMPS's
-        own gather sums a full copy on every rank: 3-4 ms for 200 frames of 1024
-        grains where this takes 0.5-0.8, in a scratch measurement)."""
-        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_SIZE_COLS)
+    def gather_frames(self, fix_id, frames):
+        """The first `frames` frames of a fix record/velocities, as a (frames, N, 2) array
+        ordered by atom ID on the writing rank, None on the others. Each rank turns its
+        grains' rows into frame order before sending them to rank 0 alone (LAMMPS's own
+        gather sums a full copy on every rank: 3-4 ms for 200 frames of 1024 grains where
+        this takes 0.5-0.8, in a scratch measurement), which then places them in one pass."""
         local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
-        local = np.empty((0, columns)) if local is None else np.ascontiguousarray(local)
+        local = np.empty((0, 2 * frames)) if local is None else local
         # extract_atom's array runs on into the ghost atoms
         ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
+        local = np.ascontiguousarray(local[:, : 2 * frames].reshape(len(ids), frames, 2).transpose(1, 0, 2))
         if self.comm.Get_size() > 1:
             counts = self.comm.gather(len(ids), root=0)
             every_id = np.empty(sum(counts), dtype=np.int64) if self.writer else None
-            values = np.empty((sum(counts), columns)) if self.writer else None
+            received = np.empty(2 * frames * sum(counts)) if self.writer else None
             self.comm.Gatherv(ids, (every_id, counts) if self.writer else None, root=0)
-            self.comm.Gatherv(local, (values, [c * columns for c in counts]) if self.writer else None, root=0)
-            ids, local = every_id, values
-        if not self.writer:
-            return None
+            self.comm.Gatherv(local, (received, [2 * frames * c for c in counts]) if self.writer else None, root=0)
+            if not self.writer:
+                return None
+            ordered = np.empty((frames, sum(counts), 2))
+            start = 0
+            for count in counts:  # one (frames, count, 2) block per rank
+                block = received[2 * frames * start: 2 * frames * (start + count)].reshape(frames, count, 2)
+                ordered[:, every_id[start:start + count] - 1] = block  # IDs 1 .. N, as LAMMPS's gather requires
+                start += count
+            return ordered
         ordered = np.empty_like(local)
-        ordered[ids - 1] = local  # IDs 1 .. N, as LAMMPS's own gather requires
+        ordered[:, ids - 1] = local
         return ordered
 
     def gather_compute(self, compute_id, columns=1):
