@@ -162,10 +162,7 @@ int FixDiskHistory::unpack_exchange(int nlocal, double *buf)
 
 int FixDiskHistory::pack_restart(int i, double *buf)
 {
-  // LAMMPS convention: the first value is the length of this fix's record
-  const int n = pack_exchange(i, &buf[1]);
-  buf[0] = n + 1;
-  return n + 1;
+  return pack_restart_record(this, i, buf);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -306,10 +306,7 @@ int FixRollingResistance::unpack_exchange(int nlocal, double *buf)
 
 int FixRollingResistance::pack_restart(int i, double *buf)
 {
-  // LAMMPS convention: the first value is the length of this fix's record
-  const int n = pack_exchange(i, &buf[1]);
-  buf[0] = n + 1;
-  return n + 1;
+  return pack_restart_record(this, i, buf);
 }
 
 /* ---------------------------------------------------------------------- */

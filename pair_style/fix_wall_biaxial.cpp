@@ -414,9 +414,7 @@ int FixWallBiaxial::unpack_exchange(int nlocal, double *buf)
 
 int FixWallBiaxial::pack_restart(int i, double *buf)
 {
-  // LAMMPS convention: the first value is the length of this fix's record
-  buf[0] = NWALL + 1;
-  return pack_exchange(i, &buf[1]) + 1;
+  return pack_restart_record(this, i, buf);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -56,6 +56,28 @@ static constexpr double FRAME_EPSILON = 1.0e-10;
 static constexpr int SINGLE_EXTRA = 4;
 
 namespace {
+// one touching contact in the frame of disk i: the normal n (from j to i), the overlap,
+// the tangential velocity of the contact points and F_n (Eq. 3)
+struct Contact {
+  double nx, ny, delta, vtx, vty, fn;
+};
+
+inline Contact contact(double dx, double dy, double r, double radi, double radj, double vrx, double vry,
+                       double wi, double wj, double kn, double gamman)
+{
+  const double rinv = 1.0 / r;
+  Contact c;
+  c.nx = dx * rinv;
+  c.ny = dy * rinv;
+  c.delta = radi + radj - r;
+  const double vn = vrx * c.nx + vry * c.ny;    // > 0 when the disks separate
+  const double wr = radi * wi + radj * wj;
+  c.vtx = vrx - vn * c.nx + wr * c.ny;
+  c.vty = vry - vn * c.ny - wr * c.nx;
+  c.fn = kn * c.delta - gamman * vn;
+  return c;
+}
+
 // the tangential force of one contact from its spring h (Eqs. 4-5); advances and
 // turns the spring when `advance`, and resets it at the cap when `reset`
 struct Tangential {
@@ -274,14 +296,16 @@ void PairGranHookeDisk::map_history()
     memory->create(own, maxlocal, "pair:own");
     memory->create(new_partners, static_cast<bigint>(maxlocal) * capacity, "pair:new_partners");
   }
+  auto too_many = [&](int a) {
+    error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
+               tag[a], capacity);
+  };
   // offsets in the order of atom indices, so that store_history needs no list
   std::vector<int> count(nlocal, 0);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     own[i] = count[i] = numneigh[i];
-    if (numneigh[i] > capacity)
-      error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
-                 tag[i], capacity);
+    if (numneigh[i] > capacity) too_many(i);
   }
   int pairs = 0;
   for (int a = 0; a < nlocal; a++) {
@@ -309,9 +333,7 @@ void PairGranHookeDisk::map_history()
       mirror[k] = -1;
       if (j < nlocal) {
         const int slot = count[j]++;
-        if (slot >= capacity)
-          error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
-                     tag[j], capacity);
+        if (slot >= capacity) too_many(j);
         new_partners[static_cast<bigint>(j) * capacity + slot] = tag[i];
         mirror[k] = j;
         partner_slot[k] = slot;
@@ -388,31 +410,22 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
         continue;
       }
 
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double nx = dx * rinv, ny = dy * rinv;
-      const double delta = radsum - r;
-      const double vrx = vxi - v[j][0], vry = vyi - v[j][1];
-      const double vn = vrx * nx + vry * ny;    // > 0 when the disks separate
-      // relative velocity of the contact points, tangential part
-      const double wr = radi * wi + radj * omega[j][2];
-      const double vtx = vrx - vn * nx + wr * ny;
-      const double vty = vry - vn * ny - wr * nx;
+      const Contact c = contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2],
+                                kn, gamman);
+      const Tangential fs =
+          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true);
 
-      const double fn = kn * delta - gamman * vn;    // Eq. 3
-      const Tangential fs = tangential_force(h, nx, ny, vtx, vty, mu * std::fabs(fn), kt, gammat, dt, advance, true);
-
-      const double fx = fn * nx + fs.fx;
-      const double fy = fn * ny + fs.fy;
+      const double fx = c.fn * c.nx + fs.fx;
+      const double fy = c.fn * c.ny + fs.fy;
       // both disks turn the same way: the force on j is opposite, and so is its arm
-      const double tz = ny * fs.fx - nx * fs.fy;
+      const double tz = c.ny * fs.fx - c.nx * fs.fy;
       fxi += fx;
       fyi += fy;
-      tzi += (radi - 0.5 * delta) * tz;
+      tzi += (radi - 0.5 * c.delta) * tz;
       if (j < nlocal) {
         f[j][0] -= fx;
         f[j][1] -= fy;
-        torque[j][2] += (radj - 0.5 * delta) * tz;
+        torque[j][2] += (radj - 0.5 * c.delta) * tz;
       }
       if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, dx, dy, 0.0);
     }
@@ -440,13 +453,8 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   double **v = atom->v;
   double **omega = atom->omega;
   const double r = std::sqrt(rsq);
-  const double nx = (x[i][0] - x[j][0]) / r, ny = (x[i][1] - x[j][1]) / r;
-  const double vrx = v[i][0] - v[j][0], vry = v[i][1] - v[j][1];
-  const double vn = vrx * nx + vry * ny;
-  const double wr = atom->radius[i] * omega[i][2] + atom->radius[j] * omega[j][2];
-  const double vtx = vrx - vn * nx + wr * ny;
-  const double vty = vry - vn * ny - wr * nx;
-  const double fn = kn * (radsum - r) - gamman * vn;
+  const Contact c = contact(x[i][0] - x[j][0], x[i][1] - x[j][1], r, atom->radius[i], atom->radius[j],
+                            v[i][0] - v[j][0], v[i][1] - v[j][1], omega[i][2], omega[j][2], kn, gamman);
 
   store_history();
   double h[2] = {0.0, 0.0};
@@ -457,9 +465,10 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
       h[1] = history->spring[i][2 * p + 1];
       break;
     }
-  const Tangential fs = tangential_force(h, nx, ny, vtx, vty, mu * std::fabs(fn), kt, gammat, 0.0, false, false);
+  const Tangential fs =
+      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false);
 
-  fforce = fn / r;
+  fforce = c.fn / r;
   svector[0] = fs.fx;
   svector[1] = fs.fy;
   svector[3] = std::sqrt(fs.fx * fs.fx + fs.fy * fs.fy);

@@ -9,8 +9,17 @@
 #define LMP_GRANACOUSTICS_PERATOM_RESTART_H
 
 #include "atom.h"
+#include "fix.h"
 
 namespace LAMMPS_NS {
+
+// a fix's restart record of atom i: its length, then the fix's exchange record
+inline int pack_restart_record(Fix *fix, int i, double *buf)
+{
+  const int n = fix->pack_exchange(i, &buf[1]);
+  buf[0] = n + 1;
+  return n + 1;
+}
 
 // the values of the nth fix's record of atom i, after its length
 inline double *peratom_restart_values(Atom *atom, int i, int nth)
