@@ -194,23 +194,23 @@ class Session:
         # extract_atom's array runs on into the ghost atoms
         ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
         local = np.ascontiguousarray(local[:, : 2 * frames].reshape(len(ids), frames, 2).transpose(1, 0, 2))
+        counts, received = [len(ids)], local
         if self.comm.Get_size() > 1:
             counts = self.comm.gather(len(ids), root=0)
             every_id = np.empty(sum(counts), dtype=np.int64) if self.writer else None
             received = np.empty(2 * frames * sum(counts)) if self.writer else None
             self.comm.Gatherv(ids, (every_id, counts) if self.writer else None, root=0)
             self.comm.Gatherv(local, (received, [2 * frames * c for c in counts]) if self.writer else None, root=0)
-            if not self.writer:
-                return None
-            ordered = np.empty((frames, sum(counts), 2))
-            start = 0
-            for count in counts:  # one (frames, count, 2) block per rank
-                block = received[2 * frames * start: 2 * frames * (start + count)].reshape(frames, count, 2)
-                ordered[:, every_id[start:start + count] - 1] = block  # IDs 1 .. N, as LAMMPS's gather requires
-                start += count
-            return ordered
-        ordered = np.empty_like(local)
-        ordered[:, ids - 1] = local
+            ids = every_id
+        if not self.writer:
+            return None
+        received = received.ravel()
+        ordered = np.empty((frames, sum(counts), 2))
+        start = 0
+        for count in counts:  # one (frames, count, 2) block per rank
+            block = received[2 * frames * start: 2 * frames * (start + count)].reshape(frames, count, 2)
+            ordered[:, ids[start:start + count] - 1] = block  # IDs 1 .. N, as LAMMPS's gather requires
+            start += count
         return ordered
 
     def gather_compute(self, compute_id, columns=1):
