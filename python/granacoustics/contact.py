@@ -6,7 +6,7 @@
 
 The scenes use the plugin's `pair_style gran/hooke/disk`: this law for disks
 in the plane, with LAMMPS's conventions, whose pair section of a step costs
-a third (1024 grains) to a half (16384) of that of LAMMPS's own `pair_style
+(scratch bare decks) a third (1024 grains) to a half (16384) of that of LAMMPS's own `pair_style
 granular` with `hooke`, `tangential linear_history` and `damping velocity`
 (`stock_pair_commands`), with which it agrees to rounding
 (tests/test_pair_disk.py). (LAMMPS's default `mass_velocity` damping
