@@ -8,7 +8,7 @@ RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
 - recording overhead: a replay of `duration` t_a recording velocities, energy and
   wall every 0.005 t_a, against the same replay recording once at the end; goal
-  <= 1.10. And the same with M_s counted every --sliding-interval t_a (a count is
+  <= 1.10 (the ratio of the medians and the median of each repeat's ratio). And the same with M_s counted every --sliding-interval t_a (a count is
   a pass over all contacts through the pair style, dearer than a step): what the
   counts add, apart;
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
@@ -33,6 +33,11 @@ from granacoustics.sweep import sweep
 
 def runs(times):
     return "[" + ", ".join(f"{t:.3f}" for t in times) + "]"
+
+
+def paired(times, references):
+    """Median of each repeat's ratio: the machine's drift between repeats falls out of it."""
+    return statistics.median(t / r for t, r in zip(times, references))
 
 
 def timed(function):
@@ -77,8 +82,9 @@ def main():
     if recorded:
         r, c, b = statistics.median(recorded), statistics.median(counted), statistics.median(bare)
         print(f"recording every 0.005 t_a: {r:.3f} s {runs(recorded)}, once: {b:.3f} s {runs(bare)}, "
-              f"overhead ratio {r / b:.3f} (goal <= 1.10)")
-        print(f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}")
+              f"overhead ratio {r / b:.3f} (goal <= 1.10), median of the repeats' ratios {paired(recorded, bare):.3f}")
+        print(f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}, "
+              f"median of the repeats' ratios {paired(counted, bare):.3f}")
     if parallel:
         p, s = statistics.median(parallel), statistics.median(serial)
         print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, "

@@ -122,11 +122,12 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             steps = every * np.arange(done - m + 1, done + 1)
             # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
             kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
+            counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
+            sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
+            # taken before the writer starts: it holds the GIL for part of each write
             recording.append(velocities, time=steps * variables["dt"],
                              kinetic_energy=kinetic, right_wall_position=position, right_wall_velocity=velocity,
                              right_wall_force=force)
-            counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
-            sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
             recording.append_sliding(counted * variables["dt"], sliding, contacts)
         if recording is not None:
             recording.finish()

@@ -96,6 +96,29 @@ def _rows(data, columns):
     return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
 
 
+# atoms per pass of frames_in_id_order: about half a megabyte of their rows, so that
+# a pass's reads stay in cache while its writes go to `frames` places (at 16384 grains
+# and 32 frames: 3.9 ms for all, 7.8 ms in one pass, 19 ms as two scatters, scratch numbers)
+PASS_BYTES = 1 << 19
+
+
+def frames_in_id_order(rows, ids, frames):
+    """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
+    atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N."""
+    rows = np.asarray(rows).reshape(len(ids), frames, 2)
+    row_of = np.full(len(ids), -1, dtype=np.int64)
+    if len(ids) and (ids.min() < 1 or ids.max() > len(ids)):
+        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once (LAMMPS's gather needs the same)")
+    row_of[ids - 1] = np.arange(len(ids))
+    if (row_of < 0).any():
+        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once: some are missing or repeated")
+    ordered = np.empty((frames, len(ids), 2))
+    atoms = max(1, PASS_BYTES // (16 * frames))
+    for first in range(0, len(ids), atoms):
+        ordered[:, first:first + atoms] = rows[row_of[first:first + atoms]].transpose(1, 0, 2)
+    return ordered
+
+
 class Session:
     """A LAMMPS instance with the plugin loaded; use as a context manager."""
 
@@ -185,33 +208,22 @@ class Session:
 
     def gather_frames(self, fix_id, frames):
         """The first `frames` frames of a fix record/velocities, as a (frames, N, 2) array
-        ordered by atom ID on the writing rank, None on the others. Each rank turns its
-        grains' rows into frame order before sending them to rank 0 alone (LAMMPS's own
-        gather sums a full copy on every rank: 3-4 ms for 200 frames of 1024 grains where
-        this takes 0.5-0.8, in a scratch measurement), which then places them in one pass."""
+        ordered by atom ID on the writing rank, None on the others. Each rank sends its
+        grains' rows as LAMMPS holds them to rank 0 alone (LAMMPS's own gather sums a full
+        copy on every rank), which puts them in frame order in one pass (frames_in_id_order)."""
         local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
         local = np.empty((0, 2 * frames)) if local is None else local
         # extract_atom's array runs on into the ghost atoms
         ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
-        local = np.ascontiguousarray(local[:, : 2 * frames].reshape(len(ids), frames, 2).transpose(1, 0, 2))
-        counts, received = [len(ids)], local
+        rows = np.ascontiguousarray(local[:, : 2 * frames])
         if self.comm.Get_size() > 1:
             counts = self.comm.gather(len(ids), root=0)
             every_id = np.empty(sum(counts), dtype=np.int64) if self.writer else None
-            received = np.empty(2 * frames * sum(counts)) if self.writer else None
+            received = np.empty((sum(counts), 2 * frames)) if self.writer else None
             self.comm.Gatherv(ids, (every_id, counts) if self.writer else None, root=0)
-            self.comm.Gatherv(local, (received, [2 * frames * c for c in counts]) if self.writer else None, root=0)
-            ids = every_id
-        if not self.writer:
-            return None
-        received = received.ravel()
-        ordered = np.empty((frames, sum(counts), 2))
-        start = 0
-        for count in counts:  # one (frames, count, 2) block per rank
-            block = received[2 * frames * start: 2 * frames * (start + count)].reshape(frames, count, 2)
-            ordered[:, ids[start:start + count] - 1] = block  # IDs 1 .. N, as LAMMPS's gather requires
-            start += count
-        return ordered
+            self.comm.Gatherv(rows, (received, [2 * frames * c for c in counts]) if self.writer else None, root=0)
+            ids, rows = every_id, received
+        return frames_in_id_order(rows, ids, frames) if self.writer else None
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""
