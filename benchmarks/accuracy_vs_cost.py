@@ -2,7 +2,7 @@
 stiffness, grain count, strain rate and recording, each with its cost.
 
     .venv/bin/python benchmarks/accuracy_vs_cost.py --out DIR [--families dt,kn,grains,rate,recording]
-        [--grains 256] [--strain 2e-3] [--rate-factor 10] [--quick]
+        [--grains 256] [--strain 2e-3] [--rate-factor 10] [--packings 1] [--quick]
 
 Around a base setting (the paper's scene with `grains` grains, the strain rate
 times `rate_factor`), one parameter at a time takes each value of its family:
@@ -17,11 +17,17 @@ speed c / v_a of both (mean of the two signs, strip method), M_s and
 sigma_yy / sigma_xx at the strain; costs: atom-steps, wall time, bytes written.
 The error of a setting is taken against the most accurate one of its family
 (dt 1/200, Kn 2e5, 64x64 grains, rate x 1, every 0.0025 t_a in float64).
-DIR/results.json holds every setting, DIR/table.md the table (also printed),
+--packings K: every setting is measured on K packings (grain seeds 1 .. K, the
+same K for every setting); a quantity is then the mean over them, given with
+its standard error, and an error is the mean over the packings of each one's
+error against the reference on the same packing, given with its standard error:
+an error below that is the scatter of single runs, not the setting's.
+DIR/results.json holds every setting and packing, DIR/table.md the table (also printed),
 DIR/pareto.png the error against the wall
 time of the compression and the replays (the packing, shared where it can be,
 is left out). A setting measured once (DIR/NAME/result.json) is not measured
 again; one that was interrupted is measured again from the start.
+(DIR/NAME/seed_S/result.json for each packing's seed S.)
 """
 
 import argparse
@@ -88,19 +94,21 @@ def bytes_under(*directories):
                if path.is_file())
 
 
-def measure(setting, out, strain, duration):
-    """The quantities and costs of one setting, kept in out/NAME/result.json: a
-    setting measured once is not measured again (its costs were taken then)."""
-    directory = out / setting.name
+def measure(setting, out, strain, duration, seed):
+    """The quantities and costs of one setting on the packing of grain seed `seed`,
+    kept in out/NAME/seed_S/result.json: a setting measured once is not measured
+    again (its costs were taken then)."""
+    directory = out / setting.name / f"seed_{seed}"
     kept = directory / "result.json"
     if kept.exists():
         return json.loads(kept.read_text())
     shutil.rmtree(directory, ignore_errors=True)  # an interrupted setting: its costs start again
-    scene = load_scene(overrides=setting.overrides)
-    # one packing for the settings that do not change it (timestep, rate, recording): their
-    # differences are then the integration's, not one packing's against another's
-    unchanged = {"contact": {"kn_over_p": scene.contact.kn_over_p}, "grains": {"n_grains": scene.grains.n_grains}}
-    packing = out / "packings" / f"{scene.grains.n_grains}_{scene.contact.kn_over_p:g}"
+    overrides = {**setting.overrides, "grains": {**setting.overrides["grains"], "seed": seed}}
+    scene = load_scene(overrides=overrides)
+    # one packing per seed for the settings that do not change it (timestep, rate, recording):
+    # their differences are then the integration's, not one packing's against another's
+    unchanged = {"contact": {"kn_over_p": scene.contact.kn_over_p}, "grains": overrides["grains"]}
+    packing = out / "packings" / f"{scene.grains.n_grains}_{scene.contact.kn_over_p:g}_seed{seed}"
     run = directory / "run"
     seconds = {}
     start = time.perf_counter()
@@ -121,7 +129,7 @@ def measure(setting, out, strain, duration):
     replay_steps = round(duration * scene.acoustic_time / scene.law.timestep)
     steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * replay_steps  # two sweeps of three
     result = {
-        "family": setting.family, "label": setting.label,
+        "family": setting.family, "label": setting.label, "seed": seed,
         "c_undeformed": speeds["undeformed"], "c_deformed": speeds["deformed"],
         "sliding_contacts": float(catalog.last["sliding_contacts"]),
         "stress_ratio": float(series["stress_yy_walls"][-1] / series["stress_xx_walls"][-1]),
@@ -132,18 +140,40 @@ def measure(setting, out, strain, duration):
 
 
 def wall_time(result):
-    """What a setting costs: its compression and replays; the packing is shared
-    by the settings that do not change it, so its preparation is left out."""
+    """What a setting costs on one packing: its compression and replays; the packing
+    is shared by the settings that do not change it, so its preparation is left out."""
     return result["seconds"]["biaxial"] + result["seconds"]["replays"]
 
 
-def errors(results):
-    """Relative error of every quantity against the first (most accurate) setting of its family."""
-    for family in {r["family"] for r in results}:
-        members = [r for r in results if r["family"] == family]
-        for result in members:
-            result["errors"] = {q: abs(result[q] / members[0][q] - 1.0) if members[0][q] else float("nan")
-                                for q in QUANTITIES}
+def summarise(measured):
+    """One row per setting from its packings' results (in the order given): each
+    quantity's mean over the packings with its standard error (0 for one packing),
+    the mean wall time, atom-steps and bytes; and each quantity's relative error
+    against the first (most accurate) setting of the family, taken packing by
+    packing (the same seeds: the packings' own scatter falls out of the
+    difference), with the standard error of that mean ("scatter")."""
+    settings = list(dict.fromkeys((r["family"], r["label"]) for r in measured))
+    by_setting = {key: {r["seed"]: r for r in measured if (r["family"], r["label"]) == key} for key in settings}
+    references = {}
+    for family, label in settings:
+        references.setdefault(family, by_setting[family, label])
+    rows = []
+    for family, label in settings:
+        runs, reference = by_setting[family, label], references[family]
+        row = {"family": family, "label": label, "packings": len(runs), "errors": {}, "scatter": {},
+               "wall_time": float(np.mean([wall_time(r) for r in runs.values()])),
+               **{k: float(np.mean([r[k] for r in runs.values()])) for k in ("atom_steps", "bytes")}}
+        for q in QUANTITIES:
+            values = np.array([r[q] for r in runs.values()])
+            ratios = np.array([runs[seed][q] / reference[seed][q] if reference[seed][q] else np.nan for seed in runs])
+            row[q], row[f"{q}_error_of_mean"] = float(values.mean()), standard_error(values)
+            row["errors"][q], row["scatter"][q] = float(abs(ratios.mean() - 1.0)), standard_error(ratios)
+        rows.append(row)
+    return rows
+
+
+def standard_error(values):
+    return float(np.std(values, ddof=1) / np.sqrt(len(values))) if len(values) > 1 else 0.0
 
 
 def pareto_plot(results, path):
@@ -156,11 +186,15 @@ def pareto_plot(results, path):
     for ax, quantity in zip(axes, QUANTITIES):
         for k, family in enumerate(sorted({r["family"] for r in results})):
             members = [r for r in results if r["family"] == family][1:]  # the reference has no error
-            ax.loglog([wall_time(r) for r in members],
-                      [max(r["errors"][quantity], 1e-6) for r in members], "o-", color=f"C{k}", label=family)
-            for r in members:
-                ax.annotate(r["label"], (wall_time(r), max(r["errors"][quantity], 1e-6)), fontsize=6)
-        ax.set_xlabel("wall time, compression and replays (s)")
+            times = [r["wall_time"] for r in members]
+            errors_of = [max(r["errors"][quantity], 1e-6) for r in members]
+            ax.loglog(times, errors_of, "o-", color=f"C{k}", label=family)
+            if any(r["scatter"][quantity] for r in members):  # the packings' scatter, as a band
+                ax.fill_between(times, 1e-6, [max(r["scatter"][quantity], 1e-6) for r in members],
+                                color=f"C{k}", alpha=0.15, linewidth=0)
+            for r, t, e in zip(members, times, errors_of):
+                ax.annotate(r["label"], (t, e), fontsize=6)
+        ax.set_xlabel("wall time per packing, compression and replays (s)")
         ax.set_ylabel(f"relative error of {quantity}")
     axes[0].legend(fontsize=7)
     fig.savefig(path, dpi=150)
@@ -174,34 +208,47 @@ def main():
     parser.add_argument("--strain", type=float, default=2e-3)
     parser.add_argument("--rate-factor", type=float, default=10.0, help="the base setting's rate / the paper's")
     parser.add_argument("--duration", type=float, default=3.0, help="t_a recorded by each replay")
+    parser.add_argument("--packings", type=int, default=1, help="packings (grain seeds 1 .. K) per setting")
     parser.add_argument("--quick", action="store_true", help="two tiny families: a test of the script")
     args = parser.parse_args()
+    if args.packings < 1:
+        parser.error(f"--packings = {args.packings}: must be >= 1")
     if args.quick:
         args.grains, args.strain, args.rate_factor, args.duration = 64, 3e-5, 50.0, 1.5
     args.out.mkdir(parents=True, exist_ok=True)
     chosen = families(args.grains, args.rate_factor, args.quick)
     wanted = chosen if args.quick else {f: chosen[f] for f in args.families.split(",")}
-    results = [measure(setting, args.out, args.strain, args.duration) for settings in wanted.values()
-               for setting in settings]
-    errors(results)
-    (args.out / "results.json").write_text(json.dumps(results, indent=1))
-    pareto_plot(results, args.out / "pareto.png")
-    table = markdown_table(results)
+    measured = [measure(setting, args.out, args.strain, args.duration, seed) for settings in wanted.values()
+                for setting in settings for seed in range(1, args.packings + 1)]
+    rows = summarise(measured)
+    (args.out / "results.json").write_text(json.dumps({"packings": measured, "settings": rows}, indent=1))
+    pareto_plot(rows, args.out / "pareto.png")
+    table = markdown_table(rows)
     (args.out / "table.md").write_text(table)
     print(table)
 
 
-def markdown_table(results):
-    """Every setting's quantities, errors against its family's reference, and costs."""
+def markdown_table(rows):
+    """Every setting's quantities (mean over its packings, +- the standard error when
+    there are several), errors against its family's reference (+- the packings'
+    scatter), and costs per packing."""
+    several = any(r["packings"] > 1 for r in rows)
+
+    def value(r, q, digits):
+        spread = f" +- {r[f'{q}_error_of_mean']:.{digits}f}" if several else ""
+        return f"{r[q]:.{digits}f}{spread}"
+
+    def error(r, q):
+        return f"{r['errors'][q]:.1e}" + (f" +- {r['scatter'][q]:.1e}" if several else "")
+
     lines = ["| setting | c/v_a undeformed | c/v_a deformed | M_s | s_yy/s_xx | error c undef. | error c def. "
              "| error M_s | error s_yy/s_xx | atom-steps | wall time (s) | MB written |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in results:
-        e = r["errors"]
-        lines.append(f"| {r['family']} {r['label']} | {r['c_undeformed']:.4f} | {r['c_deformed']:.4f} "
-                     f"| {r['sliding_contacts']:.0f} | {r['stress_ratio']:.4f} | {e['c_undeformed']:.1e} "
-                     f"| {e['c_deformed']:.1e} | {e['sliding_contacts']:.1e} | {e['stress_ratio']:.1e} "
-                     f"| {r['atom_steps']:.3g} | {wall_time(r):.1f} | {r['bytes'] / 1e6:.1f} |")
+    for r in rows:
+        lines.append(f"| {r['family']} {r['label']} | {value(r, 'c_undeformed', 4)} | {value(r, 'c_deformed', 4)} "
+                     f"| {value(r, 'sliding_contacts', 0)} | {value(r, 'stress_ratio', 4)} | "
+                     + " | ".join(error(r, q) for q in QUANTITIES)
+                     + f" | {r['atom_steps']:.3g} | {r['wall_time']:.1f} | {r['bytes'] / 1e6:.1f} |")
     return "\n".join(lines) + "\n"
 
 

@@ -1,6 +1,7 @@
 """Where the time goes in a biaxial run and in a replay with recording.
 
     .venv/bin/python benchmarks/profile_runs.py --packing DIR [--checkpoints 5] [--duration 3]
+    .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/profile_runs.py --packing DIR
 
 DIR is a prepared packing (granacoustics prepare). Two profiles: a biaxial
 compression of `checkpoints` checkpoints from it, and a replay of `duration` t_a
@@ -8,15 +9,20 @@ of its first checkpoint recording every 0.005 t_a. For each: LAMMPS's own timing
 breakdown summed over every run the driver makes (Pair, Neigh, Comm, Output,
 Modify: our fixes and LAMMPS's, Other), the time outside LAMMPS's loop (Python,
 set-up, HDF5), and the Python functions that take the most of it (cProfile).
+Under mpiexec LAMMPS's sections are averages over the ranks and the Python
+profile is rank 0's (the rank that gathers and writes).
 """
 
 import argparse
 import cProfile
 import io
 import pstats
+import shutil
 import tempfile
 import time
 from pathlib import Path
+
+from mpi4py import MPI
 
 from granacoustics.biaxial import biaxial
 from granacoustics.probes import Signal
@@ -53,15 +59,24 @@ def main():
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
     args = parser.parse_args()
     scene = load_scene(args.packing / "scene.toml")
-    with tempfile.TemporaryDirectory() as tmp:
-        run = Path(tmp) / "run"
+    comm = MPI.COMM_WORLD
+    tmp = Path(comm.bcast(tempfile.mkdtemp() if comm.Get_rank() == 0 else None))  # one run for all ranks
+    try:
+        run = tmp / "run"
         strain = args.checkpoints * scene.biaxial.checkpoint_strain
-        report("biaxial compression", *profile(lambda: biaxial(scene, args.packing, run, quiet=True,
-                                                                max_strain=strain), Path(tmp) / "biaxial.log"))
-        report("replay with recording", *profile(lambda: replay(run, Signal("delta", 1e-6), duration=args.duration,
-                                                                 out=Path(tmp) / "r.h5", checkpoint="ckpt_00001"),
-                                                 Path(tmp) / "replay.log"))
-
+        profiles = [("biaxial compression", profile(lambda: biaxial(scene, args.packing, run, quiet=True,
+                                                                     max_strain=strain), tmp / "biaxial.log")),
+                    ("replay with recording", profile(lambda: replay(run, Signal("delta", 1e-6),
+                                                                      duration=args.duration, out=tmp / "r.h5",
+                                                                      checkpoint="ckpt_00001"), tmp / "replay.log"))]
+    finally:
+        comm.Barrier()
+        if comm.Get_rank() == 0:
+            shutil.rmtree(tmp)
+    if comm.Get_rank() == 0:
+        print(f"{comm.Get_size()} rank(s)")
+        for name, measured in profiles:
+            report(name, *measured)
 
 if __name__ == "__main__":
     main()

@@ -8,9 +8,10 @@ RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
 - recording overhead: a replay of `duration` t_a recording velocities, energy and
   wall every 0.005 t_a, against the same replay recording once at the end; goal
-  <= 1.10 (the ratio of the medians and the median of each repeat's ratio). And the same with M_s counted every --sliding-interval t_a (a count is
-  a pass over all contacts through the pair style, dearer than a step): what the
-  counts add, apart;
+  <= 1.10 (the ratio of the medians and the median of each repeat's ratio). And
+  the same with M_s counted every --sliding-interval t_a (a count is a pass over
+  all contacts through the pair style, dearer than a step): what the counts add,
+  apart;
 - sweep scaling: 8 replays with 2 worker processes against one after the other;
   goal >= 1.8. The spawned worker is kept between sweeps (as in any process that
   runs several): the first parallel sweep pays its start-up, the list shows it.
