@@ -13,7 +13,7 @@ import pytest
 from granacoustics.catalog import Catalog
 from granacoustics.params import ParameterError
 from granacoustics.probes import Signal, wavelet
-from granacoustics.recording import Recording, perturbed_velocity, read_recording
+from granacoustics.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
 from granacoustics.replay import replay
 
 BIN = Path(sys.executable).parent
@@ -136,6 +136,37 @@ def test_a_failed_write_in_the_background_is_raised(tmp_path):
     with pytest.raises(TypeError, match="broadcast"):
         recording.finish()
     assert not read_recording(tmp_path / "r.h5")[1]["complete"]
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_frame_writers_of_two_shares_make_the_whole_recording(tmp_path, precision):
+    # as two ranks do: grains 1-3 and 4-5, each writer its own blocks of frames, at once
+    velocity = np.arange(4 * 5 * 2, dtype=float).reshape(4, 5, 2) / 7.0
+    recording = Recording(tmp_path / "r.h5", np.zeros((5, 2)), np.ones(5), precision, frames=4)
+    low, high = (FrameWriter(tmp_path / "r.h5", recording.velocity_place, first) for first in (0, 3))
+    for frame in (0, 1, 3):  # blocks of 1, 2 and 1 frames
+        upto = {0: 1, 1: 3, 3: 4}[frame]
+        low.write(velocity[frame:upto, :3])
+        high.write(velocity[frame:upto, 3:])
+    low.close(), high.close()
+    recording.append(None, **{name: np.zeros(4) for name in SCALARS})
+    recording.finish()
+    data, attributes = read_recording(tmp_path / "r.h5")
+    assert attributes["complete"]
+    assert np.array_equal(data["velocity"], velocity.astype(precision))
+
+
+def test_a_frame_writer_refuses_frames_beyond_the_layout(tmp_path):
+    recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=2)
+    writer = FrameWriter(tmp_path / "r.h5", recording.velocity_place, 1)
+    with pytest.raises(ValueError, match="beyond the recording's 2 x 3"):
+        writer.write(np.zeros((1, 3, 2)))  # grains 2-4 of 3
+    writer.write(np.zeros((2, 2, 2)))
+    with pytest.raises(ValueError, match="frames 2 \\+ 1"):
+        writer.write(np.zeros((1, 2, 2)))  # a third frame of 2
+    writer.close()
+    with pytest.raises(ValueError, match="growing recording"):
+        Recording(tmp_path / "g.h5", np.zeros((3, 2)), np.ones(3)).velocity_place
 
 
 def test_the_wavelet_is_the_papers_fourth_derivative_of_a_gaussian():

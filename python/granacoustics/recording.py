@@ -6,9 +6,12 @@ was killed leaves a readable file that says it is not. The frames written are
 as many as the rows of `time`: a recording that knows how many frames it will
 hold lays the velocities out contiguously (half the writing time of chunks in
 a scratch measurement), and the rows after the last written one are not data.
+Such a recording's velocities can be written by every MPI rank at once, each
+its own grains (FrameWriter), straight into the dataset's bytes.
 """
 
 import json
+import os
 from concurrent.futures import ThreadPoolExecutor
 
 import h5py
@@ -45,7 +48,12 @@ class Recording:
             velocity = self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2),
                                                 chunks=(frames_per_chunk, n, 2), dtype=dtype)
         else:
-            velocity = self.file.create_dataset("velocity", shape=(frames, n, 2), dtype=dtype)
+            # its bytes are placed now and never filled, so that FrameWriters can write them
+            # while this file is open: no HDF5 call touches them again
+            layout = h5py.h5p.create(h5py.h5p.DATASET_CREATE)
+            layout.set_alloc_time(h5py.h5d.ALLOC_TIME_EARLY)
+            layout.set_fill_time(h5py.h5d.FILL_TIME_NEVER)
+            velocity = self.file.create_dataset("velocity", shape=(frames, n, 2), dtype=dtype, dcpl=layout)
         # handles kept: looking a dataset up by name costs more than writing a block of frames
         self.datasets = {"velocity": velocity}
         for name in SCALARS + SLIDING:
@@ -65,9 +73,20 @@ class Recording:
             done.result()
         self.pending.append(self.writes.submit(write, *args, **kwargs))
 
+    @property
+    def velocity_place(self):
+        """(byte offset in the file, shape, dtype) of a laid-out recording's velocities:
+        what FrameWriters need."""
+        velocity = self.datasets["velocity"]
+        if velocity.maxshape[0] is None:
+            raise ValueError("a growing recording (frames=None) has no fixed place for its velocities")
+        return velocity.id.get_offset(), velocity.shape, velocity.dtype.str
+
     def append(self, velocity, **scalars):
-        """Frames: velocity (frames, N, 2), each scalar (frames,); or one frame, (N, 2) and numbers.
-        The arrays must not change until written (background)."""
+        """Frames: velocity (frames, N, 2), each scalar (frames,); or one frame, (N, 2) and numbers;
+        velocity None: the frames' velocities were written by FrameWriters (append their
+        scalars once every writer has finished them). The arrays must not change until
+        written (background)."""
         self._submit(self._append, velocity, **scalars)
 
     def append_sliding(self, times, sliding, contacts):
@@ -75,11 +94,12 @@ class Recording:
         self._submit(self._append_sliding, times, sliding, contacts)
 
     def _append(self, velocity, **scalars):
-        velocity = np.asarray(velocity)
-        if velocity.ndim == 2:
-            velocity = velocity[None]
-        k, m = len(self.datasets["time"]), len(velocity)
-        for name, values in (("velocity", velocity), *((name, np.atleast_1d(scalars[name])) for name in SCALARS)):
+        columns = [(name, np.atleast_1d(scalars[name])) for name in SCALARS]
+        if velocity is not None:
+            velocity = np.asarray(velocity)
+            columns.insert(0, ("velocity", velocity if velocity.ndim == 3 else velocity[None]))
+        k, m = len(self.datasets["time"]), len(columns[-1][1])
+        for name, values in columns:
             if self.datasets[name].maxshape[0] is None:
                 self.datasets[name].resize(k + m, axis=0)
             self.datasets[name][k:k + m] = values
@@ -103,6 +123,54 @@ class Recording:
             self.file.attrs["complete"] = True
         finally:
             self.file.close()
+
+
+class FrameWriter:
+    """One rank's share of a laid-out recording's velocities: grains `first` + 1 ..
+    `first` + count by ID, written frame after frame straight into the dataset's bytes
+    (Recording.velocity_place) by a thread of its own. Every rank of a replay writes its
+    share at once: one rank writing them all held the others up while it wrote (writing
+    a new file's pages costs CPU, 330-520 MB/s on the machine this was measured on)."""
+
+    def __init__(self, path, place, first):
+        self.offset, (self.frames_total, self.n, _), dtype = place
+        self.dtype, self.first = np.dtype(dtype), first
+        self.file = os.open(path, os.O_WRONLY)
+        self.writes = ThreadPoolExecutor(max_workers=1)
+        self.pending = None
+        self.frames = 0  # frames handed over so far
+
+    def write(self, velocity):
+        """Frames (m, count, 2) of this share, after those written before; waits first
+        for the previous ones (see wait)."""
+        self.wait()
+        velocity = np.ascontiguousarray(velocity, dtype=self.dtype)
+        if self.frames + len(velocity) > self.frames_total or self.first + velocity.shape[1] > self.n:
+            raise ValueError(f"frames {self.frames} + {len(velocity)} of grains {self.first} + "
+                             f"{velocity.shape[1]}: beyond the recording's {self.frames_total} x {self.n}")
+        self.pending = self.writes.submit(self._write, self.frames, velocity)
+        self.frames += len(velocity)
+
+    def _write(self, frame, velocity):
+        row, start = 2 * self.dtype.itemsize * self.n, 2 * self.dtype.itemsize * self.first
+        for k, values in enumerate(velocity):
+            data, position = memoryview(values).cast("B"), self.offset + (frame + k) * row + start
+            while data:  # a regular file takes it all at once, but pwrite may take less
+                written = os.pwrite(self.file, data, position)
+                data, position = data[written:], position + written
+
+    def wait(self):
+        """Return once every frame handed over is in the file; raise a failed write's error."""
+        if self.pending is not None:
+            pending, self.pending = self.pending, None
+            pending.result()
+
+    def close(self):
+        try:
+            self.wait()
+        finally:
+            self.writes.shutdown(wait=True)
+            os.close(self.file)
 
 
 def read_recording(path):

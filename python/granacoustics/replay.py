@@ -13,7 +13,7 @@ from .biaxial import SERIES
 from .decks import deck_path
 from .params import check_number
 from .probes import Signal, pressure
-from .recording import SCALARS, Recording
+from .recording import SCALARS, FrameWriter, Recording
 from .scene import load_scene
 from .series import read_series
 from .session import Expression, Session
@@ -46,7 +46,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
     sliding_interval in t_a, a multiple of it (M_s: a count is a pass over all
     contacts, as costly as a step at every frame); mu overrides the grains'
     friction (2: the paper's "non-sliding" packing). comm: an MPI communicator for
-    this replay's LAMMPS (domain decomposition over its ranks; its rank 0 writes).
+    this replay's LAMMPS (domain decomposition over its ranks; every rank writes its
+    share of the velocities, by grain ID, rank 0 the rest).
     Returns the recording's path.
     """
     run = Path(run)
@@ -100,35 +101,44 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             "mu": variables["mu"], "lammps_version": session.version,
         }
         diameters = 2.0 * session.gather("radius", 1)[:, 0]
-        # written in the background while LAMMPS runs the next block
+        # rank 0 writes the scalars, in the background while LAMMPS runs the next block;
+        # every rank writes its share of the velocities (FrameWriter), at the same time
         recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
                      if session.writer else None)
-        walls = wall_state(session, "walls")["right"]
-        velocity = session.gather("v", 3)[:, :2]
-        start = (0.0, session.lmp.extract_variable("kinetic_energy"),
-                 walls["position"], walls["velocity"], walls["force"])
+        first, count = session.id_range()
+        frame_writer = FrameWriter(out, session.comm.bcast(recording.velocity_place if recording else None), first)
+        try:
+            walls = wall_state(session, "walls")["right"]
+            frame_writer.write(session.gather("v", 3)[None, first:first + count, :2])
+            # rank 0: the scalars of the frames last handed to the writers, appended once
+            # every rank has written those frames (the rows of `time` say what is in the file)
+            handed = dict(zip(SCALARS, (0.0, session.lmp.extract_variable("kinetic_energy"),
+                                        walls["position"], walls["velocity"], walls["force"])))
+            if recording is not None:
+                recording.append_sliding(0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0))
+            done = 0
+            while done < frames:
+                m = min(block, frames - done)
+                session.run(m * every, pre=False)
+                frame_writer.wait()
+                # an exchange between all ranks: after it, every rank's earlier frames are in the file
+                frame_writer.write(session.frames_of_id_range("frames", m))
+                done += m
+                if recording is None:
+                    continue
+                steps = every * np.arange(done - m + 1, done + 1)
+                # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
+                kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
+                counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
+                sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
+                recording.append(None, **handed)
+                handed = dict(time=steps * variables["dt"], kinetic_energy=kinetic, right_wall_position=position,
+                              right_wall_velocity=velocity, right_wall_force=force)
+                recording.append_sliding(counted * variables["dt"], sliding, contacts)
+        finally:
+            frame_writer.close()
+        session.barrier()  # every rank's frames are in the file
         if recording is not None:
-            recording.append(velocity, **dict(zip(SCALARS, start)))
-            recording.append_sliding(0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0))
-        done = 0
-        while done < frames:
-            m = min(block, frames - done)
-            session.run(m * every, pre=False)
-            # every rank sends its grains' frames; rank 0 writes
-            velocities = session.gather_frames("frames", m)
-            done += m
-            if recording is None:
-                continue
-            steps = every * np.arange(done - m + 1, done + 1)
-            # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
-            kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
-            counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
-            sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
-            # taken before the writer starts: it holds the GIL for part of each write
-            recording.append(velocities, time=steps * variables["dt"],
-                             kinetic_energy=kinetic, right_wall_position=position, right_wall_velocity=velocity,
-                             right_wall_force=force)
-            recording.append_sliding(counted * variables["dt"], sliding, contacts)
-        if recording is not None:
+            recording.append(None, **handed)
             recording.finish()
     return out

@@ -104,7 +104,8 @@ PASS_BYTES = 1 << 19
 
 def frames_in_id_order(rows, ids, frames):
     """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
-    atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N."""
+    atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N (a rank's share
+    of them, shifted to start at 1)."""
     rows = np.asarray(rows).reshape(len(ids), frames, 2)
     row_of = np.full(len(ids), -1, dtype=np.int64)
     if len(ids) and (ids.min() < 1 or ids.max() > len(ids)):
@@ -206,24 +207,35 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
-    def gather_frames(self, fix_id, frames):
-        """The first `frames` frames of a fix record/velocities, as a (frames, N, 2) array
-        ordered by atom ID on the writing rank, None on the others. Each rank sends its
-        grains' rows as LAMMPS holds them to rank 0 alone (LAMMPS's own gather sums a full
-        copy on every rank), which puts them in frame order in one pass (frames_in_id_order)."""
+    def id_range(self):
+        """(first, count): this rank's share of the atoms by ID, IDs first + 1 .. first + count
+        (the ranks in order, as equal as N allows), whichever rank holds them."""
+        n, rank, size = self.lmp.get_natoms(), self.comm.Get_rank(), self.comm.Get_size()
+        return rank * n // size, (rank + 1) * n // size - rank * n // size
+
+    def frames_of_id_range(self, fix_id, frames):
+        """The first `frames` frames of a fix record/velocities for this rank's atoms by ID
+        (id_range), as a (frames, count, 2) array. Each rank sends the rows it holds to the
+        ranks whose IDs they are, as LAMMPS holds them (one exchange), and puts the rows it
+        receives in frame order (frames_in_id_order)."""
         local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
         local = np.empty((0, 2 * frames)) if local is None else local
         # extract_atom's array runs on into the ghost atoms
         ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
         rows = np.ascontiguousarray(local[:, : 2 * frames])
-        if self.comm.Get_size() > 1:
-            counts = self.comm.gather(len(ids), root=0)
-            every_id = np.empty(sum(counts), dtype=np.int64) if self.writer else None
-            received = np.empty((sum(counts), 2 * frames)) if self.writer else None
-            self.comm.Gatherv(ids, (every_id, counts) if self.writer else None, root=0)
-            self.comm.Gatherv(rows, (received, [2 * frames * c for c in counts]) if self.writer else None, root=0)
-            ids, rows = every_id, received
-        return frames_in_id_order(rows, ids, frames) if self.writer else None
+        first, size = self.id_range()[0], self.comm.Get_size()
+        if size > 1:
+            # rank r's IDs are r n // size + 1 .. (r + 1) n // size, as id_range says
+            owner = np.searchsorted(np.arange(1, size) * self.lmp.get_natoms() // size, ids - 1, side="right")
+            order = np.argsort(owner, kind="stable")
+            sent = np.bincount(owner, minlength=size)
+            received = np.empty(size, dtype=np.int64)
+            self.comm.Alltoall(sent, received)
+            every_id, every_row = np.empty(received.sum(), dtype=np.int64), np.empty((received.sum(), 2 * frames))
+            self.comm.Alltoallv([ids[order], sent], [every_id, received])
+            self.comm.Alltoallv([rows[order], 2 * frames * sent], [every_row, 2 * frames * received])
+            ids, rows = every_id, every_row
+        return frames_in_id_order(rows, ids - first, frames)
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""
