@@ -10,6 +10,9 @@ from granacoustics.probes import Signal
 from granacoustics.replay import replay
 
 run, out = sys.argv[1], sys.argv[2]
-replay(run, Signal("delta", 1e-6), duration=0.3, out=out, checkpoint="ckpt_00002")
+# every rank writes into the recording rank 0 makes, whatever path the others are given
+# (as when each rank names a temporary directory of its own)
+given = out if MPI.COMM_WORLD.rank == 0 else f"{out}.rank{MPI.COMM_WORLD.rank}"
+replay(run, Signal("delta", 1e-6), duration=0.3, out=given, checkpoint="ckpt_00002")
 if MPI.COMM_WORLD.rank == 0:
     print(json.dumps({"ranks": MPI.COMM_WORLD.Get_size()}))

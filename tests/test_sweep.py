@@ -52,6 +52,7 @@ def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
     two, attributes = read_recording(tmp_path / "two.h5")
     one = alone(run, 1e-6, tmp_path)
     assert attributes["complete"] and two["velocity"].shape == one["velocity"].shape
+    assert not (tmp_path / "two.h5.rank1").exists()  # rank 1 wrote into rank 0's file
     # two ranks sum the forces in another order: rounding differences, which the packing
     # amplifies (2e-9 of the largest velocity by the last frame, zero in the first)
     assert np.abs(two["velocity"] - one["velocity"]).max() <= 1e-7 * np.abs(one["velocity"]).max()

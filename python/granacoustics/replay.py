@@ -36,6 +36,24 @@ def nearest_to_centre(positions, walls):
     return int(np.argmin(np.sum((positions - centre) ** 2, axis=1)))
 
 
+def open_frame_writer(session, recording):
+    """Every rank's FrameWriter of rank 0's recording (the path rank 0 gave it, whatever
+    the others were given). A rank that cannot open it fails them all at once, rather
+    than leaving the others waiting for it in LAMMPS."""
+    path, place = session.comm.bcast((recording.file.filename, recording.velocity_place) if recording else None)
+    try:
+        writer, error = FrameWriter(path, place, session.id_range()[0]), None
+    except OSError as failure:
+        writer, error = None, failure
+    failed = [rank for rank, failure in enumerate(session.comm.allgather(error is not None)) if failure]
+    if failed:
+        if writer is not None:
+            writer.close()
+        raise OSError(f"ranks {failed} cannot open {path} to write their share of the velocities: every rank "
+                      f"writes into the recording, so it must be on a file system they all see") from error
+    return writer
+
+
 def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None, state=None,
            record_interval=0.005, sliding_interval=0.05, precision="float64", mu=None, comm=None):
     """Replay a checkpoint or a state of a biaxial run with a signal, recording for
@@ -106,7 +124,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
                      if session.writer else None)
         first, count = session.id_range()
-        frame_writer = FrameWriter(out, session.comm.bcast(recording.velocity_place if recording else None), first)
+        frame_writer = open_frame_writer(session, recording)
         try:
             walls = wall_state(session, "walls")["right"]
             frame_writer.write(session.gather("v", 3)[None, first:first + count, :2])
