@@ -10,7 +10,8 @@ breakdown summed over every run the driver makes (Pair, Neigh, Comm, Output,
 Modify: our fixes and LAMMPS's, Other), the time outside LAMMPS's loop (Python,
 set-up, HDF5), and the Python functions that take the most of it (cProfile).
 Under mpiexec LAMMPS's sections are averages over the ranks and the Python
-profile is rank 0's (the rank that gathers and writes).
+profile is rank 0's (the rank that writes the file; every rank writes its share
+of the velocities).
 """
 
 import argparse
