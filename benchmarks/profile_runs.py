@@ -79,5 +79,6 @@ def main():
         for name, measured in profiles:
             report(name, *measured)
 
+
 if __name__ == "__main__":
     main()

@@ -36,13 +36,13 @@ def nearest_to_centre(positions, walls):
     return int(np.argmin(np.sum((positions - centre) ** 2, axis=1)))
 
 
-def open_frame_writer(session, recording):
-    """Every rank's FrameWriter of rank 0's recording (the path rank 0 gave it, whatever
-    the others were given). A rank that cannot open it fails them all at once, rather
-    than leaving the others waiting for it in LAMMPS."""
+def open_frame_writer(session, recording, first):
+    """This rank's FrameWriter, for grains first + 1 .. by ID, of rank 0's recording (the
+    path rank 0 gave it, whatever the others were given). A rank that cannot open it
+    fails them all at once, rather than leaving the others waiting for it in LAMMPS."""
     path, place = session.comm.bcast((recording.file.filename, recording.velocity_place) if recording else None)
     try:
-        writer, error = FrameWriter(path, place, session.id_range()[0]), None
+        writer, error = FrameWriter(path, place, first), None
     except OSError as failure:
         writer, error = None, failure
     failed = [rank for rank, failure in enumerate(session.comm.allgather(error is not None)) if failure]
@@ -124,7 +124,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
                      if session.writer else None)
         first, count = session.id_range()
-        frame_writer = open_frame_writer(session, recording)
+        frame_writer = open_frame_writer(session, recording, first)
         try:
             walls = wall_state(session, "walls")["right"]
             frame_writer.write(session.gather("v", 3)[None, first:first + count, :2])
