@@ -32,6 +32,7 @@ FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) :
 
   restart_peratom = 1;
   create_attribute = 1;
+  stores_ids = 1;    // partners by ID: reset_atoms id would scramble them
   maxexchange = 1 + 3 * CAPACITY;
   FixDiskHistory::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -44,6 +45,7 @@ FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) :
 FixDiskHistory::~FixDiskHistory()
 {
   if (copymode) return;
+  if (pair) pair->forget_history();
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);

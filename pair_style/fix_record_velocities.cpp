@@ -29,6 +29,8 @@ FixRecordVelocities::FixRecordVelocities(LAMMPS *lmp, int narg, char **arg) :
 
   peratom_flag = 1;
   size_peratom_cols = 2 * frames;
+  maxexchange = 2 * frames;    // beyond LAMMPS's spare room in the exchange buffer
+  create_attribute = 1;
   peratom_freq = nevery;
   FixRecordVelocities::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -80,6 +82,15 @@ void FixRecordVelocities::grow_arrays(int nmax)
 void FixRecordVelocities::copy_arrays(int i, int j, int /*delflag*/)
 {
   for (int c = 0; c < 2 * frames; c++) buffer[j][c] = buffer[i][c];
+}
+
+/* ----------------------------------------------------------------------
+   an atom created during a run has no frames yet
+------------------------------------------------------------------------- */
+
+void FixRecordVelocities::set_arrays(int i)
+{
+  for (int c = 0; c < 2 * frames; c++) buffer[i][c] = 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

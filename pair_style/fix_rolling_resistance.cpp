@@ -84,6 +84,9 @@ FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix rolling/resistance requires the keywords kn, gamman, k, gamma and mu");
 
   restart_peratom = 1;
+  maxexchange = 1 + 4 * MAXTOUCH;
+  create_attribute = 1;
+  stores_ids = 1;    // partners by ID: reset_atoms id would scramble them
   FixRollingResistance::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
@@ -116,6 +119,7 @@ void FixRollingResistance::init()
   if (!force->pair_match("^granular", 0) && !force->pair_match("gran/hooke/disk", 1))
     error->all(FLERR, "Fix rolling/resistance requires pair style gran/hooke/disk, or granular with "
                "hooke and damping velocity");
+  if (atom->tag_enable == 0) error->all(FLERR, "Fix rolling/resistance requires atom IDs (atom_modify id yes)");
   // a full list, so every owned disk sees all its contacts; occasional, built when
   // the pair style's list is, so that the pair style's own list (and so the order
   // of its force sums) is the same with and without this fix
@@ -222,11 +226,12 @@ void FixRollingResistance::apply(bool advance)
       for (int c = 0; c < 3; c++) fr[c] = -k * xi[c] - gamma * vrl[c];
       const double magfr = len3(fr);
       if (magfr > cap) {
-        // slider: the spring keeps the dashpot's share, as in LAMMPS
+        // slider: the spring keeps the dashpot's share, as in LAMMPS; without a
+        // spring (k = 0) the dashpot alone carries the capped torque
         if (len3(xi) != 0.0) {
           const double scale = cap / magfr;
           for (int c = 0; c < 3; c++) {
-            xi[c] = -scale / k * fr[c] - gamma / k * vrl[c];
+            if (k > 0.0) xi[c] = -scale / k * fr[c] - gamma / k * vrl[c];
             fr[c] *= scale;
           }
         } else {
@@ -272,6 +277,15 @@ void FixRollingResistance::copy_arrays(int i, int j, int /*delflag*/)
     partner[j][p] = partner[i][p];
     for (int c = 0; c < 3; c++) displacement[j][3 * p + c] = displacement[i][3 * p + c];
   }
+}
+
+/* ----------------------------------------------------------------------
+   an atom created during a run has no contacts yet
+------------------------------------------------------------------------- */
+
+void FixRollingResistance::set_arrays(int i)
+{
+  npartner[i] = 0;
 }
 
 /* ----------------------------------------------------------------------

@@ -41,7 +41,7 @@ static constexpr int SVECTOR_TANGENTIAL_MAGNITUDE = 3;
 /* ---------------------------------------------------------------------- */
 
 FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false)
+    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false), pair(nullptr)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix sliding/contacts", error);
   if (!atom->radius_flag) error->all(FLERR, "Fix sliding/contacts requires atom attribute radius");
@@ -86,10 +86,13 @@ int FixSlidingContacts::setmask()
 
 void FixSlidingContacts::init()
 {
-  Pair *pair = force->pair;
-  if (pair == nullptr) error->all(FLERR, "Fix sliding/contacts requires a pair style");
-  if (pair->single_enable == 0 || pair->single_extra <= SVECTOR_TANGENTIAL_MAGNITUDE)
-    error->all(FLERR, "Fix sliding/contacts requires a granular pair style with single()");
+  if (force->pair == nullptr) error->all(FLERR, "Fix sliding/contacts requires a pair style");
+  // the pair style, or under hybrid its only granular sub-style (nullptr if none or several)
+  pair = force->pair_match("^gran", 0);
+  if (pair == nullptr || pair->single_enable == 0 || pair->single_extra <= SVECTOR_TANGENTIAL_MAGNITUDE)
+    error->all(FLERR, "Fix sliding/contacts requires one granular pair style with single() (gran/hooke/disk, "
+               "granular), alone or as the only granular sub-style of pair hybrid; found {}",
+               force->pair_style);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -144,7 +147,6 @@ void FixSlidingContacts::restart(char *buf)
 
 void FixSlidingContacts::count()
 {
-  Pair *pair = force->pair;
   NeighList *list = pair->list;
   double **x = atom->x;
   double *radius = atom->radius;

@@ -13,6 +13,7 @@ namespace LAMMPS_NS {
 // Every N steps, right after the forces are computed, counts the grain-grain
 // contacts (overlap > 0) and the sliding ones, |F_t| >= mu |F_n| (1 - tol)
 // (the paper's M_s), among pairs with both atoms in the group.
+// Under pair hybrid it counts the pairs of its one granular sub-style.
 // Global vector: [1] contacts, [2] sliding contacts. Setup counts only if no
 // count is known (none made, none restored from a restart file).
 class FixSlidingContacts : public Fix {
@@ -31,6 +32,7 @@ class FixSlidingContacts : public Fix {
   double tolerance;    // relative tolerance of the sliding test
   double counts[2];    // contacts, sliding contacts at the last counted step
   bool counted;        // counts holds a count (made, or restored with the same mu)
+  class Pair *pair;    // the granular pair style (a sub-style of pair hybrid, or the pair style)
 
   void count();
 };

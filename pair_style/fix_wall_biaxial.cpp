@@ -132,6 +132,8 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
   restart_global = 1;
   restart_peratom = 1;
+  maxexchange = NWALL;
+  create_attribute = 1;
 
   FixWallBiaxial::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -161,8 +163,7 @@ int FixWallBiaxial::setmask()
 
 void FixWallBiaxial::init()
 {
-  dtv = update->dt;
-  dtf = 0.5 * update->dt;
+  reset_dt();
   for (int k = 0; k < NWALL; k++) {
     Wall &w = walls[k];
     if (w.variable.empty()) continue;
@@ -172,6 +173,17 @@ void FixWallBiaxial::init()
     if (!input->variable->equalstyle(w.ivariable))
       error->all(FLERR, "Variable {} for fix wall/biaxial {} must be equal-style", w.variable, SIDE_NAMES[k]);
   }
+}
+
+/* ----------------------------------------------------------------------
+   also called by the timestep command between runs, where a `run N pre no`
+   calls no init()
+------------------------------------------------------------------------- */
+
+void FixWallBiaxial::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -269,7 +281,8 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
       const Wall &w = walls[k];
       const int a = w.axis, b = 1 - w.axis;
       const double overlap = radius[i] - w.inward * (x[i][a] - w.position);
-      if (overlap <= 0.0) {
+      if (!(overlap > 0.0)) {
+        if (std::isnan(overlap)) error->one(FLERR, "Fix wall/biaxial: atom {} has a non-finite position", atom->tag[i]);
         // most grains touch no wall: read, and write only a spring to forget
         if (advance_springs && tangential[i][k] != 0.0) tangential[i][k] = 0.0;
         continue;
@@ -277,6 +290,9 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
       // normal n = inward along axis a; tangent t = z x n, along axis b
       const double tangent_sign = (a == 0) ? w.inward : -w.inward;
       const double overlap_rate = -w.inward * (v[i][a] - w.velocity);
+      if (!std::isfinite(overlap_rate) || !std::isfinite(omega[i][2]))
+        error->one(FLERR, "Fix wall/biaxial {}: atom {} touches it with a non-finite velocity", SIDE_NAMES[k],
+                   atom->tag[i]);
       const double normal_force = w.kn * overlap + w.gamman * overlap_rate;
       double tangential_force = 0.0;
       if (w.mu > 0.0) {
@@ -346,7 +362,10 @@ int FixWallBiaxial::modify_param(int narg, char **arg)
 
 /* ----------------------------------------------------------------------
    global restart: position, velocity and total force of every wall (the
-   force carries the first half kick of a pressure wall after a restart)
+   force carries the first half kick of a pressure wall after a restart).
+   A moving wall continues where the file has it; a fixed wall stands, at
+   rest, where its command puts it. The log names every wall whose command
+   and file disagree.
 ------------------------------------------------------------------------- */
 
 void FixWallBiaxial::write_restart(FILE *fp)
@@ -373,9 +392,22 @@ void FixWallBiaxial::restart(char *buf)
   if (static_cast<int>(list[0]) != NWALL)
     error->all(FLERR, "Fix wall/biaxial restart data holds {} walls, expected {}", list[0], NWALL);
   for (int k = 0; k < NWALL; k++) {
-    walls[k].position = list[1 + 3 * k];
-    walls[k].velocity = list[2 + 3 * k];
-    walls[k].total_force = list[3 + 3 * k];
+    Wall &w = walls[k];
+    const double stored = list[1 + 3 * k];
+    if (w.motion == FIXED) {
+      if (comm->me == 0 && stored != w.position)
+        utils::logmesg(lmp, "Fix wall/biaxial {}: fixed at {} (the restart file has it at {})\n", SIDE_NAMES[k],
+                       w.position, stored);
+      w.velocity = 0.0;
+      w.total_force = 0.0;
+      continue;
+    }
+    if (comm->me == 0 && stored != w.position)
+      utils::logmesg(lmp, "Fix wall/biaxial {}: continues at {} from the restart file (the command gives {})\n",
+                     SIDE_NAMES[k], stored, w.position);
+    w.position = stored;
+    w.velocity = list[2 + 3 * k];
+    w.total_force = list[3 + 3 * k];
   }
 }
 
@@ -392,6 +424,15 @@ void FixWallBiaxial::grow_arrays(int nmax)
 void FixWallBiaxial::copy_arrays(int i, int j, int /*delflag*/)
 {
   for (int k = 0; k < NWALL; k++) tangential[j][k] = tangential[i][k];
+}
+
+/* ----------------------------------------------------------------------
+   an atom created during a run has no wall springs yet
+------------------------------------------------------------------------- */
+
+void FixWallBiaxial::set_arrays(int i)
+{
+  for (int k = 0; k < NWALL; k++) tangential[i][k] = 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

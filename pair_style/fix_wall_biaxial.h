@@ -28,6 +28,7 @@ class FixWallBiaxial : public Fix {
   ~FixWallBiaxial() override;
   int setmask() override;
   void init() override;
+  void reset_dt() override;
   void setup(int) override;
   void initial_integrate(int) override;
   void post_force(int) override;
@@ -39,6 +40,7 @@ class FixWallBiaxial : public Fix {
   void restart(char *) override;
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
   int pack_restart(int, double *) override;

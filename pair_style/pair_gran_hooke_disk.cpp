@@ -125,7 +125,7 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
     Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0),
-    history(nullptr), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
+    history(nullptr), history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
     partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
 {
   single_enable = 1;
@@ -194,6 +194,8 @@ void PairGranHookeDisk::settings(int narg, char **arg)
   }
   for (int k = 0; k < 5; k++)
     if (*targets[k] < 0.0) error->all(FLERR, "Pair gran/hooke/disk requires the keyword {}", names[k]);
+  // a new pair_style command after an unfix of the springs starts without them
+  history_lost = false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -218,6 +220,11 @@ void PairGranHookeDisk::init_style()
     error->all(FLERR, "Pair gran/hooke/disk requires atom style sphere");
   if (comm->ghost_velocity == 0) error->all(FLERR, "Pair gran/hooke/disk requires comm_modify vel yes");
   if (force->newton_pair) error->all(FLERR, "Pair gran/hooke/disk requires newton pair off");
+  // springs are keyed by the partner's ID
+  if (atom->tag_enable == 0) error->all(FLERR, "Pair gran/hooke/disk requires atom IDs (atom_modify id yes)");
+  if (history_lost)
+    error->all(FLERR, "Pair gran/hooke/disk: its springs were deleted with unfix {}; issue pair_style "
+               "gran/hooke/disk again to go on without them", HISTORY_ID);
 
   neighbor->add_request(this, NeighConst::REQ_SIZE);
 
@@ -264,6 +271,15 @@ void PairGranHookeDisk::store_history()
   pending = false;
 }
 
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::forget_history()
+{
+  history = nullptr;
+  history_lost = true;
+  pending = false;
+}
+
 /* ----------------------------------------------------------------------
    lay each disk's store out in the order of the new half list: its own
    entries first, then the entries of other owned disks in which it is j;
@@ -301,7 +317,9 @@ void PairGranHookeDisk::map_history()
                tag[a], capacity);
   };
   // offsets in the order of atom indices, so that store_history needs no list
+  // a disk outside the list (neigh_modify include, exclude) has no entries of its own
   std::vector<int> count(nlocal, 0);
+  for (int a = 0; a < nlocal; a++) own[a] = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     own[i] = count[i] = numneigh[i];

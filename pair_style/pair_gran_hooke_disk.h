@@ -36,11 +36,13 @@ class PairGranHookeDisk : public Pair {
 
   void map_history();      // by fix DISK_HISTORY after each neighbour list build
   void store_history();    // by fix DISK_HISTORY before its per-disk springs are read or moved
+  void forget_history();   // by fix DISK_HISTORY when it is deleted (unfix)
 
  private:
   double kn, gamman, kt, gammat, mu;
   double maxradius;    // largest disk radius over all ranks, for the cutoff
   class FixDiskHistory *history;
+  bool history_lost;    // the user deleted the springs' fix; settings() starts afresh
 
   // the springs in the order of the half list, 2 per entry (entry k = offset[i] + jj),
   // which the force loop reads and writes in place; rebuilt from the disks' stores

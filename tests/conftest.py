@@ -10,6 +10,25 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).parent
+DECKS = HERE / "decks"
+BIN = Path(sys.executable).parent
+
+
+def run_lmp(deck, ranks=1, cwd=None, variables=None, check=True):
+    """Run a deck with the venv's lmp on `ranks` ranks (mpiexec); the finished process.
+    Oversubscribed ranks yield the core while they wait for a message."""
+    command = [str(BIN / "lmp"), "-in", str(deck), "-log", "none", "-nocite"]
+    for name, value in (variables or {}).items():
+        command += ["-var", name, str(value)]
+    env = dict(os.environ)
+    if ranks > 1:
+        command = [str(BIN / "mpiexec"), "-n", str(ranks), *command]
+        if ranks > (os.cpu_count() or 1):
+            env["MPIR_CVAR_ENABLE_HEAVY_YIELD"] = "1"
+    run = subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=300, env=env)
+    if check:
+        assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    return run
 
 
 def run_on_ranks(script, ranks, *arguments):

@@ -14,13 +14,14 @@ import pytest
 from conftest import run_on_ranks
 
 from granacoustics.biaxial import SERIES, biaxial, record, record_steps, setup_variables
-from granacoustics.catalog import Catalog
+from granacoustics.catalog import CATALOG, STATES, Catalog
 from granacoustics.decks import deck_path
 from granacoustics.prepare import PACKING, prepare
 from granacoustics.params import ParameterError
 from granacoustics.scene import load_scene
 from granacoustics.series import read_series
 from granacoustics.session import Session
+from granacoustics.states import make_state
 
 BIN = Path(sys.executable).parent
 SCENE = {"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 1e-4}}
@@ -184,6 +185,35 @@ def test_resuming_with_another_mode_or_scene_is_refused(scene, packing, compress
     other = load_scene(overrides={**SCENE, "biaxial": {**SCENE["biaxial"], "strain_rate": 2e-4}})
     with pytest.raises(ParameterError, match="made with another scene"):
         biaxial(other, packing[0], compression, resume=True, quiet=True)
+
+
+FAST = {"grains": {"n_grains": 256}, "biaxial": {"strain_rate": 1e-2, "max_strain": 2e-3, "checkpoint_strain": 1e-4}}
+SLOW_STATE = {"name": "slow", "checkpoint": "ckpt_00010", "gamma": 0.5, "add_strain": 5e-4, "stop_time": 1.0}
+
+
+def test_checkpoints_on_two_ranks_are_the_one_ranks_when_grains_change_ranks(tmp_path):
+    # a fast compression (20 checkpoints, each written between two `run N pre no` of the
+    # same lists) in which grains move between the ranks' halves of the box: before
+    # checkpoints were written without LAMMPS's re-initialisation, the two-rank series
+    # left the one-rank one by 3 % near the 19th checkpoint
+    scene = load_scene(overrides=FAST)
+    prepare(scene, tmp_path / "packing", quiet=True)
+    result = run_on_ranks("mpi_checkpoints.py", 2, json.dumps(FAST), tmp_path / "packing", tmp_path / "two",
+                          json.dumps(SLOW_STATE))
+    biaxial(scene, tmp_path / "packing", tmp_path / "one", quiet=True)
+    make_state(tmp_path / "one", **SLOW_STATE)
+    assert result["checkpoints"] == 20
+    a, b = read_series(tmp_path / "one" / SERIES)[0], read_series(tmp_path / "two" / SERIES)[0]
+    assert np.array_equal(a["step"], b["step"]) and np.array_equal(a["sliding_contacts"], b["sliding_contacts"])
+    for column in ("strain_yy", "strain_xx", "stress_xx_walls", "stress_yy_contacts", "kinetic_translation"):
+        assert np.abs(a[column] - b[column]).max() <= 1e-7 * np.abs(a[column]).max(), column
+    for name in (CATALOG, STATES):
+        one, two = Catalog(tmp_path / "one", name).entries, Catalog(tmp_path / "two", name).entries
+        assert [e["step"] for e in one] == [e["step"] for e in two]
+        for x, y in zip(one, two):
+            assert x["sliding_contacts"] == y["sliding_contacts"]
+            assert x["strain_yy"] == pytest.approx(y["strain_yy"], rel=1e-7)
+            assert x["walls"] == pytest.approx(y["walls"], rel=1e-9)
 
 
 def test_prepare_and_biaxial_under_mpirun_on_two_ranks(packing, tmp_path):

@@ -176,7 +176,7 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                     if series is not None:
                         series.commit()  # the rows up to the checkpoint are on disk before it
                     # write_restart is collective; the writer renames the file and hashes it
-                    write_atomically(path, lambda tmp: session.command("write_restart", tmp), commit=writer)
+                    write_atomically(path, session.write_restart, commit=writer)
                     state = wall_state(session, "walls")
                     catalog.add({
                         "name": name, "file": str(path.relative_to(directory)),

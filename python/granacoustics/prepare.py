@@ -162,7 +162,7 @@ def prepare(scene, directory, quiet=False):
         session.command("unfix", "calm")
         session.run(0)
         progress.close()
-        write_atomically(directory / PACKING, lambda tmp: session.command("write_restart", tmp), commit=writer)
+        write_atomically(directory / PACKING, session.write_restart, commit=writer)
         result = summary(session, diameters)
         result.update(restart=PACKING, sha256=None, settle_time=checks * scene.prepare.check_interval)
         if writer:

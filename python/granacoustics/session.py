@@ -203,6 +203,13 @@ class Session:
         post = post or Session.timing_log is not None
         self.command("run", int(steps), "pre", "yes" if pre else "no", "post", "yes" if post else "no")
 
+    def write_restart(self, path):
+        """`write_restart PATH noinit`. Without noinit LAMMPS re-initialises and
+        re-distributes the atoms first, which on several ranks can reorder them under the
+        neighbour lists that a following `run N pre no` keeps: that run then computes
+        wrong pairs."""
+        self.command("write_restart", Path(path), "noinit")
+
     def gather(self, name, count=1):
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)

@@ -119,7 +119,7 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
         path = run / "states" / f"{name}.restart"
         path.parent.mkdir(exist_ok=True)
         # write_restart is collective (under mpirun): rank 0 renames, hashes and enters it
-        write_atomically(path, lambda tmp: session.command("write_restart", tmp), commit=session.writer)
+        write_atomically(path, session.write_restart, commit=session.writer)
         walls = wall_state(session, "walls")
         states.add({
             "name": name, "file": str(path.relative_to(run)), "sha256": sha256(path) if session.writer else None,
