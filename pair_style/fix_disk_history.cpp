@@ -18,6 +18,7 @@
 #include "error.h"
 #include "memory.h"
 #include "pair_gran_hooke_disk.h"
+#include "partner_ids.h"
 #include "peratom_restart.h"
 
 using namespace LAMMPS_NS;
@@ -26,7 +27,7 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), npartner(nullptr), partner(nullptr), spring(nullptr)
+    Fix(lmp, narg, arg), pair(nullptr), npartner(nullptr), partner(nullptr), spring(nullptr), owner(nullptr)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix DISK_HISTORY command: it takes no arguments");
 
@@ -37,7 +38,10 @@ FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) :
   FixDiskHistory::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) npartner[i] = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    npartner[i] = 0;
+    owner[i] = atom->tag[i];
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -51,6 +55,7 @@ FixDiskHistory::~FixDiskHistory()
   memory->destroy(npartner);
   memory->destroy(partner);
   memory->destroy(spring);
+  memory->destroy(owner);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -64,6 +69,7 @@ int FixDiskHistory::setmask()
 
 void FixDiskHistory::setup_post_neighbor()
 {
+  check_partner_owners(lmp, atom->nlocal, atom->tag, npartner, owner, "Pair gran/hooke/disk");
   post_neighbor();
 }
 
@@ -89,6 +95,7 @@ void FixDiskHistory::grow_arrays(int nmax)
   memory->grow(npartner, nmax, "disk/history:npartner");
   memory->grow(partner, nmax, CAPACITY, "disk/history:partner");
   memory->grow(spring, nmax, 2 * CAPACITY, "disk/history:spring");
+  memory->grow(owner, nmax, "disk/history:owner");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -97,6 +104,7 @@ void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
   current();
   npartner[j] = npartner[i];
+  owner[j] = owner[i];
   for (int p = 0; p < npartner[i]; p++) {
     partner[j][p] = partner[i][p];
     spring[j][2 * p] = spring[i][2 * p];
@@ -152,6 +160,7 @@ int FixDiskHistory::unpack_exchange(int nlocal, double *buf)
 {
   int m = 0;
   npartner[nlocal] = static_cast<int>(buf[m++]);
+  owner[nlocal] = atom->tag[nlocal];    // IDs do not change on the way
   for (int p = 0; p < npartner[nlocal]; p++) {
     partner[nlocal][p] = static_cast<tagint>(ubuf(buf[m++]).i);
     spring[nlocal][2 * p] = buf[m++];
@@ -193,5 +202,6 @@ int FixDiskHistory::maxsize_restart()
 
 double FixDiskHistory::memory_usage()
 {
-  return static_cast<double>(atom->nmax) * (sizeof(int) + CAPACITY * (sizeof(tagint) + 2 * sizeof(double)));
+  return static_cast<double>(atom->nmax) *
+      (sizeof(int) + sizeof(tagint) + CAPACITY * (sizeof(tagint) + 2 * sizeof(double)));
 }

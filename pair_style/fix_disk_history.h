@@ -42,6 +42,7 @@ class FixDiskHistory : public Fix {
   int *npartner;
   tagint **partner;
   double **spring;    // 2 per partner: the tangential spring D_t (Eq. 4)
+  tagint *owner;      // the ID of the atom its partners were listed for
 
  private:
   void current();    // have the pair style store its springs here

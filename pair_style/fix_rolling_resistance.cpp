@@ -28,6 +28,7 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "partner_ids.h"
 #include "peratom_restart.h"
 #include "update.h"
 
@@ -62,7 +63,7 @@ static inline double len3(const double *a)
 FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), kn(-1.0), gamman(-1.0), k(-1.0), gamma(-1.0), mu(-1.0), list(nullptr),
     list_builds(-1), npartner(nullptr),
-    partner(nullptr), displacement(nullptr)
+    partner(nullptr), displacement(nullptr), owner(nullptr)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix rolling/resistance requires atom style sphere");
@@ -90,7 +91,10 @@ FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
   FixRollingResistance::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) npartner[i] = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    npartner[i] = 0;
+    owner[i] = atom->tag[i];
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -103,6 +107,7 @@ FixRollingResistance::~FixRollingResistance()
   memory->destroy(npartner);
   memory->destroy(partner);
   memory->destroy(displacement);
+  memory->destroy(owner);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -138,6 +143,7 @@ void FixRollingResistance::init_list(int /*id*/, NeighList *ptr)
 
 void FixRollingResistance::setup(int /*vflag*/)
 {
+  check_partner_owners(lmp, atom->nlocal, atom->tag, npartner, owner, "Fix rolling/resistance");
   // like pair granular, set-up recomputes forces without advancing the springs
   apply(false);
 }
@@ -251,6 +257,7 @@ void FixRollingResistance::apply(bool advance)
     // a contact that opened forgets its displacement
     if (advance) {
       npartner[i] = ntouch;
+      owner[i] = tag[i];
       for (int p = 0; p < ntouch; p++) {
         partner[i][p] = new_partner[p];
         for (int c = 0; c < 3; c++) displacement[i][3 * p + c] = new_displacement[3 * p + c];
@@ -266,6 +273,7 @@ void FixRollingResistance::grow_arrays(int nmax)
   memory->grow(npartner, nmax, "rolling/resistance:npartner");
   memory->grow(partner, nmax, MAXTOUCH, "rolling/resistance:partner");
   memory->grow(displacement, nmax, 3 * MAXTOUCH, "rolling/resistance:displacement");
+  memory->grow(owner, nmax, "rolling/resistance:owner");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -273,6 +281,7 @@ void FixRollingResistance::grow_arrays(int nmax)
 void FixRollingResistance::copy_arrays(int i, int j, int /*delflag*/)
 {
   npartner[j] = npartner[i];
+  owner[j] = owner[i];
   for (int p = 0; p < npartner[i]; p++) {
     partner[j][p] = partner[i][p];
     for (int c = 0; c < 3; c++) displacement[j][3 * p + c] = displacement[i][3 * p + c];
@@ -309,6 +318,7 @@ int FixRollingResistance::unpack_exchange(int nlocal, double *buf)
 {
   int m = 0;
   npartner[nlocal] = static_cast<int>(buf[m++]);
+  owner[nlocal] = atom->tag[nlocal];    // IDs do not change on the way
   for (int p = 0; p < npartner[nlocal]; p++) {
     partner[nlocal][p] = static_cast<tagint>(ubuf(buf[m++]).i);
     for (int c = 0; c < 3; c++) displacement[nlocal][3 * p + c] = buf[m++];
@@ -349,5 +359,5 @@ int FixRollingResistance::maxsize_restart()
 double FixRollingResistance::memory_usage()
 {
   return static_cast<double>(atom->nmax) *
-      (sizeof(int) + MAXTOUCH * (sizeof(tagint) + 3 * sizeof(double)));
+      (sizeof(int) + sizeof(tagint) + MAXTOUCH * (sizeof(tagint) + 3 * sizeof(double)));
 }

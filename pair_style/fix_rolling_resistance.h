@@ -46,6 +46,7 @@ class FixRollingResistance : public Fix {
   int *npartner;
   tagint **partner;
   double **displacement;    // 3 per partner
+  tagint *owner;            // the ID of the atom its partners were listed for
 
   void apply(bool advance);
 };

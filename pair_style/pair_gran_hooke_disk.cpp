@@ -372,6 +372,7 @@ void PairGranHookeDisk::map_history()
         }
     }
     npartner[a] = count[a];
+    history->owner[a] = tag[a];
     for (int s = 0; s < count[a]; s++) {
       partner[a][s] = wanted[s];
       spring[a][2 * s] = carried[2 * s];

@@ -347,6 +347,8 @@ fix             integrate all nve/sphere disc
     ("", "Pair gran/hooke/disk requires atom IDs (atom_modify id yes)"),
     ("run 0\nreset_atoms id\n", "Cannot use reset_atoms id with a fix DISK_HISTORY storing atom IDs"),
     ("run 0\nunfix GRANACOUSTICS_DISK_HISTORY\n", "its springs were deleted with unfix"),
+    ("run 10\ngroup first id 1\ndelete_atoms group first\n",
+     "atom IDs changed since its contact histories were stored (delete_atoms renumbers atoms unless given compress no)"),
 ])
 def test_commands_that_would_scramble_the_springs_are_refused(tmp_path, change, message):
     text = GAS_WITH_DISKS + change + "run 0\n"
