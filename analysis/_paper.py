@@ -5,7 +5,7 @@ from pathlib import Path
 
 
 def main(name, description):
-    from granacoustics.paper_figures import FIGURES
+    from granacoustics.paper.figures import FIGURES
 
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--dir", type=Path, required=True, help="the directory of granacoustics paper")

@@ -3,8 +3,8 @@
 import argparse
 from pathlib import Path
 
-from granacoustics.biaxial import SERIES
-from granacoustics.series import read_series
+from granacoustics.runs.biaxial import SERIES
+from granacoustics.storage.series import read_series
 
 
 def parser(description):

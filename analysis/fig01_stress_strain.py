@@ -6,7 +6,7 @@
 
 from _runs import load_runs, parser
 
-from granacoustics.plots import stress_strain_figure
+from granacoustics.paper.plots import stress_strain_figure
 
 if __name__ == "__main__":
     args = parser(__doc__).parse_args()

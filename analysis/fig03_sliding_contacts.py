@@ -5,7 +5,7 @@
 
 from _runs import load_runs, parser
 
-from granacoustics.plots import sliding_figure
+from granacoustics.paper.plots import sliding_figure
 
 if __name__ == "__main__":
     args = parser(__doc__).parse_args()

@@ -5,7 +5,7 @@
 
 from _runs import load_runs, parser
 
-from granacoustics.plots import event_figure
+from granacoustics.paper.plots import event_figure
 
 if __name__ == "__main__":
     p = parser(__doc__)

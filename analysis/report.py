@@ -15,8 +15,8 @@ import platform
 import shutil
 from pathlib import Path
 
-from granacoustics.paper import EXPERIMENTS, MODES
-from granacoustics.scene import load_scene
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES
+from granacoustics.model.scene import load_scene
 
 # the paper's Table 2 (p_a < 0, p_a > 0 for compression, then extension) and Table 5
 PAPER_TABLE2 = {
@@ -89,7 +89,7 @@ def numbers(directory):
 
 
 def asymmetry_rows(directory, plan):
-    from granacoustics.paper_figures import speeds
+    from granacoustics.paper.figures import speeds
 
     measured = speeds(directory)
     c0 = measured["compression"]["undeformed"]

@@ -7,8 +7,8 @@ import argparse
 import json
 from pathlib import Path
 
-from granacoustics.paper import tables
-from granacoustics.paper_figures import PLAN, speeds
+from granacoustics.paper.pipeline import tables
+from granacoustics.paper.figures import PLAN, speeds
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--dir", type=Path, required=True)

@@ -40,13 +40,13 @@ from pathlib import Path
 
 import numpy as np
 
-from granacoustics.biaxial import SERIES, biaxial
-from granacoustics.paper import sweep_speeds
-from granacoustics.prepare import SUMMARY, prepare
-from granacoustics.scene import load_scene
-from granacoustics.series import read_series
-from granacoustics.states import INITIAL
-from granacoustics.sweep import sweep
+from granacoustics.runs.biaxial import SERIES, biaxial
+from granacoustics.paper.pipeline import sweep_speeds
+from granacoustics.runs.prepare import SUMMARY, prepare
+from granacoustics.model.scene import load_scene
+from granacoustics.storage.series import read_series
+from granacoustics.runs.states import INITIAL
+from granacoustics.runs.sweep import sweep
 
 QUANTITIES = ("c_undeformed", "c_deformed", "sliding_contacts", "stress_ratio")
 

@@ -32,13 +32,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from granacoustics.biaxial import SERIES, biaxial, setup_variables
-from granacoustics.catalog import Catalog
-from granacoustics.contact import stock_pair_commands
-from granacoustics.prepare import PACKING, SUMMARY, prepare
-from granacoustics.scene import load_scene
-from granacoustics.series import read_series
-from granacoustics.session import Session
+from granacoustics.runs.biaxial import SERIES, biaxial, setup_variables
+from granacoustics.storage.catalog import Catalog
+from granacoustics.engine.contact import stock_pair_commands
+from granacoustics.runs.prepare import PACKING, SUMMARY, prepare
+from granacoustics.model.scene import load_scene
+from granacoustics.storage.series import read_series
+from granacoustics.engine.session import Session
 
 
 def bare_run(scene, packing_dir, steps, state=None):

@@ -22,9 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from granacoustics.biaxial import SERIES
-from granacoustics.prepare import SUMMARY
-from granacoustics.series import read_series
+from granacoustics.runs.biaxial import SERIES
+from granacoustics.runs.prepare import SUMMARY
+from granacoustics.storage.series import read_series
 
 BIN = Path(sys.executable).parent  # the venv's MPICH launcher and CLI, as the README installs them
 

@@ -25,11 +25,11 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from granacoustics.biaxial import biaxial
-from granacoustics.probes import Signal
-from granacoustics.profiling import SECTIONS, lammps_timing, timing_breakdown
-from granacoustics.replay import replay
-from granacoustics.scene import load_scene
+from granacoustics.runs.biaxial import biaxial
+from granacoustics.runs.probes import Signal
+from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
+from granacoustics.runs.replay import replay
+from granacoustics.model.scene import load_scene
 
 
 def profile(function, log):

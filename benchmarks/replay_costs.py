@@ -27,9 +27,9 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from granacoustics.probes import Signal
-from granacoustics.replay import replay
-from granacoustics.sweep import sweep
+from granacoustics.runs.probes import Signal
+from granacoustics.runs.replay import replay
+from granacoustics.runs.sweep import sweep
 
 
 def runs(times):

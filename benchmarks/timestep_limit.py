@@ -10,8 +10,8 @@ largest kinetic energy over that time relative to the start.
 import argparse
 from pathlib import Path
 
-from granacoustics.scene import load_scene
-from granacoustics.verify import kinetic_energy_growth
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.verify import kinetic_energy_growth
 
 
 def main():

@@ -10,10 +10,10 @@ absorbing walls are those of a packing of --grains grains (stiffness Kn/sqrt(N))
 import argparse
 import time
 
-from granacoustics.absorption import chain_reflection, impedance_reflection
-from granacoustics.params import ContactParameters
-from granacoustics.units import contact_law, disk_masses
-from granacoustics.walls import ABSORBING_RULES, absorbing_wall
+from granacoustics.runs.absorption import chain_reflection, impedance_reflection
+from granacoustics.model.params import ContactParameters
+from granacoustics.model.units import contact_law, disk_masses
+from granacoustics.model.walls import ABSORBING_RULES, absorbing_wall
 
 WIDTHS = (3.0, 10.0, 30.0)
 

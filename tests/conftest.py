@@ -45,9 +45,9 @@ def run_on_ranks(script, ranks, *arguments):
 @pytest.fixture(scope="session")
 def compression_run(tmp_path_factory):
     """A 100-grain packing compressed to 3e-5 (3 checkpoints), shared by the replay tests."""
-    from granacoustics.biaxial import biaxial
-    from granacoustics.prepare import prepare
-    from granacoustics.scene import load_scene
+    from granacoustics.runs.biaxial import biaxial
+    from granacoustics.runs.prepare import prepare
+    from granacoustics.model.scene import load_scene
 
     scene = load_scene(overrides={"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 3e-5}})
     packing = tmp_path_factory.mktemp("packing")

@@ -6,9 +6,9 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from granacoustics.biaxial import biaxial
-from granacoustics.prepare import prepare
-from granacoustics.scene import load_scene
+from granacoustics.runs.biaxial import biaxial
+from granacoustics.runs.prepare import prepare
+from granacoustics.model.scene import load_scene
 
 overrides, packing, out = json.loads(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3])
 scene = load_scene(overrides=overrides)

@@ -7,9 +7,9 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from granacoustics.biaxial import biaxial
-from granacoustics.scene import load_scene
-from granacoustics.states import make_state
+from granacoustics.runs.biaxial import biaxial
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.states import make_state
 
 overrides, packing, out, state = json.loads(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3]), json.loads(sys.argv[4])
 catalog = biaxial(load_scene(overrides=overrides), packing, out, quiet=True)

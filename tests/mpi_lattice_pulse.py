@@ -4,7 +4,7 @@ import json
 
 from mpi4py import MPI
 
-from granacoustics.verify import check_lattice
+from granacoustics.runs.verify import check_lattice
 
 check = check_lattice(0.5, length=80)[0]
 if MPI.COMM_WORLD.rank == 0:

@@ -6,8 +6,8 @@ import sys
 
 from mpi4py import MPI
 
-from granacoustics.probes import Signal
-from granacoustics.replay import replay
+from granacoustics.runs.probes import Signal
+from granacoustics.runs.replay import replay
 
 run, out = sys.argv[1], sys.argv[2]
 # every rank writes into the recording rank 0 makes, whatever path the others are given

@@ -5,7 +5,7 @@ import sys
 
 from mpi4py import MPI
 
-from granacoustics.sweep import sweep
+from granacoustics.runs.sweep import sweep
 
 run, out = sys.argv[1], sys.argv[2]
 paths = sweep(run, [1e-6, -1e-6, 2e-6], out, groups=MPI.COMM_WORLD.Get_size(), checkpoint="ckpt_00002",

@@ -4,8 +4,8 @@ import json
 
 from mpi4py import MPI
 
-from granacoustics.disks import integrate_commands
-from granacoustics.walls import wall_fix_command, wall_state
+from granacoustics.engine.disks import integrate_commands
+from granacoustics.engine.walls import wall_fix_command, wall_state
 from test_walls import confined_scene
 
 scene, walls, _ = confined_scene(pressure=20.0, right_mu=0.5)

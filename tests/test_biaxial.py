@@ -13,15 +13,15 @@ import numpy as np
 import pytest
 from conftest import run_on_ranks
 
-from granacoustics.biaxial import SERIES, biaxial, record, record_steps, setup_variables
-from granacoustics.catalog import CATALOG, STATES, Catalog
-from granacoustics.decks import deck_path
-from granacoustics.prepare import PACKING, prepare
-from granacoustics.params import ParameterError
-from granacoustics.scene import load_scene
-from granacoustics.series import read_series
-from granacoustics.session import Session
-from granacoustics.states import make_state
+from granacoustics.runs.biaxial import SERIES, biaxial, record, record_steps, setup_variables
+from granacoustics.storage.catalog import CATALOG, STATES, Catalog
+from granacoustics.engine.decks import deck_path
+from granacoustics.runs.prepare import PACKING, prepare
+from granacoustics.errors import ParameterError
+from granacoustics.model.scene import load_scene
+from granacoustics.storage.series import read_series
+from granacoustics.engine.session import Session
+from granacoustics.runs.states import make_state
 
 BIN = Path(sys.executable).parent
 SCENE = {"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 1e-4}}

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
-from granacoustics.params import ParameterError
-from granacoustics.verify import triangular_lattice
+from granacoustics.measure.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
+from granacoustics.errors import ParameterError
+from granacoustics.runs.verify import triangular_lattice
 
 
 def test_contact_angles_fold_into_half_a_turn():

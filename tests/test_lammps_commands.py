@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 from conftest import DECKS, run_lmp
 
-from granacoustics.session import LammpsError, Session
+from granacoustics.errors import LammpsError
+
+from granacoustics.engine.session import Session
 
 SYSTEM = f"""
 units           lj

@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.session import LammpsError, Session
+from granacoustics.errors import LammpsError
+
+from granacoustics.engine.session import Session
 
 LMP = Path(sys.executable).parent / "lmp"
 MU = 0.5

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.paper import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
-from granacoustics.paper_figures import FIGURES, speeds
-from granacoustics.params import ParameterError
+from granacoustics.paper.pipeline import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
+from granacoustics.paper.figures import FIGURES, speeds
+from granacoustics.errors import ParameterError
 
 TINY = dict(grains=64, strain=3e-5, amplitudes=(1e-6,), table_amplitude=1e-6, gammas=(0.5,), stop_times=(2.0,),
             radiate=1.0, load_strains=(1.5e-5,), duration=2.0, sliding_amplitudes=(1e-5,), sliding_duration=1.0,

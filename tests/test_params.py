@@ -2,8 +2,9 @@
 
 import pytest
 
-from granacoustics import units
-from granacoustics.params import ContactParameters, GrainParameters, ParameterError
+from granacoustics.model import units
+from granacoustics.errors import ParameterError
+from granacoustics.model.params import ContactParameters, GrainParameters
 
 
 @pytest.mark.parametrize(

@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics._plugin import plugin_path
-from granacoustics.session import LammpsError, Session
+from granacoustics.engine.plugin import plugin_path
+from granacoustics.errors import LammpsError
+from granacoustics.engine.session import Session
 
 ROOT = Path(__file__).parent.parent
 VENV_BIN = Path(sys.executable).parent
@@ -62,7 +63,7 @@ def foreign_plugin(tmp_path_factory):
 
 REFUSAL = """
 import os, sys
-from granacoustics.session import Session
+from granacoustics.engine.session import Session
 os.environ["LAMMPS_PLUGIN_PATH"] = ""  # importing lammps put the installed plugin there
 with Session(log=sys.argv[2], plugin=False) as session:
     session.command("plugin", "load", sys.argv[1])

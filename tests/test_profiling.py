@@ -2,8 +2,8 @@
 
 import pytest
 
-from granacoustics.profiling import SECTIONS, lammps_timing, timing_breakdown
-from granacoustics.session import Session
+from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
+from granacoustics.engine.session import Session
 
 
 def soft_gas(session):

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.params import ParameterError
-from granacoustics.random_walk import fence_walk
+from granacoustics.errors import ParameterError
+from granacoustics.measure.random_walk import fence_walk
 
 
 def fence_probability(steps, drift, spread, fence, pulse, pulse_factor, h=0.005, bottom=-40.0):

@@ -10,11 +10,11 @@ import h5py
 import numpy as np
 import pytest
 
-from granacoustics.catalog import Catalog
-from granacoustics.params import ParameterError
-from granacoustics.probes import Signal, wavelet
-from granacoustics.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
-from granacoustics.replay import replay
+from granacoustics.storage.catalog import Catalog
+from granacoustics.errors import ParameterError
+from granacoustics.runs.probes import Signal, wavelet
+from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
+from granacoustics.runs.replay import replay
 
 BIN = Path(sys.executable).parent
 
@@ -69,7 +69,7 @@ def test_the_scalars_of_a_frame_are_those_of_its_velocities(run, tmp_path):
     # frictionless grains and walls: no torque, so the rotational energy, E minus the
     # translational energy of the recorded velocities, stays what it was: a row of E
     # recorded beside the wrong frame would not be. 500 frames: blocks of 200, 200, 100.
-    from granacoustics.scene import load_scene
+    from granacoustics.model.scene import load_scene
 
     data, attributes = read_recording(replay(run, Signal(), duration=2.5, out=tmp_path / "r.h5",
                                              checkpoint="ckpt_00002", mu=0.0))
@@ -196,8 +196,8 @@ def test_replay_command(run, tmp_path):
 
 def test_the_wavelet_lammps_evaluates_is_eq_14():
     # the independent reference: Eq. 14 evaluated by Python; LAMMPS gets the expression
-    from granacoustics.probes import wavelet_pressure
-    from granacoustics.session import Session
+    from granacoustics.runs.probes import wavelet_pressure
+    from granacoustics.engine.session import Session
 
     p_a, width, centre = 1e-3, 0.2, 1.0
     with Session() as session:

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.decks import deck_path
-from granacoustics.probes import Signal
-from granacoustics.recording import read_dump_velocities, read_recording
-from granacoustics.replay import replay
+from granacoustics.engine.decks import deck_path
+from granacoustics.runs.probes import Signal
+from granacoustics.storage.recording import read_dump_velocities, read_recording
+from granacoustics.runs.replay import replay
 
 LMP = Path(sys.executable).parent / "lmp"
 

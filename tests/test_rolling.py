@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.contact import pair_commands, stock_pair_commands
-from granacoustics.disks import disk_scene, integrate_commands, sample
-from granacoustics.params import ContactParameters
-from granacoustics.session import LammpsError, Session
-from granacoustics.units import contact_law, disk_masses
-from granacoustics.verify import triangular_lattice
+from granacoustics.engine.contact import pair_commands, stock_pair_commands
+from granacoustics.engine.disks import disk_scene, integrate_commands, sample
+from granacoustics.model.params import ContactParameters
+from granacoustics.errors import LammpsError
+from granacoustics.engine.session import Session
+from granacoustics.model.units import contact_law, disk_masses
+from granacoustics.runs.verify import triangular_lattice
 
 M = float(disk_masses(1.0))
 LAW = contact_law(ContactParameters(), [M, M])

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.params import ParameterError
-from granacoustics.scene import Scene, load_scene, scene_from_dict
-from granacoustics.strain import strain_increment
+from granacoustics.errors import ParameterError
+from granacoustics.model.scene import Scene, load_scene, scene_from_dict
+from granacoustics.measure.strain import strain_increment
 
 GRANACOUSTICS = str(Path(sys.executable).parent / "granacoustics")
 

@@ -5,8 +5,8 @@ import pytest
 from conftest import run_on_ranks
 
 import lammps
-import granacoustics.session as session_module
-from granacoustics.session import LammpsError, Session, frames_in_id_order, token
+from granacoustics.errors import LammpsError
+from granacoustics.engine.session import Session, token
 
 
 def test_numbers_are_written_exactly():
@@ -117,7 +117,7 @@ def test_pair_granular_keeps_its_history_across_instances(tmp_path):
 
 
 def test_several_instances_in_one_process_give_the_same_result():
-    from granacoustics.verify import check_chain
+    from granacoustics.runs.verify import check_chain
 
     first, second = check_chain(120)[0].measured, check_chain(120)[0].measured
     assert first == second
@@ -128,29 +128,3 @@ def test_session_runs_under_mpirun_np_2():
     results = {ranks: run_on_ranks("mpi_lattice_pulse.py", ranks) for ranks in (1, 2)}
     assert results[2]["speed"] == pytest.approx(results[1]["speed"], rel=1e-9)
     assert results[2]["speed"] == pytest.approx(1.0, rel=2e-2)  # and it is the right speed
-
-
-def test_frames_in_id_order_transposes_rows_into_frames_by_id():
-    frames, ids = 3, np.array([4, 1, 3, 2])
-    # row k: atom ids[k]'s (vx, vy) of frames 0, 1, 2, with vx = 10 id + frame, vy = -vx
-    rows = np.array([[v for f in range(frames) for v in (10 * i + f, -(10 * i + f))] for i in ids], dtype=float)
-    ordered = frames_in_id_order(rows, ids, frames)
-    assert ordered.shape == (frames, 4, 2)
-    expected = np.array([[[10 * i + f, -(10 * i + f)] for i in range(1, 5)] for f in range(frames)])
-    assert np.array_equal(ordered, expected)
-
-
-def test_frames_in_id_order_does_the_same_in_several_passes(monkeypatch):
-    rng = np.random.default_rng(3)
-    ids, frames = rng.permutation(1000) + 1, 5
-    rows = rng.random((1000, 2 * frames))
-    one_pass = frames_in_id_order(rows, ids, frames)
-    monkeypatch.setattr(session_module, "PASS_BYTES", 16 * frames * 7)  # passes of 7 atoms
-    assert np.array_equal(frames_in_id_order(rows, ids, frames), one_pass)
-    assert np.array_equal(one_pass[2, ids - 1], rows[:, 4:6])
-
-
-@pytest.mark.parametrize("ids", [[1, 2, 2], [1, 2, 4], [0, 1, 2]])
-def test_frames_in_id_order_refuses_ids_that_are_not_one_to_n(ids):
-    with pytest.raises(ValueError, match="atom IDs must be 1 .. 3"):
-        frames_in_id_order(np.zeros((3, 2)), np.array(ids), 1)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from granacoustics.signals import front_speed, peak_times
+from granacoustics.measure.signals import front_speed, peak_times
 
 
 def test_peak_times_find_a_peak_between_samples():

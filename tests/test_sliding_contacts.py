@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from granacoustics.disks import disk_scene, integrate_commands, sample
-from granacoustics.params import ContactParameters
-from granacoustics.units import contact_law, disk_masses
-from granacoustics.verify import triangular_lattice
+from granacoustics.engine.disks import disk_scene, integrate_commands, sample
+from granacoustics.model.params import ContactParameters
+from granacoustics.model.units import contact_law, disk_masses
+from granacoustics.runs.verify import triangular_lattice
 
 LAW = contact_law(ContactParameters(), disk_masses([1.0, 1.0]))
 

@@ -6,14 +6,15 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.arrivals import peak_arrival_times
-from granacoustics.disks import disk_scene, integrate_commands, sample
-from granacoustics.params import ContactParameters, ParameterError
-from granacoustics.speeds import (
+from granacoustics.measure.arrivals import peak_arrival_times
+from granacoustics.engine.disks import disk_scene, integrate_commands, sample
+from granacoustics.errors import ParameterError
+from granacoustics.model.params import ContactParameters
+from granacoustics.measure.speeds import (
     anisotropy, centre_front_speeds, pulse_speed, speed_losses, strip_arrivals, strips_across,
 )
-from granacoustics.units import contact_law
-from granacoustics.verify import UNIT_MASS, triangular_lattice
+from granacoustics.model.units import contact_law
+from granacoustics.runs.verify import UNIT_MASS, triangular_lattice
 
 
 def leftward_front(c, length=100.0, grains=4000, seed=0):

@@ -3,17 +3,17 @@
 import numpy as np
 import pytest
 
-from granacoustics.biaxial import SERIES, biaxial
-from granacoustics.decks import deck_path
-from granacoustics.prepare import prepare
-from granacoustics.probes import Signal
-from granacoustics.recording import perturbed_velocity, read_recording
-from granacoustics.replay import replay
-from granacoustics.scene import load_scene
-from granacoustics.series import read_series
-from granacoustics.session import Session
-from granacoustics.states import checkpoint_setup
-from granacoustics.verify import kinetic_energy_growth
+from granacoustics.runs.biaxial import SERIES, biaxial
+from granacoustics.engine.decks import deck_path
+from granacoustics.runs.prepare import prepare
+from granacoustics.runs.probes import Signal
+from granacoustics.storage.recording import perturbed_velocity, read_recording
+from granacoustics.runs.replay import replay
+from granacoustics.model.scene import load_scene
+from granacoustics.storage.series import read_series
+from granacoustics.engine.session import Session
+from granacoustics.runs.states import checkpoint_setup
+from granacoustics.runs.verify import kinetic_energy_growth
 
 
 def test_the_validators_timestep_limit_is_where_a_packing_blows_up(compression_run):
@@ -114,8 +114,8 @@ def test_grains_without_contacts_fly_on_and_no_pulse_reaches_them(compression_ru
     # rattlers: no force, so their velocity stays what it was (Newton's first law) while every
     # grain in contact changes; a pulse cannot reach them: the perturbed velocity is exactly 0,
     # the arrival time NaN, and the strip method measures the speed without them
-    from granacoustics.arrivals import peak_arrival_times
-    from granacoustics.speeds import pulse_speed, strips_across
+    from granacoustics.measure.arrivals import peak_arrival_times
+    from granacoustics.measure.speeds import pulse_speed, strips_across
 
     reference = _replay(compression_run, tmp_path, 0.0)
     pulse = _replay(compression_run, tmp_path, 1e-6)

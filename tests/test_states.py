@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from granacoustics.catalog import STATES, Catalog
-from granacoustics.params import ParameterError
-from granacoustics.probes import Signal
-from granacoustics.recording import perturbed_velocity, read_recording
-from granacoustics.replay import replay
-from granacoustics.scene import load_scene
-from granacoustics.states import make_state, read_variables
+from granacoustics.storage.catalog import STATES, Catalog
+from granacoustics.errors import ParameterError
+from granacoustics.runs.probes import Signal
+from granacoustics.storage.recording import perturbed_velocity, read_recording
+from granacoustics.runs.replay import replay
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.states import make_state, read_variables
 
 
 @pytest.fixture

@@ -1,14 +1,18 @@
 """Sweeps: parallel replays that are bitwise those run alone, and that resume."""
 
+import importlib
+
 import numpy as np
 import pytest
 from conftest import run_on_ranks
 
-from granacoustics.probes import Signal
-from granacoustics.recording import read_recording
-from granacoustics.replay import replay
-from granacoustics import sweep as sweeps
-from granacoustics.sweep import sweep
+from granacoustics.runs.probes import Signal
+from granacoustics.storage.recording import read_recording
+from granacoustics.runs.replay import replay
+from granacoustics.runs.sweep import sweep
+
+# the module (runs re-exports its function `sweep` under the same name)
+sweeps = importlib.import_module("granacoustics.runs.sweep")
 
 
 @pytest.fixture

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics import units
-from granacoustics.params import ContactParameters, GrainParameters
+from granacoustics.model import units
+from granacoustics.model.params import ContactParameters, GrainParameters
 
 
 def test_acoustic_time_ratio_is_the_papers_fifty():

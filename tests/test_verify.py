@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from granacoustics import verify
+from granacoustics.runs import verify
 
 GRANACOUSTICS = str(Path(sys.executable).parent / "granacoustics")
 

@@ -6,11 +6,14 @@ import numpy as np
 import pytest
 from conftest import run_on_ranks
 
-from granacoustics.disks import disk_scene, integrate_commands
-from granacoustics.params import ContactParameters, ParameterError
-from granacoustics.session import Expression, LammpsError
-from granacoustics.units import contact_law, disk_masses
-from granacoustics.walls import SIDES, Wall, absorbing_wall, wall_fix_command, wall_index, wall_state
+from granacoustics.engine.disks import disk_scene, integrate_commands
+from granacoustics.errors import ParameterError
+from granacoustics.model.params import ContactParameters
+from granacoustics.errors import LammpsError
+from granacoustics.engine.session import Expression
+from granacoustics.model.units import contact_law, disk_masses
+from granacoustics.engine.walls import Wall, wall_fix_command, wall_index, wall_state
+from granacoustics.model.walls import SIDES, absorbing_wall
 
 KN = 2000.0
 LAW = contact_law(ContactParameters(), disk_masses([1.0, 1.0]))
@@ -162,8 +165,8 @@ def test_restart_keeps_walls_and_their_springs(tmp_path):
     assert np.count_nonzero(springs[:, SIDES.index("right")]) > 0  # the history is not trivial
 
     def replay():
-        from granacoustics.contact import pair_commands
-        from granacoustics.session import Session
+        from granacoustics.engine.contact import pair_commands
+        from granacoustics.engine.session import Session
 
         with Session() as session:
             session.commands(("read_restart", restart), *pair_commands(law),
@@ -233,7 +236,7 @@ def test_the_absorbing_wall_is_the_papers():
     [("stiff", 1e-3), ("longest_mode", 5e-3), ("grain", 5e-3)],
 )
 def test_reflection_of_a_pulse_matches_impedance_theory(wall, tolerance):
-    from granacoustics.absorption import chain_reflection, impedance_reflection
+    from granacoustics.runs.absorption import chain_reflection, impedance_reflection
 
     m = float(disk_masses(1.0))
     if wall == "stiff":

@@ -59,12 +59,12 @@ os.environ["OMP_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
-from granacoustics.biaxial import SERIES, biaxial  # noqa: E402
-from granacoustics.prepare import PACKING, SUMMARY, prepare  # noqa: E402
-from granacoustics.scene import load_scene  # noqa: E402
-from granacoustics.series import read_series  # noqa: E402
-from granacoustics.session import Session  # noqa: E402
-from granacoustics.walls import SIDES  # noqa: E402
+from granacoustics.runs.biaxial import SERIES, biaxial  # noqa: E402
+from granacoustics.runs.prepare import PACKING, SUMMARY, prepare  # noqa: E402
+from granacoustics.model.scene import load_scene  # noqa: E402
+from granacoustics.storage.series import read_series  # noqa: E402
+from granacoustics.engine.session import Session  # noqa: E402
+from granacoustics.model.walls import SIDES  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 CODES = ("bare", "ours", "liggghts", "yade")

@@ -6,7 +6,7 @@ import sys
 import time
 from pathlib import Path
 
-from .params import ParameterError
+from .errors import ParameterError
 
 
 def _info(args):
@@ -15,8 +15,8 @@ def _info(args):
     from mpi4py import MPI
 
     from . import __version__
-    from ._plugin import plugin_path
-    from .session import Session
+    from .engine.plugin import plugin_path
+    from .engine.session import Session
 
     with Session() as session:
         styles = session.lmp.available_plugins()
@@ -37,7 +37,7 @@ def _info(args):
 
 
 def _verify(args):
-    from .verify import format_table, run_all
+    from .runs.verify import format_table, run_all
 
     start = time.perf_counter()
     checks = run_all(args.restitution, args.kt_over_kn, args.mu)
@@ -52,7 +52,7 @@ def _verify(args):
 
 
 def _scene(args):
-    from .scene import load_scene
+    from .model.scene import load_scene
 
     return load_scene(args.scene, _overrides(args))
 
@@ -86,7 +86,7 @@ def _first_rank():
 
 
 def _prepare(args):
-    from .prepare import prepare
+    from .runs.prepare import prepare
 
     result = prepare(_scene(args), args.out, quiet=args.quiet)
     if _first_rank():
@@ -95,7 +95,7 @@ def _prepare(args):
 
 
 def _biaxial(args):
-    from .biaxial import biaxial
+    from .runs.biaxial import biaxial
 
     scene = _scene(args)
     mode = args.mode or scene.biaxial.mode
@@ -108,8 +108,8 @@ def _biaxial(args):
 
 
 def _replay(args):
-    from .probes import Signal
-    from .replay import replay
+    from .runs.probes import Signal
+    from .runs.replay import replay
 
     signal = Signal(args.signal, args.amplitude, width=args.width)
     out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
@@ -121,7 +121,7 @@ def _replay(args):
 
 
 def _state(args):
-    from .states import make_state
+    from .runs.states import make_state
 
     state = make_state(args.run_dir, args.name, checkpoint=args.checkpoint, strain=args.strain, gamma=args.gamma,
                        add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu,
@@ -132,7 +132,7 @@ def _state(args):
 
 
 def _sweep(args):
-    from .sweep import sweep
+    from .runs.sweep import sweep
 
     amplitudes = [float(a) for a in args.amplitudes.split(",") if a]
     paths = sweep(args.run_dir, amplitudes, args.out, kind=args.signal, workers=args.workers, groups=args.groups,
@@ -146,7 +146,7 @@ def _sweep(args):
 
 
 def _paper(args):
-    from .paper import load_plan, run_paper
+    from .paper.pipeline import load_plan, run_paper
 
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
     summary = run_paper(args.out, plan, scene_path=args.scene, quiet=args.quiet)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import h5py
 
-from .params import ParameterError
+from ..errors import ParameterError
 from .probes import Signal
 from .replay import replay
 

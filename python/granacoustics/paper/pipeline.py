@@ -24,18 +24,19 @@ from pathlib import Path
 
 import numpy as np
 
-from .arrivals import centre_arrival_times, pulse_arrival_times
-from .biaxial import biaxial
-from .catalog import STATES, Catalog
-from .paper_figures import MEASUREMENTS, PLAN, write_figures
-from .params import ParameterError, check_count, check_number
-from .prepare import SUMMARY, prepare
-from .progress import Progress
-from .recording import perturbed_velocity, read_recording
-from .scene import load_scene
-from .speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
-from .states import INITIAL, make_state
-from .sweep import sweep
+from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
+from ..runs.biaxial import biaxial
+from ..storage.catalog import STATES, Catalog
+from .figures import MEASUREMENTS, PLAN, write_figures
+from ..errors import ParameterError
+from ..model.params import check_count, check_number
+from ..runs.prepare import SUMMARY, prepare
+from ..runs.progress import Progress
+from ..storage.recording import perturbed_velocity, read_recording
+from ..model.scene import load_scene
+from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
+from ..runs.states import INITIAL, make_state
+from ..runs.sweep import sweep
 
 MODES = ("compression", "extension")
 # Table 2's experiments (Sec. 4.4), in the order of the table

@@ -5,7 +5,9 @@ import math
 
 import numpy as np
 
-from .params import ParameterError, check_count, check_number
+from ..errors import ParameterError
+
+from ..model.params import check_count, check_number
 
 
 def contact_angles(dx, dy):

@@ -13,15 +13,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .catalog import Catalog, sha256, write_atomically
-from .params import ParameterError
-from .decks import deck_path
+from ..storage.catalog import Catalog, sha256, write_atomically
+from ..errors import ParameterError
+from ..engine.decks import deck_path
 from .prepare import SUMMARY
 from .progress import Progress
-from .series import Series, read_attributes
-from .session import Session, token
-from .strain import strain_increment
-from .walls import wall_state
+from ..storage.series import Series, read_attributes
+from ..engine.session import Session, token
+from ..measure.strain import strain_increment
+from ..engine.walls import wall_state
 
 SERIES = "series.h5"
 COLUMNS = (

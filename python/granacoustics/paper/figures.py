@@ -7,19 +7,20 @@ from pathlib import Path
 
 import numpy as np
 
-from . import acoustic_plots, plots
+from . import acoustic_plots
+from . import plots
 from .acoustic_plots import amplitude_label
-from .arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
-from .biaxial import SERIES
-from .fabric import contact_angles, orientation_histogram, sliding_mask
-from .network import contact_network
-from .random_walk import fence_walk
-from .recording import perturbed_velocity, read_recording
-from .scene import load_scene
-from .series import read_series
-from .speeds import strip_arrivals, strips_across
-from .states import INITIAL
-from .units import acoustic_speed
+from ..measure.arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
+from ..runs.biaxial import SERIES
+from ..measure.fabric import contact_angles, orientation_histogram, sliding_mask
+from ..runs.network import contact_network
+from ..measure.random_walk import fence_walk
+from ..storage.recording import perturbed_velocity, read_recording
+from ..model.scene import load_scene
+from ..storage.series import read_series
+from ..measure.speeds import strip_arrivals, strips_across
+from ..runs.states import INITIAL
+from ..model.units import acoustic_speed
 
 MEASUREMENTS = "measurements.json"
 PLAN = "plan.json"

@@ -12,15 +12,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .contact import pair_commands
-from .decks import deck_path
-from .disks import disk_scene, integrate_commands, sample
-from .params import ContactParameters, check_number
-from .scene import load_scene
-from .session import Session
-from .signals import front_speed, peak_times
+from ..engine.contact import pair_commands
+from ..engine.decks import deck_path
+from ..engine.disks import disk_scene, integrate_commands, sample
+from ..model.params import ContactParameters, check_number
+from ..model.scene import load_scene
+from ..engine.session import Session
+from ..measure.signals import front_speed, peak_times
 from .states import checkpoint_setup
-from .units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
+from ..model.units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
 
 
 @dataclass(frozen=True)

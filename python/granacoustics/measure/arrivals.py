@@ -3,7 +3,9 @@ them (paper Sec. 2.3, 4.1): arrays in, arrays out."""
 
 import numpy as np
 
-from .params import ParameterError, check_count, check_number
+from ..errors import ParameterError
+
+from ..model.params import check_count, check_number
 from .signals import peak_times
 
 

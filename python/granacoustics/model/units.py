@@ -10,7 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .params import ContactParameters, GrainParameters, ParameterError, check_number
+from ..errors import ParameterError
+
+from .params import ContactParameters, GrainParameters, check_number
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,8 @@ history of contacts at the Coulomb cap: the instance is discarded after the
 reading, so no run continues from a perturbed state.
 """
 
-from .decks import deck_path
-from .session import Session
+from ..engine.decks import deck_path
+from ..engine.session import Session
 from .states import checkpoint_setup
 
 

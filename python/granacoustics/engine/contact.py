@@ -22,7 +22,7 @@ mu F_n - gamma_t v_t where the paper's stays at mu F_n.
 `verify.check_slip_rule` measures that drop.
 """
 
-from .units import ContactLaw
+from ..model.units import ContactLaw
 
 
 def pair_commands(law: ContactLaw):

@@ -13,7 +13,7 @@ import numpy as np
 
 from .contact import pair_commands
 from .session import Session
-from .units import ContactLaw
+from ..model.units import ContactLaw
 
 
 def _exact(value):

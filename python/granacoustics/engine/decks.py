@@ -8,7 +8,7 @@ the package.
 from importlib import metadata
 from pathlib import Path
 
-_SOURCE = Path(__file__).resolve().parents[2] / "lammps_inputs"
+_SOURCE = Path(__file__).resolve().parents[3] / "lammps_inputs"
 
 
 def deck_path(name):

@@ -3,7 +3,9 @@ the losses of Table 2 and the anisotropy of Eq. 12 (paper Sec. 4.2, 4.4, 5.1).""
 
 import numpy as np
 
-from .params import ParameterError, check_count, check_number
+from ..errors import ParameterError
+
+from ..model.params import check_count, check_number
 
 
 def strip_arrivals(x, arrival_times, strips, rank=3, x_range=None):

@@ -12,14 +12,15 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from .catalog import STATES, Catalog, sha256, write_atomically
-from .decks import deck_path
-from .params import ParameterError, check_number
+from ..storage.catalog import STATES, Catalog, sha256, write_atomically
+from ..engine.decks import deck_path
+from ..errors import ParameterError
+from ..model.params import check_number
 from .prepare import SUMMARY
-from .scene import load_scene
-from .session import Expression, Session
-from .strain import strain_increment
-from .walls import wall_state
+from ..model.scene import load_scene
+from ..engine.session import Expression, Session
+from ..measure.strain import strain_increment
+from ..engine.walls import wall_state
 
 
 _VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")

@@ -2,16 +2,16 @@
 
 A Wall holds one side's motion and contact law; `wall_fix_command` turns
 four of them into the fix command; `wall_state` reads the fix's global
-vector by name. `absorbing_wall` gives the paper's soft, damped wall.
+vector by name.
 """
 
-import math
 import re
 from dataclasses import dataclass
 
-from .params import ParameterError, check_count, check_number
+from ..errors import ParameterError
+from ..model.params import check_number
+from ..model.walls import SIDES
 
-SIDES = ("left", "right", "bottom", "top")
 # the fix's global vector: these values for each wall, walls in SIDES order; "lever"
 # is the sum over the wall's contacts of (centre-to-wall distance) x F_n
 QUANTITIES = ("position", "velocity", "force", "contacts", "lever")
@@ -84,31 +84,3 @@ def wall_index(side, quantity):
 def wall_state(session, fix_id):
     """{side: {quantity: value}} read from the fix's global vector."""
     return {side: {q: session.fix_value(fix_id, wall_index(side, q) - 1) for q in QUANTITIES} for side in SIDES}
-
-
-ABSORBING_RULES = ("longest_mode", "grain", "chain_impedance")
-
-
-def absorbing_wall(kn, n_grains, mean_mass, rule="longest_mode"):
-    """(stiffness, damping) of a soft absorbing wall (paper Sec. 2.7): stiffness Kn/sqrt(N).
-
-    rule "longest_mode" (the default, the paper's): the packing's longest mode is
-    its whole mass M = N m bouncing on the sqrt(N) grain-wall springs of one side;
-    critical damping of that mode spread over those contacts is
-    2 sqrt(k_w M / sqrt(N)) = 2 sqrt(Kn m) per contact.
-    "grain": each grain-wall contact alone critically damped, 2 sqrt(k_w m).
-    "chain_impedance": the impedance of a chain of grains, sqrt(Kn m), which
-    absorbs a long wave arriving through a chain on a rigid dashpot.
-    """
-    check_number("kn", kn, low=0.0, low_open=True)
-    check_number("mean_mass", mean_mass, low=0.0, low_open=True)
-    check_count("n_grains", n_grains)
-    stiffness = kn / math.sqrt(n_grains)
-    damping = {
-        "longest_mode": 2.0 * math.sqrt(kn * mean_mass),
-        "grain": 2.0 * math.sqrt(stiffness * mean_mass),
-        "chain_impedance": math.sqrt(kn * mean_mass),
-    }
-    if rule not in damping:
-        raise ParameterError(f"rule = {rule!r}: must be one of {', '.join(ABSORBING_RULES)}")
-    return stiffness, damping[rule]

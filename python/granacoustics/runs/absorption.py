@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 
-from .disks import disk_scene, integrate_commands, sample
-from .params import ContactParameters
-from .units import contact_law, disk_masses
-from .walls import Wall, wall_fix_command
+from ..engine.disks import disk_scene, integrate_commands, sample
+from ..model.params import ContactParameters
+from ..model.units import contact_law, disk_masses
+from ..engine.walls import Wall, wall_fix_command
 
 PRECOMPRESSION = 1e-3  # grain-grain overlap / diameter
 

@@ -9,7 +9,9 @@ vibrations the contact feels.
 
 import numpy as np
 
-from .params import ParameterError, check_count, check_number
+from ..errors import ParameterError
+
+from ..model.params import check_count, check_number
 
 
 def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=(50, 60), pulse_factor=10.0,

@@ -11,9 +11,11 @@ from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
 from pathlib import Path
 
-from .params import ContactParameters, GrainParameters, ParameterError, check_number
+from ..errors import ParameterError
+
+from .params import ContactParameters, GrainParameters, check_number
 from .units import PaperUnits, acoustic_speed, acoustic_time, contact_law, disk_masses, grain_diameters
-from .walls import SIDES, absorbing_wall, ABSORBING_RULES
+from .walls import ABSORBING_RULES, SIDES, absorbing_wall
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,8 @@ from lammps import (  # noqa: E402
     LMP_SIZE_COLS, LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR,
 )
 
-from ._plugin import plugin_path  # noqa: E402
+from ..errors import LammpsError, PluginError  # noqa: E402
+from .plugin import plugin_path  # noqa: E402
 
 # words: style names, IDs, group names, keywords, v_/c_/f_ references, "*"
 _WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
@@ -45,19 +46,6 @@ PLUGIN_STYLES = (
 # second LAMMPS instance of a process, read_restart silently drops their contact
 # history (SPEC section 4). pair_style granular has a fixed ID and is safe.
 _COUNTER_HISTORY_STYLES = re.compile(r"^gran/(hooke|hertz)/history$")
-
-
-class LammpsError(RuntimeError):
-    """LAMMPS refused a command; the message is LAMMPS's own."""
-
-    def __init__(self, message, command=None):
-        self.lammps_message = message
-        self.command = command
-        super().__init__(f"{message}\n  in LAMMPS command: {command}" if command else message)
-
-
-class PluginError(RuntimeError):
-    """The granacoustics plugin is missing or refused to load into this LAMMPS."""
 
 
 def token(value):
@@ -94,30 +82,6 @@ def token(value):
 def _rows(data, columns):
     """A ctypes buffer of a LAMMPS gather as an owned (N, columns) array."""
     return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
-
-
-# atoms per pass of frames_in_id_order: about half a megabyte of their rows, so that
-# a pass's reads stay in cache while its writes go to `frames` places (at 16384 grains
-# and 32 frames: 3.9 ms for all, 7.8 ms in one pass, 19 ms as two scatters, scratch numbers)
-PASS_BYTES = 1 << 19
-
-
-def frames_in_id_order(rows, ids, frames):
-    """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
-    atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N (a rank's share
-    of them, shifted to start at 1)."""
-    rows = np.asarray(rows).reshape(len(ids), frames, 2)
-    row_of = np.full(len(ids), -1, dtype=np.int64)
-    if len(ids) and (ids.min() < 1 or ids.max() > len(ids)):
-        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once (LAMMPS's gather needs the same)")
-    row_of[ids - 1] = np.arange(len(ids))
-    if (row_of < 0).any():
-        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once: some are missing or repeated")
-    ordered = np.empty((frames, len(ids), 2))
-    atoms = max(1, PASS_BYTES // (16 * frames))
-    for first in range(0, len(ids), atoms):
-        ordered[:, first:first + atoms] = rows[row_of[first:first + atoms]].transpose(1, 0, 2)
-    return ordered
 
 
 class Session:
@@ -214,35 +178,14 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
-    def id_range(self):
-        """(first, count): this rank's share of the atoms by ID, IDs first + 1 .. first + count
-        (the ranks in order, as equal as N allows), whichever rank holds them."""
-        n, rank, size = self.lmp.get_natoms(), self.comm.Get_rank(), self.comm.Get_size()
-        return rank * n // size, (rank + 1) * n // size - rank * n // size
-
-    def frames_of_id_range(self, fix_id, frames):
-        """The first `frames` frames of a fix record/velocities for this rank's atoms by ID
-        (id_range), as a (frames, count, 2) array. Each rank sends the rows it holds to the
-        ranks whose IDs they are, as LAMMPS holds them (one exchange), and puts the rows it
-        receives in frame order (frames_in_id_order)."""
+    def atom_rows(self, fix_id, columns):
+        """(ids, rows) of the atoms this rank holds: their IDs and the first `columns`
+        columns of a fix's per-atom array, as LAMMPS holds them (no gather)."""
         local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
-        local = np.empty((0, 2 * frames)) if local is None else local
+        local = np.empty((0, columns)) if local is None else local
         # extract_atom's array runs on into the ghost atoms
         ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
-        rows = np.ascontiguousarray(local[:, : 2 * frames])
-        first, size = self.id_range()[0], self.comm.Get_size()
-        if size > 1:
-            # rank r's IDs are r n // size + 1 .. (r + 1) n // size, as id_range says
-            owner = np.searchsorted(np.arange(1, size) * self.lmp.get_natoms() // size, ids - 1, side="right")
-            order = np.argsort(owner, kind="stable")
-            sent = np.bincount(owner, minlength=size)
-            received = np.empty(size, dtype=np.int64)
-            self.comm.Alltoall(sent, received)
-            every_id, every_row = np.empty(received.sum(), dtype=np.int64), np.empty((received.sum(), 2 * frames))
-            self.comm.Alltoallv([ids[order], sent], [every_id, received])
-            self.comm.Alltoallv([rows[order], 2 * frames * sent], [every_row, 2 * frames * received])
-            ids, rows = every_id, every_row
-        return frames_in_id_order(rows, ids - first, frames)
+        return ids, np.ascontiguousarray(local[:, :columns])
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""

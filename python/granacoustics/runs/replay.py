@@ -10,15 +10,16 @@ from pathlib import Path
 import numpy as np
 
 from .biaxial import SERIES
-from .decks import deck_path
-from .params import check_number
+from ..engine.decks import deck_path
+from ..model.params import check_number
 from .probes import Signal, pressure
-from .recording import SCALARS, FrameWriter, Recording
-from .scene import load_scene
-from .series import read_series
-from .session import Expression, Session
+from ..storage.frames import exchange_frames, id_range
+from ..storage.recording import SCALARS, FrameWriter, Recording
+from ..model.scene import load_scene
+from ..storage.series import read_series
+from ..engine.session import Expression, Session
 from .states import checkpoint_setup
-from .walls import wall_state
+from ..engine.walls import wall_state
 
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
@@ -123,7 +124,8 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
         # every rank writes its share of the velocities (FrameWriter), at the same time
         recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
                      if session.writer else None)
-        first, count = session.id_range()
+        n_grains = session.lmp.get_natoms()
+        first, count = id_range(n_grains, session.comm.Get_rank(), session.comm.Get_size())
         frame_writer = open_frame_writer(session, recording, first)
         try:
             walls = wall_state(session, "walls")["right"]
@@ -140,7 +142,7 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
                 session.run(m * every, pre=False)
                 frame_writer.wait()
                 # an exchange between all ranks: after it, every rank's earlier frames are in the file
-                frame_writer.write(session.frames_of_id_range("frames", m))
+                frame_writer.write(exchange_frames(session.comm, *session.atom_rows("frames", 2 * m), n_grains, m))
                 done += m
                 if recording is None:
                     continue

@@ -7,9 +7,7 @@ ParameterError naming the field and the range it must lie in.
 import math
 from dataclasses import dataclass
 
-
-class ParameterError(ValueError):
-    """A parameter is out of its allowed range; the message names both."""
+from ..errors import ParameterError
 
 
 def check_number(name, value, low=None, high=None, low_open=False, high_open=False):

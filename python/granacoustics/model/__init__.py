@@ -1,0 +1,15 @@
+"""The model: the paper's parameters and units (Sec. 2), scenes (a run's whole
+set of parameters, read from TOML and validated before anything runs) and the
+walls as the model sees them. Plain numbers; no LAMMPS."""
+
+from .params import ContactParameters, GrainParameters, check_count, check_number
+from .scene import Scene, load_scene, save_scene, scene_from_dict
+from .units import ContactLaw, PaperUnits, acoustic_speed, acoustic_time, contact_law
+from .walls import SIDES, absorbing_wall
+
+__all__ = [
+    "ContactParameters", "GrainParameters", "check_count", "check_number",
+    "Scene", "load_scene", "save_scene", "scene_from_dict",
+    "ContactLaw", "PaperUnits", "acoustic_speed", "acoustic_time", "contact_law",
+    "SIDES", "absorbing_wall",
+]

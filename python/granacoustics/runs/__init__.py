@@ -1,0 +1,18 @@
+"""The method's runs on LAMMPS (paper Secs. 2-3): a packing (prepare), the biaxial
+test with its checkpoints (biaxial), slow and stopped states (states), replays
+with a pulse and the recording of every grain's velocity (probes, replay), many
+replays at once (sweep), the contact network of a checkpoint (network), the
+contact law against analytic results (verify) and the walls' reflection
+(absorption)."""
+
+from .biaxial import biaxial
+from .network import contact_network
+from .prepare import prepare
+from .probes import Signal
+from .replay import replay
+from .states import checkpoint_setup, make_state
+from .sweep import sweep
+from .verify import run_all
+
+__all__ = ["biaxial", "contact_network", "prepare", "Signal", "replay", "checkpoint_setup", "make_state",
+           "sweep", "run_all"]

@@ -1,0 +1,15 @@
+"""What runs leave on disk: the catalog of checkpoints and states (catalog), the
+time series of a biaxial run (series), the velocity recordings of replays
+(recording) and the frames each MPI rank writes of them (frames). No LAMMPS."""
+
+from .catalog import CATALOG, STATES, Catalog, sha256, write_atomically
+from .frames import exchange_frames, frames_in_id_order, id_range
+from .recording import FrameWriter, Recording, perturbed_velocity, read_recording
+from .series import Series, read_attributes, read_series
+
+__all__ = [
+    "CATALOG", "STATES", "Catalog", "sha256", "write_atomically",
+    "exchange_frames", "frames_in_id_order", "id_range",
+    "FrameWriter", "Recording", "perturbed_velocity", "read_recording",
+    "Series", "read_attributes", "read_series",
+]

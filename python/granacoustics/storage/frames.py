@@ -1,0 +1,56 @@
+"""Velocity frames of a recording between MPI ranks (no LAMMPS): each rank's share
+of the grains by ID, and the one exchange that brings every rank the frames of its
+share in frame order, so that each rank writes its own share of a recording."""
+
+import numpy as np
+
+# atoms per pass of frames_in_id_order: about half a megabyte of their rows, so that
+# a pass's reads stay in cache while its writes go to `frames` places (at 16384 grains
+# and 32 frames: 3.9 ms for all, 7.8 ms in one pass, 19 ms as two scatters, scratch numbers)
+PASS_BYTES = 1 << 19
+
+
+def frames_in_id_order(rows, ids, frames):
+    """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
+    atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N (a rank's share
+    of them, shifted to start at 1)."""
+    rows = np.asarray(rows).reshape(len(ids), frames, 2)
+    row_of = np.full(len(ids), -1, dtype=np.int64)
+    if len(ids) and (ids.min() < 1 or ids.max() > len(ids)):
+        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once (LAMMPS's gather needs the same)")
+    row_of[ids - 1] = np.arange(len(ids))
+    if (row_of < 0).any():
+        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once: some are missing or repeated")
+    ordered = np.empty((frames, len(ids), 2))
+    atoms = max(1, PASS_BYTES // (16 * frames))
+    for first in range(0, len(ids), atoms):
+        ordered[:, first:first + atoms] = rows[row_of[first:first + atoms]].transpose(1, 0, 2)
+    return ordered
+
+
+def id_range(n_atoms, rank, size):
+    """(first, count): rank `rank`'s share of `n_atoms` atoms by ID, IDs first + 1 ..
+    first + count (the ranks in order, as equal as N allows)."""
+    return rank * n_atoms // size, (rank + 1) * n_atoms // size - rank * n_atoms // size
+
+
+def exchange_frames(comm, ids, rows, n_atoms, frames):
+    """The first `frames` frames of this rank's share of the atoms (id_range) as a
+    (frames, count, 2) array, from the rows of a fix record/velocities each rank holds
+    (ids: (n,), rows: (n, >= 2 frames)): every rank sends each row to the rank whose ID
+    it is, in one exchange, and puts the rows it receives in frame order."""
+    size = comm.Get_size()
+    first = id_range(n_atoms, comm.Get_rank(), size)[0]
+    rows = np.ascontiguousarray(rows[:, : 2 * frames])
+    if size > 1:
+        # rank r's IDs are r n // size + 1 .. (r + 1) n // size, as id_range says
+        owner = np.searchsorted(np.arange(1, size) * n_atoms // size, ids - 1, side="right")
+        order = np.argsort(owner, kind="stable")
+        sent = np.bincount(owner, minlength=size)
+        received = np.empty(size, dtype=np.int64)
+        comm.Alltoall(sent, received)
+        every_id, every_row = np.empty(received.sum(), dtype=np.int64), np.empty((received.sum(), 2 * frames))
+        comm.Alltoallv([ids[order], sent], [every_id, received])
+        comm.Alltoallv([rows[order], 2 * frames * sent], [every_row, 2 * frames * received])
+        ids, rows = every_id, every_row
+    return frames_in_id_order(rows, ids - first, frames)
