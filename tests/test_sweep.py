@@ -11,8 +11,8 @@ from granacoustics.storage.recording import read_recording
 from granacoustics.runs.replay import replay
 from granacoustics.runs.sweep import sweep
 
-# the module (runs re-exports its function `sweep` under the same name)
-sweeps = importlib.import_module("granacoustics.runs.sweep")
+# the worker pool sweeps and the pipeline share
+pool = importlib.import_module("granacoustics.runs.pool")
 
 
 @pytest.fixture
@@ -34,11 +34,11 @@ def test_a_parallel_sweep_gives_the_replays_run_alone_and_resumes(run, tmp_path)
     paths[1].unlink()
     paths[0].unlink()
     stamp = paths[2].stat().st_mtime_ns
-    workers = [process.pid for process in sweeps._workers.processes]
+    workers = [process.pid for process in pool._workers.processes]
     sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
     assert paths[1].exists() and paths[0].exists() and paths[2].stat().st_mtime_ns == stamp
     # the spawned worker of the first sweep took part in the second: started once
-    assert [process.pid for process in sweeps._workers.processes] == workers
+    assert [process.pid for process in pool._workers.processes] == workers
 
 
 def test_an_mpi_sweep_gives_the_replays_run_alone(run, tmp_path):

@@ -15,9 +15,7 @@ pipeline that stops resumes where it stopped. The layout of DIR:
 
 import json
 import math
-import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -36,6 +34,7 @@ from ..storage.recording import perturbed_velocity, read_recording
 from ..model.scene import load_scene
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..runs.states import INITIAL, make_state
+from ..runs.pool import parallel
 from ..runs.sweep import sweep
 
 MODES = ("compression", "extension")
@@ -115,15 +114,6 @@ def load_plan(path=None, **overrides):
         if key not in known:
             raise ParameterError(f"plan key {key!r}: unknown; the keys are {', '.join(sorted(known))}")
     return Plan(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
-
-
-def _parallel(function, jobs, workers):
-    """function(*job) for every job; in spawned processes when workers > 1 (this
-    process has MPI initialised: a fork would copy it)."""
-    if workers > 1 and len(jobs) > 1:
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            return [future.result() for future in [pool.submit(function, *job) for job in jobs]]
-    return [function(*job) for job in jobs]
 
 
 def _deform(scene, packing, directory, mode, strain, quiet):
@@ -315,10 +305,10 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
         if not (packing / SUMMARY).exists():
             prepare(scene, packing, quiet=quiet)
     with stages.stage("deform"):
-        _parallel(_deform, [(scene, packing, runs[m], m, plan.strain, quiet) for m in MODES], plan.workers)
+        parallel(_deform, [(scene, packing, runs[m], m, plan.strain, quiet) for m in MODES], plan.workers)
     with stages.stage("states"):
         for wave in state_jobs(plan, runs):
-            _parallel(_state, wave, plan.workers)
+            parallel(_state, wave, plan.workers)
         sweeps = sweep_plan(plan, runs)
         if plan.stiffness:
             stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
