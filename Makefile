@@ -12,7 +12,7 @@ BUILD_DEPS := $(VENV)/.build-deps
 INSTALLED := $(VENV)/.installed
 PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h lammps_inputs/*) pair_style/CMakeLists.txt
 
-.PHONY: demo test test-slow setup clean
+.PHONY: demo test test-slow lint setup clean
 
 DEMO ?= demo
 
@@ -26,8 +26,14 @@ demo: $(INSTALLED)
 	$(PY) analysis/fig03_sliding_contacts.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig3_sliding_contacts.png
 	@echo "demo: packing, checkpoints and figures in $(DEMO)/"
 
-test: $(INSTALLED)
+test: $(INSTALLED) lint
 	$(PY) -m pytest
+
+# the Python and C++ layouts (pyproject.toml [tool.ruff], pair_style/.clang-format)
+lint: $(INSTALLED)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/clang-format --dry-run --Werror pair_style/*.cpp pair_style/*.h
 
 # pytest exits 5 when no test is marked slow
 test-slow: $(INSTALLED)

@@ -9,8 +9,13 @@ from granacoustics.storage.series import read_series
 
 def parser(description):
     p = argparse.ArgumentParser(description=description)
-    p.add_argument("--run", action="append", required=True, metavar="LABEL=DIR",
-                   help="a biaxial run directory, e.g. compression=RUN/biaxial_compression")
+    p.add_argument(
+        "--run",
+        action="append",
+        required=True,
+        metavar="LABEL=DIR",
+        help="a biaxial run directory, e.g. compression=RUN/biaxial_compression",
+    )
     p.add_argument("--out", type=Path, required=True, help="the figure file (PNG, PDF, SVG)")
     return p
 

@@ -5,7 +5,6 @@
 """
 
 from _runs import load_runs, parser
-
 from granacoustics.paper.plots import stress_strain_figure
 
 if __name__ == "__main__":

@@ -1,10 +1,9 @@
 """Fig. 4 of the paper: M_s and kinetic energy around the largest event of a run.
 
-    python analysis/fig04_event.py --run compression=RUN/biaxial_compression --out fig4.png [--rows 200]
+python analysis/fig04_event.py --run compression=RUN/biaxial_compression --out fig4.png [--rows 200]
 """
 
 from _runs import load_runs, parser
-
 from granacoustics.paper.plots import event_figure
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Fig. 9: arrival times against x and the strip method's fit.
 
-    python analysis/fig09_strip_speed.py --dir PAPER_DIR --out fig9.png
+python analysis/fig09_strip_speed.py --dir PAPER_DIR --out fig9.png
 """
 
 from _paper import main

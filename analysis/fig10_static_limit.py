@@ -1,6 +1,6 @@
 """Fig. 10: pulse speed against |p_a| for slower and stopped states.
 
-    python analysis/fig10_static_limit.py --dir PAPER_DIR --out fig10.png
+python analysis/fig10_static_limit.py --dir PAPER_DIR --out fig10.png
 """
 
 from _paper import main

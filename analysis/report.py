@@ -15,8 +15,8 @@ import platform
 import shutil
 from pathlib import Path
 
-from granacoustics.paper.pipeline import EXPERIMENTS, MODES
 from granacoustics.model.scene import load_scene
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES
 
 # the paper's Table 2 (p_a < 0, p_a > 0 for compression, then extension) and Table 5
 PAPER_TABLE2 = {
@@ -25,13 +25,23 @@ PAPER_TABLE2 = {
     "strain_rate": (-0.034, -0.115, -0.032, -0.014),
     "total": (-0.527, -0.530, -0.160, -0.158),
 }
-PAPER_TABLE5 = {"undeformed": (0.002, -0.003), "non_sliding": (0.228, 0.228), "static": (0.533, 0.372),
-                "deforming": (0.562, 0.563)}
+PAPER_TABLE5 = {
+    "undeformed": (0.002, -0.003),
+    "non_sliding": (0.228, 0.228),
+    "static": (0.533, 0.372),
+    "deforming": (0.562, 0.563),
+}
 
 
 def machine():
-    model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                  if line.startswith("model name")), platform.processor())
+    model = next(
+        (
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        ),
+        platform.processor(),
+    )
     memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
     return f"{model}, {os.cpu_count()} cores, {memory:.0f} GiB, {platform.platform()}"
 
@@ -62,28 +72,54 @@ def numbers(directory):
         + f"; total {sum(timings.values()) / 3600:.2f} h.",
         "## Table 2: relative loss of pulse speed, ours (paper)",
         f"At |p_a| = {plan['table_amplitude']:g}.",
-        table(["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"],
-              [[process] + [f"{ours:+.3f} ({paper:+.3f})" for ours, paper in zip(
-                  [v for mode in MODES for v in summary["table2"][mode][process]], PAPER_TABLE2[process])]
-               for process in PAPER_TABLE2]),
+        table(
+            ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"],
+            [
+                [process]
+                + [
+                    f"{ours:+.3f} ({paper:+.3f})"
+                    for ours, paper in zip(
+                        [v for mode in MODES for v in summary["table2"][mode][process]], PAPER_TABLE2[process]
+                    )
+                ]
+                for process in PAPER_TABLE2
+            ],
+        ),
         "## Table 5: anisotropy A = 2 (c1 - c2) / (c1 + c2), ours (paper)",
-        table(["experiment", "p_a<0", "p_a>0"],
-              [[e] + [f"{ours:+.3f} ({paper:+.3f})" for ours, paper in zip(summary["table5"][e], PAPER_TABLE5[e])]
-               for e in EXPERIMENTS]),
+        table(
+            ["experiment", "p_a<0", "p_a>0"],
+            [
+                [e] + [f"{ours:+.3f} ({paper:+.3f})" for ours, paper in zip(summary["table5"][e], PAPER_TABLE5[e])]
+                for e in EXPERIMENTS
+            ],
+        ),
         f"## Pulse speeds at p_a = -{small} / +{small}, in v_a",
-        table(["sweep", "compression", "extension"],
-              [[name] + [" / ".join(f"{speeds[mode][name][f'{s}{small}']:.4f}" for s in "-+")
-                         if name in speeds[mode] else "" for mode in MODES]
-               for name in speeds["compression"]]),
+        table(
+            ["sweep", "compression", "extension"],
+            [
+                [name]
+                + [
+                    " / ".join(f"{speeds[mode][name][f'{s}{small}']:.4f}" for s in "-+") if name in speeds[mode] else ""
+                    for mode in MODES
+                ]
+                for name in speeds["compression"]
+            ],
+        ),
         "## Sign asymmetry (c(+p_a) - c(-p_a)) / c(undeformed), Figs. 10 and 11",
         table(["state"] + [f"p_a = ±{a:g}" for a in plan["amplitudes"]], asymmetry_rows(directory, plan)),
         "## The front from the centre grain (Fig. 2): speeds along x and y, in v_a",
-        table(["state", "c_x", "c_y", "c_y / c_x"],
-              [[label, f"{v['c_x']:.3f}", f"{v['c_y']:.3f}", f"{v['c_y/c_x']:.3f}"]
-               for label, v in summary["centre_front"].items()]),
+        table(
+            ["state", "c_x", "c_y", "c_y / c_x"],
+            [
+                [label, f"{v['c_x']:.3f}", f"{v['c_y']:.3f}", f"{v['c_y/c_x']:.3f}"]
+                for label, v in summary["centre_front"].items()
+            ],
+        ),
         "## Figures",
-        "\n".join(f"![{path.stem}](figures/{path.name})" for path in sorted(
-            (directory / "figures").glob("*.png"), key=lambda p: (len(p.stem), p.stem))),
+        "\n".join(
+            f"![{path.stem}](figures/{path.name})"
+            for path in sorted((directory / "figures").glob("*.png"), key=lambda p: (len(p.stem), p.stem))
+        ),
     ]
     return "\n\n".join(sections) + "\n"
 
@@ -97,8 +133,9 @@ def asymmetry_rows(directory, plan):
     for mode in MODES:
         for name in ("deforming", "static", "non_sliding"):
             values = measured[mode][name]
-            rows.append([f"{mode} {name}"] + [f"{(values[a][0] - values[-a][0]) / c0[a][0]:+.4f}"
-                                              for a in plan["amplitudes"]])
+            rows.append(
+                [f"{mode} {name}"] + [f"{(values[a][0] - values[-a][0]) / c0[a][0]:+.4f}" for a in plan["amplitudes"]]
+            )
     return rows
 
 

@@ -1,14 +1,14 @@
 """Tables 2 and 5 of the paper (Markdown) from a `granacoustics paper` directory.
 
-    python analysis/tables.py --dir PAPER_DIR [--amplitude 1e-9]
+python analysis/tables.py --dir PAPER_DIR [--amplitude 1e-9]
 """
 
 import argparse
 import json
 from pathlib import Path
 
-from granacoustics.paper.pipeline import tables
 from granacoustics.paper.figures import PLAN, speeds
+from granacoustics.paper.pipeline import tables
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--dir", type=Path, required=True)

@@ -40,13 +40,13 @@ from pathlib import Path
 
 import numpy as np
 
-from granacoustics.runs.biaxial import SERIES, biaxial
-from granacoustics.paper.pipeline import sweep_speeds
-from granacoustics.runs.prepare import SUMMARY, prepare
 from granacoustics.model.scene import load_scene
-from granacoustics.storage.series import read_series
+from granacoustics.paper.pipeline import sweep_speeds
+from granacoustics.runs.biaxial import SERIES, biaxial
+from granacoustics.runs.prepare import SUMMARY, prepare
 from granacoustics.runs.states import INITIAL
 from granacoustics.runs.sweep import sweep
+from granacoustics.storage.series import read_series
 
 QUANTITIES = ("c_undeformed", "c_deformed", "sliding_contacts", "stress_ratio")
 
@@ -76,9 +76,13 @@ def families(grains, rate_factor, quick):
         return Setting(family, label, overrides, **recording)
 
     if quick:  # a test of the script, not a measurement
-        return {"dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (100, 50)],
-                "recording": [at("recording", "0.0025"), at("recording", "0.005 float32", precision="float32",
-                                                             record_interval=0.005)]}
+        return {
+            "dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (100, 50)],
+            "recording": [
+                at("recording", "0.0025"),
+                at("recording", "0.005 float32", precision="float32", record_interval=0.005),
+            ],
+        }
     return {
         "dt": [at("dt", f"1/{n}", contact={"timestep_fraction": 1 / n}) for n in (200, 100, 50, 20, 10)],
         "kn": [at("kn", f"{kn:g}", contact={"kn_over_p": kn}) for kn in (2e5, 2e4, 2000.0)],
@@ -90,8 +94,9 @@ def families(grains, rate_factor, quick):
 
 
 def bytes_under(*directories):
-    return sum(path.stat().st_size for directory in directories for path in Path(directory).rglob("*")
-               if path.is_file())
+    return sum(
+        path.stat().st_size for directory in directories for path in Path(directory).rglob("*") if path.is_file()
+    )
 
 
 def measure(setting, out, strain, duration, seed):
@@ -129,11 +134,16 @@ def measure(setting, out, strain, duration, seed):
     replay_steps = round(duration * scene.acoustic_time / scene.law.timestep)
     steps = int(series["step"][-1] - series["step"][0]) + 2 * 3 * replay_steps  # two sweeps of three
     result = {
-        "family": setting.family, "label": setting.label, "seed": seed,
-        "c_undeformed": speeds["undeformed"], "c_deformed": speeds["deformed"],
+        "family": setting.family,
+        "label": setting.label,
+        "seed": seed,
+        "c_undeformed": speeds["undeformed"],
+        "c_deformed": speeds["deformed"],
         "sliding_contacts": float(catalog.last["sliding_contacts"]),
         "stress_ratio": float(series["stress_yy_walls"][-1] / series["stress_xx_walls"][-1]),
-        "atom_steps": steps * scene.grains.n_grains, "seconds": seconds, "bytes": bytes_under(directory, packing),
+        "atom_steps": steps * scene.grains.n_grains,
+        "seconds": seconds,
+        "bytes": bytes_under(directory, packing),
     }
     kept.write_text(json.dumps(result, indent=1))
     return result
@@ -160,9 +170,15 @@ def summarise(measured):
     rows = []
     for family, label in settings:
         runs, reference = by_setting[family, label], references[family]
-        row = {"family": family, "label": label, "packings": len(runs), "errors": {}, "scatter": {},
-               "wall_time": float(np.mean([wall_time(r) for r in runs.values()])),
-               **{k: float(np.mean([r[k] for r in runs.values()])) for k in ("atom_steps", "bytes")}}
+        row = {
+            "family": family,
+            "label": label,
+            "packings": len(runs),
+            "errors": {},
+            "scatter": {},
+            "wall_time": float(np.mean([wall_time(r) for r in runs.values()])),
+            **{k: float(np.mean([r[k] for r in runs.values()])) for k in ("atom_steps", "bytes")},
+        }
         for q in QUANTITIES:
             values = np.array([r[q] for r in runs.values()])
             ratios = np.array([runs[seed][q] / reference[seed][q] if reference[seed][q] else np.nan for seed in runs])
@@ -190,8 +206,14 @@ def pareto_plot(results, path):
             errors_of = [max(r["errors"][quantity], 1e-6) for r in members]
             ax.loglog(times, errors_of, "o-", color=f"C{k}", label=family)
             if any(r["scatter"][quantity] for r in members):  # the packings' scatter, as a band
-                ax.fill_between(times, 1e-6, [max(r["scatter"][quantity], 1e-6) for r in members],
-                                color=f"C{k}", alpha=0.15, linewidth=0)
+                ax.fill_between(
+                    times,
+                    1e-6,
+                    [max(r["scatter"][quantity], 1e-6) for r in members],
+                    color=f"C{k}",
+                    alpha=0.15,
+                    linewidth=0,
+                )
             for r, t, e in zip(members, times, errors_of):
                 ax.annotate(r["label"], (t, e), fontsize=6)
         ax.set_xlabel("wall time per packing, compression and replays (s)")
@@ -218,8 +240,12 @@ def main():
     args.out.mkdir(parents=True, exist_ok=True)
     chosen = families(args.grains, args.rate_factor, args.quick)
     wanted = chosen if args.quick else {f: chosen[f] for f in args.families.split(",")}
-    measured = [measure(setting, args.out, args.strain, args.duration, seed) for settings in wanted.values()
-                for setting in settings for seed in range(1, args.packings + 1)]
+    measured = [
+        measure(setting, args.out, args.strain, args.duration, seed)
+        for settings in wanted.values()
+        for setting in settings
+        for seed in range(1, args.packings + 1)
+    ]
     rows = summarise(measured)
     (args.out / "results.json").write_text(json.dumps({"packings": measured, "settings": rows}, indent=1))
     pareto_plot(rows, args.out / "pareto.png")
@@ -241,14 +267,18 @@ def markdown_table(rows):
     def error(r, q):
         return f"{r['errors'][q]:.1e}" + (f" +- {r['scatter'][q]:.1e}" if several else "")
 
-    lines = ["| setting | c/v_a undeformed | c/v_a deformed | M_s | s_yy/s_xx | error c undef. | error c def. "
-             "| error M_s | error s_yy/s_xx | atom-steps | wall time (s) | MB written |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| setting | c/v_a undeformed | c/v_a deformed | M_s | s_yy/s_xx | error c undef. | error c def. "
+        "| error M_s | error s_yy/s_xx | atom-steps | wall time (s) | MB written |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['family']} {r['label']} | {value(r, 'c_undeformed', 4)} | {value(r, 'c_deformed', 4)} "
-                     f"| {value(r, 'sliding_contacts', 0)} | {value(r, 'stress_ratio', 4)} | "
-                     + " | ".join(error(r, q) for q in QUANTITIES)
-                     + f" | {r['atom_steps']:.3g} | {r['wall_time']:.1f} | {r['bytes'] / 1e6:.1f} |")
+        lines.append(
+            f"| {r['family']} {r['label']} | {value(r, 'c_undeformed', 4)} | {value(r, 'c_deformed', 4)} "
+            f"| {value(r, 'sliding_contacts', 0)} | {value(r, 'stress_ratio', 4)} | "
+            + " | ".join(error(r, q) for q in QUANTITIES)
+            + f" | {r['atom_steps']:.3g} | {r['wall_time']:.1f} | {r['bytes'] / 1e6:.1f} |"
+        )
     return "\n".join(lines) + "\n"
 
 

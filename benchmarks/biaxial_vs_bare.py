@@ -32,13 +32,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from granacoustics.runs.biaxial import SERIES, biaxial, setup_variables
-from granacoustics.storage.catalog import Catalog
 from granacoustics.engine.contact import stock_pair_commands
-from granacoustics.runs.prepare import PACKING, SUMMARY, prepare
-from granacoustics.model.scene import load_scene
-from granacoustics.storage.series import read_series
 from granacoustics.engine.session import Session
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.biaxial import SERIES, biaxial, setup_variables
+from granacoustics.runs.prepare import PACKING, SUMMARY, prepare
+from granacoustics.storage.catalog import Catalog
+from granacoustics.storage.series import read_series
 
 
 def bare_run(scene, packing_dir, steps, state=None):
@@ -50,19 +50,42 @@ def bare_run(scene, packing_dir, steps, state=None):
     law = scene.law
     restart, walls = state or (packing_dir / PACKING, json.loads((packing_dir / SUMMARY).read_text())["walls"])
     v = setup_variables(scene, restart, walls, "compression")
-    planes = {"left": ("xplane", walls["left"], "NULL"), "right": ("xplane", "NULL", walls["right"]),
-              "bottom": ("yplane", walls["bottom"], "NULL"), "top": ("yplane", "NULL", walls["top"])}
+    planes = {
+        "left": ("xplane", walls["left"], "NULL"),
+        "right": ("xplane", "NULL", walls["right"]),
+        "bottom": ("yplane", walls["bottom"], "NULL"),
+        "top": ("yplane", "NULL", walls["top"]),
+    }
     with Session() as session:
         session.commands(
             ("read_restart", restart),
             ("comm_modify", "vel", "yes"),
             *stock_pair_commands(law),
-            ("neighbor", v["skin"], "bin"), ("neigh_modify", "delay", 0, "every", 1, "check", "yes"),
+            ("neighbor", v["skin"], "bin"),
+            ("neigh_modify", "delay", 0, "every", 1, "check", "yes"),
             ("timestep", law.timestep),
-            ("fix", "integrate", "all", "nve/sphere", "disc"), ("fix", "plane", "all", "enforce2d"),
-            *(("fix", f"{side}_wall", "all", "wall/gran", "granular", "hooke", v[f"{side}_kn"], v[f"{side}_gamman"],
-               "tangential", "linear_nohistory", 0.0, 0.0, "damping", "velocity", *plane)
-              for side, plane in planes.items()),
+            ("fix", "integrate", "all", "nve/sphere", "disc"),
+            ("fix", "plane", "all", "enforce2d"),
+            *(
+                (
+                    "fix",
+                    f"{side}_wall",
+                    "all",
+                    "wall/gran",
+                    "granular",
+                    "hooke",
+                    v[f"{side}_kn"],
+                    v[f"{side}_gamman"],
+                    "tangential",
+                    "linear_nohistory",
+                    0.0,
+                    0.0,
+                    "damping",
+                    "velocity",
+                    *plane,
+                )
+                for side, plane in planes.items()
+            ),
             ("thermo", steps),
         )
         start = time.perf_counter()
@@ -94,8 +117,9 @@ def full_compression(scene, packing_dir, run_dir, strain, segments, bare_fractio
         catalog = Catalog(run_dir)
         first = catalog.last["step"] if catalog.last else None
         start = time.perf_counter()
-        catalog = biaxial(scene, packing_dir, run_dir, quiet=True, resume=first is not None,
-                          max_strain=strain * k / segments)
+        catalog = biaxial(
+            scene, packing_dir, run_dir, quiet=True, resume=first is not None, max_strain=strain * k / segments
+        )
         elapsed = time.perf_counter() - start
         begin = first if first is not None else read_series(run_dir / SERIES)[0]["step"][0]
         steps = int(catalog.last["step"] - begin)
@@ -104,8 +128,11 @@ def full_compression(scene, packing_dir, run_dir, strain, segments, bare_fractio
         # bare from where ours stopped: a deformed packing costs more per step than the packing at rest
         state = (run_dir / catalog.last["file"], catalog.last["walls"])
         parts.append((elapsed, steps, bare_run(scene, packing_dir, max(1000, round(bare_fraction * steps)), state)))
-        print(f"part {k}/{segments}: ours {1e9 * elapsed / steps / scene.grains.n_grains:.0f}, bare "
-              f"{1e9 * parts[-1][2] / scene.grains.n_grains:.0f} ns per atom-step", flush=True)
+        print(
+            f"part {k}/{segments}: ours {1e9 * elapsed / steps / scene.grains.n_grains:.0f}, bare "
+            f"{1e9 * parts[-1][2] / scene.grains.n_grains:.0f} ns per atom-step",
+            flush=True,
+        )
     return parts
 
 
@@ -128,14 +155,23 @@ def state_pairs(scene, packing_dir, run_dir, segments, steps, repeats):
                 cut = entries[: entries.index(entry) + 1]
                 (copy / "catalog.json").write_text(json.dumps({"checkpoints": cut}))
                 start = time.perf_counter()
-                catalog = biaxial(scene, packing_dir, copy, quiet=True, resume=True,
-                                  max_strain=entry["strain_yy"] + steps * strain_per_step)
+                catalog = biaxial(
+                    scene,
+                    packing_dir,
+                    copy,
+                    quiet=True,
+                    resume=True,
+                    max_strain=entry["strain_yy"] + steps * strain_per_step,
+                )
                 ours.append((time.perf_counter() - start) / (catalog.last["step"] - entry["step"]))
             bare.append(bare_run(scene, packing_dir, steps, (run_dir / entry["file"], entry["walls"])))
         pairs.append((entry, statistics.median(ours), statistics.median(bare)))
         n = scene.grains.n_grains
-        print(f"{entry['name']} (strain {entry['strain_yy']:.2e}): ours {1e9 * pairs[-1][1] / n:.0f}, "
-              f"bare {1e9 * pairs[-1][2] / n:.0f} ns per atom-step", flush=True)
+        print(
+            f"{entry['name']} (strain {entry['strain_yy']:.2e}): ours {1e9 * pairs[-1][1] / n:.0f}, "
+            f"bare {1e9 * pairs[-1][2] / n:.0f} ns per atom-step",
+            flush=True,
+        )
     return pairs
 
 
@@ -145,9 +181,12 @@ def main():
     parser.add_argument("--steps", type=int, default=40_000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--packing", type=Path, help="a prepared packing for these grains (made if absent)")
-    parser.add_argument("--full", action="store_true",
-                        help="ours: a whole compression to 1 %% strain in --segments parts, each followed by bare "
-                             "LAMMPS for --bare-fraction of its steps")
+    parser.add_argument(
+        "--full",
+        action="store_true",
+        help="ours: a whole compression to 1 %% strain in --segments parts, each followed by bare "
+        "LAMMPS for --bare-fraction of its steps",
+    )
     parser.add_argument("--segments", type=int, default=10)
     parser.add_argument("--strain", type=float, default=0.01, help="with --full: the strain to reach")
     parser.add_argument("--bare-fraction", type=float, default=0.1)
@@ -155,27 +194,39 @@ def main():
     parser.add_argument("--states", type=Path, help="a kept run: compare on --segments of its checkpoints")
     args = parser.parse_args()
     # a kept run resumes only with its own scene
-    scene = load_scene(args.states / "scene.toml") if args.states else load_scene(
-        overrides={"grains": {"n_grains": args.grains}})
+    scene = (
+        load_scene(args.states / "scene.toml")
+        if args.states
+        else load_scene(overrides={"grains": {"n_grains": args.grains}})
+    )
     with tempfile.TemporaryDirectory() as tmp:
         packing_dir = args.packing or Path(tmp) / "packing"
         if not (packing_dir / PACKING).exists():
             prepare(scene, packing_dir, quiet=True)
         if args.states:
             pairs = state_pairs(scene, packing_dir, args.states, args.segments, args.steps, args.repeats)
-            print(f"ratio ours / bare on the same checkpoints, median: "
-                  f"{statistics.median(o / b for _, o, b in pairs):.3f} (goal <= 1.15)")
+            print(
+                f"ratio ours / bare on the same checkpoints, median: "
+                f"{statistics.median(o / b for _, o, b in pairs):.3f} (goal <= 1.15)"
+            )
             return
         if args.full:
-            parts = full_compression(scene, packing_dir, args.keep or Path(tmp) / "run", args.strain, args.segments,
-                                     args.bare_fraction)
+            parts = full_compression(
+                scene, packing_dir, args.keep or Path(tmp) / "run", args.strain, args.segments, args.bare_fraction
+            )
             wall, steps = sum(p[0] for p in parts), sum(p[1] for p in parts)
-            print(f"compression of {args.grains} grains to {100 * args.strain:g} % strain: {wall / 60:.1f} min, "
-                  f"{steps} steps, {args.grains * steps / wall:.3g} atom-steps per second, set-up included")
-            print("ns per atom-step, ours / bare, each part: " + ", ".join(
-                f"{1e9 * t / n / args.grains:.0f}/{1e9 * b / args.grains:.0f}" for t, n, b in parts))
-            print(f"ratio ours / bare: median of the parts {statistics.median(t / n / b for t, n, b in parts):.3f}, "
-                  f"whole run {wall / sum(n * b for _, n, b in parts):.3f} (goal <= 1.15)")
+            print(
+                f"compression of {args.grains} grains to {100 * args.strain:g} % strain: {wall / 60:.1f} min, "
+                f"{steps} steps, {args.grains * steps / wall:.3g} atom-steps per second, set-up included"
+            )
+            print(
+                "ns per atom-step, ours / bare, each part: "
+                + ", ".join(f"{1e9 * t / n / args.grains:.0f}/{1e9 * b / args.grains:.0f}" for t, n, b in parts)
+            )
+            print(
+                f"ratio ours / bare: median of the parts {statistics.median(t / n / b for t, n, b in parts):.3f}, "
+                f"whole run {wall / sum(n * b for _, n, b in parts):.3f} (goal <= 1.15)"
+            )
             return
         ours, bare, rates = [], [], []
         for _ in range(args.repeats):
@@ -192,8 +243,10 @@ def main():
     print(f"ours: {1e9 * t_ours / args.grains:.0f} ns per atom-step  (runs {per_atom[0]})")
     print(f"bare: {1e9 * t_bare / args.grains:.0f} ns per atom-step  (runs {per_atom[1]})")
     print(f"ratio ours / bare: {t_ours / t_bare:.3f} (goal <= 1.15)")
-    print(f"compression to 1 % strain: {steps_to_one_percent:.3g} steps at the strain rate measured "
-          f"({nominal:.3g} at the walls' rate), about {t_ours * steps_to_one_percent / 60:.0f} min for ours")
+    print(
+        f"compression to 1 % strain: {steps_to_one_percent:.3g} steps at the strain rate measured "
+        f"({nominal:.3g} at the walls' rate), about {t_ours * steps_to_one_percent / 60:.0f} min for ours"
+    )
 
 
 if __name__ == "__main__":

@@ -31,9 +31,24 @@ BIN = Path(sys.executable).parent  # the venv's MPICH launcher and CLI, as the R
 
 def compression(packing, grains, ranks, out, strain_rate, max_strain):
     """Wall seconds and timesteps of one compression on `ranks` ranks."""
-    command = [str(BIN / "mpiexec"), "-n", str(ranks), str(BIN / "granacoustics"), "biaxial", "--quiet",
-               "--packing", str(packing), "--grains", str(grains), "--out", str(out),
-               "--strain-rate", str(strain_rate), "--max-strain", str(max_strain)]
+    command = [
+        str(BIN / "mpiexec"),
+        "-n",
+        str(ranks),
+        str(BIN / "granacoustics"),
+        "biaxial",
+        "--quiet",
+        "--packing",
+        str(packing),
+        "--grains",
+        str(grains),
+        "--out",
+        str(out),
+        "--strain-rate",
+        str(strain_rate),
+        "--max-strain",
+        str(max_strain),
+    ]
     start = time.perf_counter()
     done = subprocess.run(command, capture_output=True, text=True)
     seconds = time.perf_counter() - start
@@ -59,17 +74,19 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(args.repeats):
             for r in counts:
-                seconds, steps[r] = compression(args.packing, grains, r, Path(tmp) / f"np{r}_{k}",
-                                                args.strain_rate, args.max_strain)
+                seconds, steps[r] = compression(
+                    args.packing, grains, r, Path(tmp) / f"np{r}_{k}", args.strain_rate, args.max_strain
+                )
                 times[r].append(seconds)
     reference = statistics.median(times[counts[0]])
-    print(f"{grains} grains, compression at {args.strain_rate:g} / t* to {args.max_strain:g}, "
-          f"median of {args.repeats}")
+    print(f"{grains} grains, compression at {args.strain_rate:g} / t* to {args.max_strain:g}, median of {args.repeats}")
     for r in counts:
         median = statistics.median(times[r])
-        print(f"  {r} rank(s): {median:.1f} s [{', '.join(f'{t:.1f}' for t in times[r])}], "
-              f"{steps[r]} steps, {1e9 * median / (steps[r] * grains):.0f} ns per atom-step, "
-              f"speed-up {reference / median:.2f}")
+        print(
+            f"  {r} rank(s): {median:.1f} s [{', '.join(f'{t:.1f}' for t in times[r])}], "
+            f"{steps[r]} steps, {1e9 * median / (steps[r] * grains):.0f} ns per atom-step, "
+            f"speed-up {reference / median:.2f}"
+        )
 
 
 if __name__ == "__main__":

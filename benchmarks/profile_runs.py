@@ -25,11 +25,11 @@ from pathlib import Path
 
 from mpi4py import MPI
 
+from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
+from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import biaxial
 from granacoustics.runs.probes import Signal
-from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
 from granacoustics.runs.replay import replay
-from granacoustics.model.scene import load_scene
 
 
 def profile(function, log):
@@ -46,10 +46,14 @@ def profile(function, log):
 
 def report(name, wall, totals, python):
     print(f"\n{name}: {wall:.2f} s, {int(totals['steps'])} steps")
-    print(f"  in LAMMPS's loop {totals['Loop']:.2f} s ({100 * totals['Loop'] / wall:.1f} %):",
-          ", ".join(f"{s} {100 * totals[s] / wall:.1f} %" for s in SECTIONS if totals[s] > 0))
-    print(f"  outside it (Python, set-up, files): {wall - totals['Loop']:.2f} s "
-          f"({100 * (wall - totals['Loop']) / wall:.1f} %)")
+    print(
+        f"  in LAMMPS's loop {totals['Loop']:.2f} s ({100 * totals['Loop'] / wall:.1f} %):",
+        ", ".join(f"{s} {100 * totals[s] / wall:.1f} %" for s in SECTIONS if totals[s] > 0),
+    )
+    print(
+        f"  outside it (Python, set-up, files): {wall - totals['Loop']:.2f} s "
+        f"({100 * (wall - totals['Loop']) / wall:.1f} %)"
+    )
     print("  Python, by own time:\n" + "\n".join("    " + line for line in python.splitlines()[-12:] if line.strip()))
 
 
@@ -65,11 +69,21 @@ def main():
     try:
         run = tmp / "run"
         strain = args.checkpoints * scene.biaxial.checkpoint_strain
-        profiles = [("biaxial compression", profile(lambda: biaxial(scene, args.packing, run, quiet=True,
-                                                                     max_strain=strain), tmp / "biaxial.log")),
-                    ("replay with recording", profile(lambda: replay(run, Signal("delta", 1e-6),
-                                                                      duration=args.duration, out=tmp / "r.h5",
-                                                                      checkpoint="ckpt_00001"), tmp / "replay.log"))]
+        profiles = [
+            (
+                "biaxial compression",
+                profile(lambda: biaxial(scene, args.packing, run, quiet=True, max_strain=strain), tmp / "biaxial.log"),
+            ),
+            (
+                "replay with recording",
+                profile(
+                    lambda: replay(
+                        run, Signal("delta", 1e-6), duration=args.duration, out=tmp / "r.h5", checkpoint="ckpt_00001"
+                    ),
+                    tmp / "replay.log",
+                ),
+            ),
+        ]
     finally:
         comm.Barrier()
         if comm.Get_rank() == 0:

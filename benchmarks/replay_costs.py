@@ -54,8 +54,12 @@ def main():
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
     parser.add_argument("--sliding-interval", type=float, default=0.05, help="t_a between M_s counts")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--measure", choices=("recording", "sweep", "both"), default="both",
-                        help="recording alone takes one core, the sweep two")
+    parser.add_argument(
+        "--measure",
+        choices=("recording", "sweep", "both"),
+        default="both",
+        help="recording alone takes one core, the sweep two",
+    )
     args = parser.parse_args()
     ranks = MPI.COMM_WORLD.Get_size()
     if ranks > 1 and args.measure != "recording":
@@ -65,32 +69,63 @@ def main():
         tmp = Path(tmp)
         recorded, counted, bare, parallel, serial = [], [], [], [], []
         for k in range(args.repeats if args.measure != "sweep" else 0):
-            recorded.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5",
-                                                 sliding_interval=args.duration, **options)))
-            counted.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"c{k}.h5",
-                                                sliding_interval=args.sliding_interval, **options)))
-            bare.append(timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / f"b{k}.h5",
-                                             record_interval=args.duration, sliding_interval=args.duration,
-                                             **options)))
+            recorded.append(
+                timed(
+                    lambda k=k: replay(
+                        args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5", sliding_interval=args.duration, **options
+                    )
+                )
+            )
+            counted.append(
+                timed(
+                    lambda k=k: replay(
+                        args.run,
+                        Signal("delta", 1e-6),
+                        out=tmp / f"c{k}.h5",
+                        sliding_interval=args.sliding_interval,
+                        **options,
+                    )
+                )
+            )
+            bare.append(
+                timed(
+                    lambda k=k: replay(
+                        args.run,
+                        Signal("delta", 1e-6),
+                        out=tmp / f"b{k}.h5",
+                        record_interval=args.duration,
+                        sliding_interval=args.duration,
+                        **options,
+                    )
+                )
+            )
         amplitudes = [1e-9, -1e-9, 1e-7, -1e-7, 1e-5, -1e-5, 1e-3]  # with the reference: 8 replays
         for k in range(args.repeats if args.measure != "recording" else 0):
-            parallel.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"p{k}", workers=2, **options)))
-            serial.append(timed(lambda: sweep(args.run, amplitudes, tmp / f"s{k}", workers=1, **options)))
+            parallel.append(timed(lambda k=k: sweep(args.run, amplitudes, tmp / f"p{k}", workers=2, **options)))
+            serial.append(timed(lambda k=k: sweep(args.run, amplitudes, tmp / f"s{k}", workers=1, **options)))
     if MPI.COMM_WORLD.Get_rank() > 0:
         return
-    print(f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}) on {ranks} rank(s), "
-          f"median of {args.repeats}")
+    print(
+        f"replay of {args.duration} t_a from {args.run} ({args.checkpoint}) on {ranks} rank(s), "
+        f"median of {args.repeats}"
+    )
     if recorded:
         r, c, b = statistics.median(recorded), statistics.median(counted), statistics.median(bare)
-        print(f"recording every 0.005 t_a: {r:.3f} s {runs(recorded)}, once: {b:.3f} s {runs(bare)}, "
-              f"overhead ratio {r / b:.3f} (goal <= 1.10), median of the repeats' ratios {paired(recorded, bare):.3f}")
-        print(f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}, "
-              f"median of the repeats' ratios {paired(counted, bare):.3f}")
+        print(
+            f"recording every 0.005 t_a: {r:.3f} s {runs(recorded)}, once: {b:.3f} s {runs(bare)}, "
+            f"overhead ratio {r / b:.3f} (goal <= 1.10), median of the repeats' ratios {paired(recorded, bare):.3f}"
+        )
+        print(
+            f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}, "
+            f"median of the repeats' ratios {paired(counted, bare):.3f}"
+        )
     if parallel:
         p, s = statistics.median(parallel), statistics.median(serial)
-        print(f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, "
-              f"one after the other {s:.2f} s {runs(serial)}, "
-              f"speed-up {s / p:.2f} (goal >= 1.8)")
+        print(
+            f"sweep of 8 replays: 2 workers {p:.2f} s {runs(parallel)}, "
+            f"one after the other {s:.2f} s {runs(serial)}, "
+            f"speed-up {s / p:.2f} (goal >= 1.8)"
+        )
 
 
 if __name__ == "__main__":

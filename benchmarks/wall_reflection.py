@@ -10,10 +10,10 @@ absorbing walls are those of a packing of --grains grains (stiffness Kn/sqrt(N))
 import argparse
 import time
 
-from granacoustics.runs.absorption import chain_reflection, impedance_reflection
 from granacoustics.model.params import ContactParameters
 from granacoustics.model.units import contact_law, disk_masses
 from granacoustics.model.walls import ABSORBING_RULES, absorbing_wall
+from granacoustics.runs.absorption import chain_reflection, impedance_reflection
 
 WIDTHS = (3.0, 10.0, 30.0)
 
@@ -36,8 +36,9 @@ def main():
     for name, k, gamma in walls:
         measured = [chain_reflection(k, gamma, width=w) for w in WIDTHS]
         theory = [impedance_reflection(k, gamma, law.kn, m, w) for w in WIDTHS]
-        rows.append([name, f"{k / law.kn:.4g}", f"{gamma / (law.kn * m) ** 0.5:.3g}"]
-                    + [f"{r:.4f}" for r in measured + theory])
+        rows.append(
+            [name, f"{k / law.kn:.4g}", f"{gamma / (law.kn * m) ** 0.5:.3g}"] + [f"{r:.4f}" for r in measured + theory]
+        )
     if args.markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))

@@ -7,18 +7,14 @@
    is the second disk) and copies them into its own list-ordered array, on
    which the force loop works. Whatever reads or moves a disk's springs here
    (copy_arrays, pack_exchange, restart records) first has the pair style
-   store them back (a no-op when they are current). Exchange and restart
-   records hold only the springs that are not zero: a contact that is open,
-   or new, has none.
+   store them back (a no-op when they are current).
 ------------------------------------------------------------------------- */
 
 #include "fix_disk_history.h"
 
 #include "atom.h"
 #include "error.h"
-#include "memory.h"
 #include "pair_gran_hooke_disk.h"
-#include "partner_ids.h"
 #include "peratom_restart.h"
 
 using namespace LAMMPS_NS;
@@ -26,22 +22,18 @@ using namespace FixConst;
 
 /* ---------------------------------------------------------------------- */
 
-FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), npartner(nullptr), partner(nullptr), spring(nullptr), owner(nullptr)
+FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), pair(nullptr)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix DISK_HISTORY command: it takes no arguments");
 
   restart_peratom = 1;
   create_attribute = 1;
   stores_ids = 1;    // partners by ID: reset_atoms id would scramble them
-  maxexchange = 1 + 3 * CAPACITY;
+  maxexchange = springs.MAXRECORD;
   FixDiskHistory::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) {
-    npartner[i] = 0;
-    owner[i] = atom->tag[i];
-  }
+  for (int i = 0; i < atom->nlocal; i++) springs.clear(i, atom->tag[i]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -52,10 +44,7 @@ FixDiskHistory::~FixDiskHistory()
   if (pair) pair->forget_history();
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(npartner);
-  memory->destroy(partner);
-  memory->destroy(spring);
-  memory->destroy(owner);
+  springs.destroy(memory);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -69,7 +58,7 @@ int FixDiskHistory::setmask()
 
 void FixDiskHistory::setup_post_neighbor()
 {
-  check_partner_owners(lmp, atom->nlocal, atom->tag, npartner, owner, "Pair gran/hooke/disk");
+  springs.check_owners(lmp, atom->nlocal, atom->tag, "Pair gran/hooke/disk");
   post_neighbor();
 }
 
@@ -92,10 +81,7 @@ void FixDiskHistory::min_post_neighbor()
 
 void FixDiskHistory::grow_arrays(int nmax)
 {
-  memory->grow(npartner, nmax, "disk/history:npartner");
-  memory->grow(partner, nmax, CAPACITY, "disk/history:partner");
-  memory->grow(spring, nmax, 2 * CAPACITY, "disk/history:spring");
-  memory->grow(owner, nmax, "disk/history:owner");
+  springs.grow(memory, nmax, "disk/history");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -103,20 +89,16 @@ void FixDiskHistory::grow_arrays(int nmax)
 void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
   current();
-  npartner[j] = npartner[i];
-  owner[j] = owner[i];
-  for (int p = 0; p < npartner[i]; p++) {
-    partner[j][p] = partner[i][p];
-    spring[j][2 * p] = spring[i][2 * p];
-    spring[j][2 * p + 1] = spring[i][2 * p + 1];
-  }
+  springs.copy(i, j);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   an atom created during a run has no contacts yet
+------------------------------------------------------------------------- */
 
 void FixDiskHistory::set_arrays(int i)
 {
-  npartner[i] = 0;
+  springs.clear(i, 0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -128,45 +110,17 @@ void FixDiskHistory::current()
 
 /* ---------------------------------------------------------------------- */
 
-int FixDiskHistory::nonzero(int i) const
-{
-  int n = 0;
-  for (int p = 0; p < npartner[i]; p++)
-    if (spring[i][2 * p] != 0.0 || spring[i][2 * p + 1] != 0.0) n++;
-  return n;
-}
-
-/* ----------------------------------------------------------------------
-   one record per atom: count, then (tag, 2 spring components) per contact
-------------------------------------------------------------------------- */
-
 int FixDiskHistory::pack_exchange(int i, double *buf)
 {
   current();
-  int m = 1;
-  for (int p = 0; p < npartner[i]; p++) {
-    if (spring[i][2 * p] == 0.0 && spring[i][2 * p + 1] == 0.0) continue;
-    buf[m++] = ubuf(partner[i][p]).d;
-    buf[m++] = spring[i][2 * p];
-    buf[m++] = spring[i][2 * p + 1];
-  }
-  buf[0] = (m - 1) / 3;
-  return m;
+  return springs.pack(i, buf);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixDiskHistory::unpack_exchange(int nlocal, double *buf)
 {
-  int m = 0;
-  npartner[nlocal] = static_cast<int>(buf[m++]);
-  owner[nlocal] = atom->tag[nlocal];    // IDs do not change on the way
-  for (int p = 0; p < npartner[nlocal]; p++) {
-    partner[nlocal][p] = static_cast<tagint>(ubuf(buf[m++]).i);
-    spring[nlocal][2 * p] = buf[m++];
-    spring[nlocal][2 * p + 1] = buf[m++];
-  }
-  return m;
+  return springs.unpack(nlocal, buf, atom->tag[nlocal]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -188,20 +142,19 @@ void FixDiskHistory::unpack_restart(int nlocal, int nth)
 int FixDiskHistory::size_restart(int i)
 {
   current();
-  return 2 + 3 * nonzero(i);
+  return 1 + springs.record_size(i);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixDiskHistory::maxsize_restart()
 {
-  return 2 + 3 * CAPACITY;
+  return 1 + springs.MAXRECORD;
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixDiskHistory::memory_usage()
 {
-  return static_cast<double>(atom->nmax) *
-      (sizeof(int) + sizeof(tagint) + CAPACITY * (sizeof(tagint) + 2 * sizeof(double)));
+  return atom->nmax * springs.bytes_per_atom();
 }

@@ -6,12 +6,13 @@
 #define LMP_FIX_DISK_HISTORY_H
 
 #include "fix.h"
+#include "partner_history.h"
 
 namespace LAMMPS_NS {
 
 // fix ID all DISK_HISTORY (created by pair gran/hooke/disk, not by users)
 // Per disk, the tangential springs of its contacts with its neighbours
-// (partner tags, 2 components each, seen from this disk). Both disks of a
+// (partner IDs, 2 components each, seen from this disk). Both disks of a
 // contact hold it, so a disk takes its springs along when it moves to
 // another rank or into a restart file; the pair style brings them up to
 // date whenever this fix is about to read or move them.
@@ -39,14 +40,10 @@ class FixDiskHistory : public Fix {
   static constexpr int CAPACITY = 32;
 
   class PairGranHookeDisk *pair;
-  int *npartner;
-  tagint **partner;
-  double **spring;    // 2 per partner: the tangential spring D_t (Eq. 4)
-  tagint *owner;      // the ID of the atom its partners were listed for
+  PartnerHistory<2, CAPACITY> springs;    // the tangential spring D_t (Eq. 4) of each partner
 
  private:
   void current();    // have the pair style store its springs here
-  int nonzero(int i) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -22,11 +22,9 @@ using namespace FixConst;
 
 /* ---------------------------------------------------------------------- */
 
-FixRecordScalars::FixRecordScalars(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), rows(0), table(nullptr)
+FixRecordScalars::FixRecordScalars(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), rows(0), table(nullptr)
 {
-  if (narg < 6)
-    error->all(FLERR, "Fix record/scalars needs N (steps between rows), M (rows) and at least one value");
+  if (narg < 6) error->all(FLERR, "Fix record/scalars needs N (steps between rows), M (rows) and at least one value");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
   if (nevery <= 0) error->all(FLERR, "Fix record/scalars N must be >= 1, got {}", nevery);
   rows = utils::inumeric(FLERR, arg[4], false, lmp);
@@ -35,9 +33,12 @@ FixRecordScalars::FixRecordScalars(LAMMPS *lmp, int narg, char **arg) :
   for (int iarg = 5; iarg < narg; iarg++) {
     const std::string word = arg[iarg];
     Value value{COMPUTE, "", 0, -1};
-    if (utils::strmatch(word, "^c_")) value.source = COMPUTE;
-    else if (utils::strmatch(word, "^f_")) value.source = FIX;
-    else if (utils::strmatch(word, "^v_")) value.source = VARIABLE;
+    if (utils::strmatch(word, "^c_"))
+      value.source = COMPUTE;
+    else if (utils::strmatch(word, "^f_"))
+      value.source = FIX;
+    else if (utils::strmatch(word, "^v_"))
+      value.source = VARIABLE;
     else
       error->all(FLERR, "Fix record/scalars value {} must be c_ID, c_ID[i], f_ID, f_ID[i] or v_name", word);
     value.id = word.substr(2);
@@ -89,8 +90,7 @@ void FixRecordScalars::init()
       if (value.index == 0 && !compute->scalar_flag)
         error->all(FLERR, "Fix record/scalars: compute {} has no global scalar", value.id);
       if (value.index > 0 && (!compute->vector_flag || value.index > compute->size_vector))
-        error->all(FLERR, "Fix record/scalars: compute {} has no global vector element {}", value.id,
-                   value.index);
+        error->all(FLERR, "Fix record/scalars: compute {} has no global vector element {}", value.id, value.index);
     } else if (value.source == FIX) {
       Fix *fix = modify->get_fix_by_id(value.id);
       if (!fix) error->all(FLERR, "Fix record/scalars: fix {} does not exist", value.id);

@@ -6,6 +6,7 @@
 #define LMP_FIX_ROLLING_RESISTANCE_H
 
 #include "fix.h"
+#include "partner_history.h"
 
 namespace LAMMPS_NS {
 
@@ -42,13 +43,11 @@ class FixRollingResistance : public Fix {
   class NeighList *list;
   bigint list_builds;    // neighbor->ncalls when the list was last built
 
-  // per atom: its contacts (partner tags) and their rolling displacements
-  int *npartner;
-  tagint **partner;
-  double **displacement;    // 3 per partner
-  tagint *owner;            // the ID of the atom its partners were listed for
+  // per atom: its touching contacts (partner IDs) and their rolling displacements
+  PartnerHistory<3, MAXTOUCH> contacts;
 
   void apply(bool advance);
+  void roll(int i, int j, const double *dx, double *xi, bool advance);
 };
 
 }    // namespace LAMMPS_NS

@@ -90,7 +90,8 @@ void FixSlidingContacts::init()
   // the pair style, or under hybrid its only granular sub-style (nullptr if none or several)
   pair = force->pair_match("^gran", 0);
   if (pair == nullptr || pair->single_enable == 0 || pair->single_extra <= SVECTOR_TANGENTIAL_MAGNITUDE)
-    error->all(FLERR, "Fix sliding/contacts requires one granular pair style with single() (gran/hooke/disk, "
+    error->all(FLERR,
+               "Fix sliding/contacts requires one granular pair style with single() (gran/hooke/disk, "
                "granular), alone or as the only granular sub-style of pair hybrid; found {}",
                force->pair_style);
 }
@@ -171,7 +172,8 @@ void FixSlidingContacts::count()
         const tagint itag = tag[i], jtag = tag[j];
         if (itag > jtag) {
           if ((itag + jtag) % 2 == 0) continue;
-        } else if ((itag + jtag) % 2 == 1) continue;
+        } else if ((itag + jtag) % 2 == 1)
+          continue;
       }
 
       const double delx = x[i][0] - x[j][0];

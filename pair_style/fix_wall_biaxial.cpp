@@ -6,9 +6,9 @@
    pressure times its current length plus the force of the grains. Each
    wall has its own linear spring-dashpot contact law with the grains:
      F_n = kn delta + gamman d(delta)/dt      (gamman absolute, force/velocity)
-   and, when mu > 0, a tangential spring with history, capped at mu |F_n|,
-   with LAMMPS's slip rule (the spring keeps the dashpot's share, as in
-   pair granular's linear_history). Walls do not move along themselves.
+   and, when mu > 0, a tangential spring with history, capped at mu |F_n|
+   (contact_slider.h: the law and slip rule of the grain contacts). Walls
+   do not move along themselves.
 
    Time integration is velocity Verlet, in step with the grains: half kick
    and drift in initial_integrate, contact forces in post_force (with the
@@ -19,6 +19,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "contact_slider.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
@@ -46,78 +47,14 @@ static int side_index(const char *name)
 
 /* ---------------------------------------------------------------------- */
 
-FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), tangential(nullptr)
+FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), tangential(nullptr)
 {
   if (domain->dimension != 2) error->all(FLERR, "Fix wall/biaxial requires a 2d simulation");
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix wall/biaxial requires atom style sphere");
 
   int iarg = 3;
-  while (iarg < narg) {
-    const int k = side_index(arg[iarg]);
-    if (k < 0) error->all(FLERR, "Fix wall/biaxial expected left, right, bottom or top, got {}", arg[iarg]);
-    Wall &w = walls[k];
-    if (w.defined) error->all(FLERR, "Fix wall/biaxial wall {} given twice", SIDE_NAMES[k]);
-    w.defined = 1;
-    w.axis = (k < 2) ? 0 : 1;
-    w.inward = (k % 2 == 0) ? 1.0 : -1.0;
-    if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {}", SIDE_NAMES[k]), error);
-    w.position = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    iarg += 2;
-
-    const std::string motion = arg[iarg];
-    auto value_or_variable = [&](const char *keyword) {
-      if (iarg + 2 > narg)
-        utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], keyword), error);
-      if (utils::strmatch(arg[iarg + 1], "^v_")) {
-        w.variable = arg[iarg + 1] + 2;
-      } else {
-        w.value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      }
-      iarg += 2;
-    };
-    if (motion == "fixed") {
-      w.motion = FIXED;
-      iarg += 1;
-    } else if (motion == "velocity") {
-      w.motion = VELOCITY;
-      value_or_variable("velocity");
-    } else if (motion == "pressure") {
-      w.motion = PRESSURE;
-      value_or_variable("pressure");
-      if (iarg + 2 > narg || strcmp(arg[iarg], "mass") != 0)
-        error->all(FLERR, "Fix wall/biaxial {} pressure needs the keyword mass after the pressure",
-                   SIDE_NAMES[k]);
-      w.mass = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (w.mass <= 0.0)
-        error->all(FLERR, "Fix wall/biaxial {} mass must be > 0, got {}", SIDE_NAMES[k], w.mass);
-      iarg += 2;
-    } else {
-      error->all(FLERR, "Fix wall/biaxial {} motion must be fixed, velocity or pressure, got {}",
-                 SIDE_NAMES[k], motion);
-    }
-
-    // contact law of this wall, up to the next side name
-    while (iarg < narg && side_index(arg[iarg]) < 0) {
-      const std::string key = arg[iarg];
-      if (iarg + 2 > narg)
-        utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], key), error);
-      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (value < 0.0)
-        error->all(FLERR, "Fix wall/biaxial {} {} must be >= 0, got {}", SIDE_NAMES[k], key, value);
-      if (key == "kn") w.kn = value;
-      else if (key == "gamman") w.gamman = value;
-      else if (key == "mu") w.mu = value;
-      else if (key == "kt") w.kt = value;
-      else if (key == "gammat") w.gammat = value;
-      else error->all(FLERR, "Unknown fix wall/biaxial {} keyword: {}", SIDE_NAMES[k], key);
-      iarg += 2;
-    }
-    if (w.kn <= 0.0) error->all(FLERR, "Fix wall/biaxial {} requires kn > 0", SIDE_NAMES[k]);
-    if (w.mu > 0.0 && w.kt <= 0.0)
-      error->all(FLERR, "Fix wall/biaxial {} with mu > 0 requires kt > 0", SIDE_NAMES[k]);
-  }
+  while (iarg < narg) iarg = parse_wall(iarg, narg, arg);
   for (int k = 0; k < NWALL; k++)
     if (!walls[k].defined) error->all(FLERR, "Fix wall/biaxial needs all four walls, {} is missing", SIDE_NAMES[k]);
   if (walls[0].position >= walls[1].position || walls[2].position >= walls[3].position)
@@ -140,6 +77,78 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++)
     for (int k = 0; k < NWALL; k++) tangential[i][k] = 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   one wall's words from arg[iarg]: side coord motion [contact keywords];
+   returns the index of the next side's name
+------------------------------------------------------------------------- */
+
+int FixWallBiaxial::parse_wall(int iarg, int narg, char **arg)
+{
+  const int k = side_index(arg[iarg]);
+  if (k < 0) error->all(FLERR, "Fix wall/biaxial expected left, right, bottom or top, got {}", arg[iarg]);
+  Wall &w = walls[k];
+  if (w.defined) error->all(FLERR, "Fix wall/biaxial wall {} given twice", SIDE_NAMES[k]);
+  w.defined = 1;
+  w.axis = (k < 2) ? 0 : 1;
+  w.inward = (k % 2 == 0) ? 1.0 : -1.0;
+  if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {}", SIDE_NAMES[k]), error);
+  w.position = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+  iarg += 2;
+
+  const std::string motion = arg[iarg];
+  auto value_or_variable = [&](const char *keyword) {
+    if (iarg + 2 > narg)
+      utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], keyword), error);
+    if (utils::strmatch(arg[iarg + 1], "^v_")) {
+      w.variable = arg[iarg + 1] + 2;
+    } else {
+      w.value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    }
+    iarg += 2;
+  };
+  if (motion == "fixed") {
+    w.motion = FIXED;
+    iarg += 1;
+  } else if (motion == "velocity") {
+    w.motion = VELOCITY;
+    value_or_variable("velocity");
+  } else if (motion == "pressure") {
+    w.motion = PRESSURE;
+    value_or_variable("pressure");
+    if (iarg + 2 > narg || strcmp(arg[iarg], "mass") != 0)
+      error->all(FLERR, "Fix wall/biaxial {} pressure needs the keyword mass after the pressure", SIDE_NAMES[k]);
+    w.mass = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (w.mass <= 0.0) error->all(FLERR, "Fix wall/biaxial {} mass must be > 0, got {}", SIDE_NAMES[k], w.mass);
+    iarg += 2;
+  } else {
+    error->all(FLERR, "Fix wall/biaxial {} motion must be fixed, velocity or pressure, got {}", SIDE_NAMES[k], motion);
+  }
+  // contact law of this wall, up to the next side name
+  while (iarg < narg && side_index(arg[iarg]) < 0) {
+    const std::string key = arg[iarg];
+    if (iarg + 2 > narg)
+      utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], key), error);
+    const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (value < 0.0) error->all(FLERR, "Fix wall/biaxial {} {} must be >= 0, got {}", SIDE_NAMES[k], key, value);
+    if (key == "kn")
+      w.kn = value;
+    else if (key == "gamman")
+      w.gamman = value;
+    else if (key == "mu")
+      w.mu = value;
+    else if (key == "kt")
+      w.kt = value;
+    else if (key == "gammat")
+      w.gammat = value;
+    else
+      error->all(FLERR, "Unknown fix wall/biaxial {} keyword: {}", SIDE_NAMES[k], key);
+    iarg += 2;
+  }
+  if (w.kn <= 0.0) error->all(FLERR, "Fix wall/biaxial {} requires kn > 0", SIDE_NAMES[k]);
+  if (w.mu > 0.0 && w.kt <= 0.0) error->all(FLERR, "Fix wall/biaxial {} with mu > 0 requires kt > 0", SIDE_NAMES[k]);
+  return iarg;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -300,12 +309,8 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
         const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
         double spring = tangential[i][k];
         if (advance_springs) spring += slip_rate * dtv;
-        tangential_force = -w.kt * spring - w.gammat * slip_rate;
-        const double cap = w.mu * std::fabs(normal_force);
-        if (std::fabs(tangential_force) > cap) {
-          tangential_force = std::copysign(cap, tangential_force);
-          spring = -(tangential_force + w.gammat * slip_rate) / w.kt;
-        }
+        ContactSlider::force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), true,
+                                &tangential_force);
         if (advance_springs) tangential[i][k] = spring;
       }
       f[i][a] += w.inward * normal_force;

@@ -76,6 +76,7 @@ class FixWallBiaxial : public Fix {
   double dtv, dtf;
   double **tangential;    // per atom, per wall: tangential spring displacement
 
+  int parse_wall(int, int, char **);
   double current_value(Wall &);
   double length(int) const;
   void contact_forces(bool advance_springs);

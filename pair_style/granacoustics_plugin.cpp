@@ -24,10 +24,10 @@
 #include <string>
 
 #ifndef GRANACOUSTICS_LAMMPS_VERSION
-#error "GRANACOUSTICS_LAMMPS_VERSION (numeric LAMMPS version, e.g. 20250722) must be defined"
+#  error "GRANACOUSTICS_LAMMPS_VERSION (numeric LAMMPS version, e.g. 20250722) must be defined"
 #endif
 #ifndef GRANACOUSTICS_VERSION
-#define GRANACOUSTICS_VERSION "unknown"
+#  define GRANACOUSTICS_VERSION "unknown"
 #endif
 
 extern "C" {
@@ -72,8 +72,7 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
                      "ERROR: granacoustics plugin {} was built for LAMMPS version {} and refuses "
                      "to load into LAMMPS version {} ({}): no styles registered. Rebuild the "
                      "plugin against this LAMMPS (make setup, or pip install .).\n",
-                     GRANACOUSTICS_VERSION, GRANACOUSTICS_LAMMPS_VERSION, lmp->num_ver,
-                     lmp->version);
+                     GRANACOUSTICS_VERSION, GRANACOUSTICS_LAMMPS_VERSION, lmp->num_ver, lmp->version);
     return;
   }
 

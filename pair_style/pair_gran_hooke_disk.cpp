@@ -33,6 +33,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "contact_slider.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_disk_history.h"
@@ -50,8 +51,6 @@
 using namespace LAMMPS_NS;
 
 static const char HISTORY_ID[] = "GRANACOUSTICS_DISK_HISTORY";
-// LAMMPS granular models turn a spring into the tangent plane above this
-static constexpr double FRAME_EPSILON = 1.0e-10;
 // single(): the tangential force (x, y, z) and its magnitude, as pair granular's first four
 static constexpr int SINGLE_EXTRA = 4;
 
@@ -62,8 +61,8 @@ struct Contact {
   double nx, ny, delta, vtx, vty, fn;
 };
 
-inline Contact contact(double dx, double dy, double r, double radi, double radj, double vrx, double vry,
-                       double wi, double wj, double kn, double gamman)
+inline Contact contact(double dx, double dy, double r, double radi, double radj, double vrx, double vry, double wi,
+                       double wj, double kn, double gamman)
 {
   const double rinv = 1.0 / r;
   Contact c;
@@ -79,53 +78,31 @@ inline Contact contact(double dx, double dy, double r, double radi, double radj,
 }
 
 // the tangential force of one contact from its spring h (Eqs. 4-5); advances and
-// turns the spring when `advance`, and resets it at the cap when `reset`
+// turns the spring when `advance`, and lets it slip at the cap when `reset`
 struct Tangential {
   double fx, fy;
 };
 
-inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap,
-                                   double kt, double gammat, double dt, bool advance, bool reset)
+inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap, double kt,
+                                   double gammat, double dt, bool advance, bool reset)
 {
+  const double n[2] = {nx, ny}, v[2] = {vtx, vty};
   if (advance) {
-    const double along = h[0] * nx + h[1] * ny;
-    if (std::fabs(along) * kt > FRAME_EPSILON * cap) {
-      const double length = std::sqrt(h[0] * h[0] + h[1] * h[1]);
-      h[0] -= along * nx;
-      h[1] -= along * ny;
-      const double projected = std::sqrt(h[0] * h[0] + h[1] * h[1]);
-      const double scale = (projected > 0.0) ? length / projected : 0.0;
-      h[0] *= scale;
-      h[1] *= scale;
-    }
+    ContactSlider::turn_into_plane<2>(h, n, kt, cap);
     h[0] += dt * vtx;
     h[1] += dt * vty;
   }
-  Tangential fs{-kt * h[0] - gammat * vtx, -kt * h[1] - gammat * vty};
-  const double magnitude = std::sqrt(fs.fx * fs.fx + fs.fy * fs.fy);
-  if (magnitude > cap) {
-    if (h[0] != 0.0 || h[1] != 0.0) {
-      const double scale = cap / magnitude;
-      fs.fx *= scale;
-      fs.fy *= scale;
-      // without a spring (kt = 0) the dashpot alone carries the force
-      if (reset && kt > 0.0) {
-        h[0] = -(fs.fx + gammat * vtx) / kt;
-        h[1] = -(fs.fy + gammat * vty) / kt;
-      }
-    } else {
-      fs.fx = fs.fy = 0.0;
-    }
-  }
-  return fs;
+  double f[2];
+  ContactSlider::force<2>(h, v, kt, gammat, cap, reset, f);
+  return {f[0], f[1]};
 }
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
-    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0),
-    history(nullptr), history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
+    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0), history(nullptr),
+    history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
     partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
 {
   single_enable = 1;
@@ -223,14 +200,17 @@ void PairGranHookeDisk::init_style()
   // springs are keyed by the partner's ID
   if (atom->tag_enable == 0) error->all(FLERR, "Pair gran/hooke/disk requires atom IDs (atom_modify id yes)");
   if (history_lost)
-    error->all(FLERR, "Pair gran/hooke/disk: its springs were deleted with unfix {}; issue pair_style "
-               "gran/hooke/disk again to go on without them", HISTORY_ID);
+    error->all(FLERR,
+               "Pair gran/hooke/disk: its springs were deleted with unfix {}; issue pair_style "
+               "gran/hooke/disk again to go on without them",
+               HISTORY_ID);
 
   neighbor->add_request(this, NeighConst::REQ_SIZE);
 
   Fix *fix = modify->get_fix_by_id(HISTORY_ID);
   if (fix == nullptr) fix = modify->add_fix(fmt::format("{} all DISK_HISTORY", HISTORY_ID));
-  if (strcmp(fix->style, "DISK_HISTORY") != 0) error->all(FLERR, "Fix ID {} is reserved for pair gran/hooke/disk", HISTORY_ID);
+  if (strcmp(fix->style, "DISK_HISTORY") != 0)
+    error->all(FLERR, "Fix ID {} is reserved for pair gran/hooke/disk", HISTORY_ID);
   history = dynamic_cast<FixDiskHistory *>(fix);
   history->pair = this;
 
@@ -256,7 +236,7 @@ double PairGranHookeDisk::init_one(int /*i*/, int /*j*/)
 void PairGranHookeDisk::store_history()
 {
   if (!pending) return;
-  double **spring = history->spring;
+  double **spring = history->springs.values;
   for (int a = 0; a < mapped_nlocal; a++) {
     const double *mine = &springs[2 * offset[a]];
     for (int s = 0; s < 2 * own[a]; s++) spring[a][s] = mine[s];
@@ -291,18 +271,22 @@ void PairGranHookeDisk::map_history()
 {
   // the disks have not moved since the last force computation, or the fix stored them
   store_history();
+  std::vector<int> count(atom->nlocal, 0);
+  lay_out_entries(count);
+  list_partners(count);
+  carry_springs(count);
+  mapped_nlocal = atom->nlocal;
+}
 
+/* ----------------------------------------------------------------------
+   each disk's own entries (its half-list neighbours) and where they start,
+   in the order of atom indices, so that store_history needs no list; a disk
+   outside the list (neigh_modify include, pair hybrid) has none
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::lay_out_entries(std::vector<int> &count)
+{
   const int nlocal = atom->nlocal;
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  const tagint *tag = atom->tag;
-  constexpr int capacity = FixDiskHistory::CAPACITY;
-  int *npartner = history->npartner;
-  tagint **partner = history->partner;
-  double **spring = history->spring;
-
   if (nlocal > maxlocal) {
     maxlocal = atom->nmax;
     memory->destroy(offset);
@@ -310,20 +294,13 @@ void PairGranHookeDisk::map_history()
     memory->destroy(new_partners);
     memory->create(offset, maxlocal, "pair:offset");
     memory->create(own, maxlocal, "pair:own");
-    memory->create(new_partners, static_cast<bigint>(maxlocal) * capacity, "pair:new_partners");
+    memory->create(new_partners, static_cast<bigint>(maxlocal) * FixDiskHistory::CAPACITY, "pair:new_partners");
   }
-  auto too_many = [&](int a) {
-    error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
-               tag[a], capacity);
-  };
-  // offsets in the order of atom indices, so that store_history needs no list
-  // a disk outside the list (neigh_modify include, exclude) has no entries of its own
-  std::vector<int> count(nlocal, 0);
   for (int a = 0; a < nlocal; a++) own[a] = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    own[i] = count[i] = numneigh[i];
-    if (numneigh[i] > capacity) too_many(i);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    own[i] = count[i] = list->numneigh[i];
+    if (own[i] > FixDiskHistory::CAPACITY) too_many_neighbours(i);
   }
   int pairs = 0;
   for (int a = 0; a < nlocal; a++) {
@@ -339,48 +316,70 @@ void PairGranHookeDisk::map_history()
     memory->create(mirror, maxpairs, "pair:mirror");
     memory->create(partner_slot, maxpairs, "pair:partner_slot");
   }
+}
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *jlist = firstneigh[i];
+/* ----------------------------------------------------------------------
+   every disk's partners in the new order: its own entries, then those of
+   other owned disks in which it is j (where their mirror copy goes)
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::list_partners(std::vector<int> &count)
+{
+  constexpr int capacity = FixDiskHistory::CAPACITY;
+  const tagint *tag = atom->tag;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
     tagint *mine = &new_partners[static_cast<bigint>(i) * capacity];
-    for (int jj = 0; jj < numneigh[i]; jj++) {
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int k = offset[i] + jj;
       mine[jj] = tag[j];
       mirror[k] = -1;
-      if (j < nlocal) {
+      if (j < atom->nlocal) {
         const int slot = count[j]++;
-        if (slot >= capacity) too_many(j);
+        if (slot >= capacity) too_many_neighbours(j);
         new_partners[static_cast<bigint>(j) * capacity + slot] = tag[i];
         mirror[k] = j;
         partner_slot[k] = slot;
       }
     }
   }
+}
 
-  double carried[2 * capacity];
-  for (int a = 0; a < nlocal; a++) {
-    const tagint *wanted = &new_partners[static_cast<bigint>(a) * capacity];
+/* ----------------------------------------------------------------------
+   springs carried over by partner ID into the new order (zero for a pair
+   not seen before), and each disk's own entries into the list-ordered array
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::carry_springs(const std::vector<int> &count)
+{
+  PartnerHistory<2, FixDiskHistory::CAPACITY> &store = history->springs;
+  double carried[2 * FixDiskHistory::CAPACITY];
+  for (int a = 0; a < atom->nlocal; a++) {
+    const tagint *wanted = &new_partners[static_cast<bigint>(a) * FixDiskHistory::CAPACITY];
     for (int s = 0; s < count[a]; s++) {
-      carried[2 * s] = carried[2 * s + 1] = 0.0;
-      for (int p = 0; p < npartner[a]; p++)
-        if (partner[a][p] == wanted[s]) {
-          carried[2 * s] = spring[a][2 * p];
-          carried[2 * s + 1] = spring[a][2 * p + 1];
-          break;
-        }
+      const double *old = store.find(a, wanted[s]);
+      carried[2 * s] = old ? old[0] : 0.0;
+      carried[2 * s + 1] = old ? old[1] : 0.0;
     }
-    npartner[a] = count[a];
-    history->owner[a] = tag[a];
+    store.clear(a, atom->tag[a]);
+    store.npartner[a] = count[a];
     for (int s = 0; s < count[a]; s++) {
-      partner[a][s] = wanted[s];
-      spring[a][2 * s] = carried[2 * s];
-      spring[a][2 * s + 1] = carried[2 * s + 1];
+      store.partner[a][s] = wanted[s];
+      store.values[a][2 * s] = carried[2 * s];
+      store.values[a][2 * s + 1] = carried[2 * s + 1];
     }
     for (int s = 0; s < 2 * own[a]; s++) springs[2 * offset[a] + s] = carried[s];
   }
-  mapped_nlocal = nlocal;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHookeDisk::too_many_neighbours(int a)
+{
+  error->one(FLERR, "Pair gran/hooke/disk: disk {} has more than {} neighbours; use a smaller neighbor skin",
+             atom->tag[a], FixDiskHistory::CAPACITY);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -429,8 +428,8 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
         continue;
       }
 
-      const Contact c = contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2],
-                                kn, gamman);
+      const Contact c =
+          contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2], kn, gamman);
       const Tangential fs =
           tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true);
 
@@ -476,14 +475,8 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
                             v[i][0] - v[j][0], v[i][1] - v[j][1], omega[i][2], omega[j][2], kn, gamman);
 
   store_history();
-  double h[2] = {0.0, 0.0};
-  const tagint jtag = atom->tag[j];
-  for (int p = 0; p < history->npartner[i]; p++)
-    if (history->partner[i][p] == jtag) {
-      h[0] = history->spring[i][2 * p];
-      h[1] = history->spring[i][2 * p + 1];
-      break;
-    }
+  const double *stored = history->springs.find(i, atom->tag[j]);
+  double h[2] = {stored ? stored[0] : 0.0, stored ? stored[1] : 0.0};
   const Tangential fs =
       tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false);
 

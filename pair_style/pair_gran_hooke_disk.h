@@ -7,6 +7,8 @@
 
 #include "pair.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // pair_style gran/hooke/disk kn KN gamman GN kt KT gammat GT mu MU
@@ -34,9 +36,9 @@ class PairGranHookeDisk : public Pair {
   double single(int, int, int, int, double, double, double, double &) override;
   double memory_usage() override;
 
-  void map_history();      // by fix DISK_HISTORY after each neighbour list build
-  void store_history();    // by fix DISK_HISTORY before its per-disk springs are read or moved
-  void forget_history();   // by fix DISK_HISTORY when it is deleted (unfix)
+  void map_history();       // by fix DISK_HISTORY after each neighbour list build
+  void store_history();     // by fix DISK_HISTORY before its per-disk springs are read or moved
+  void forget_history();    // by fix DISK_HISTORY when it is deleted (unfix)
 
  private:
   double kn, gamman, kt, gammat, mu;
@@ -58,6 +60,10 @@ class PairGranHookeDisk : public Pair {
   tagint *new_partners;    // scratch for map_history, maxlocal x capacity
 
   void allocate();
+  void lay_out_entries(std::vector<int> &count);
+  void list_partners(std::vector<int> &count);
+  void carry_springs(const std::vector<int> &count);
+  void too_many_neighbours(int);
 };
 
 }    // namespace LAMMPS_NS

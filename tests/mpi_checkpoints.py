@@ -7,8 +7,8 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from granacoustics.runs.biaxial import biaxial
 from granacoustics.model.scene import load_scene
+from granacoustics.runs.biaxial import biaxial
 from granacoustics.runs.states import make_state
 
 overrides, packing, out, state = json.loads(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3]), json.loads(sys.argv[4])

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from granacoustics.measure.arrivals import grey_levels, peak_arrival_times, threshold_arrival_times
 from granacoustics.errors import ParameterError
+from granacoustics.measure.arrivals import grey_levels, peak_arrival_times, threshold_arrival_times
 
 TIMES = np.linspace(0.0, 10.0, 1001)  # dt = 0.01
 

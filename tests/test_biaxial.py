@@ -11,17 +11,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import run_on_ranks
 
-from granacoustics.runs.biaxial import SERIES, biaxial, record, record_steps, setup_variables
-from granacoustics.storage.catalog import CATALOG, STATES, Catalog
 from granacoustics.engine.decks import deck_path
-from granacoustics.runs.prepare import PACKING, prepare
+from granacoustics.engine.session import Session
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
-from granacoustics.storage.series import read_series
-from granacoustics.engine.session import Session
+from granacoustics.runs.biaxial import SERIES, biaxial, record, record_steps, setup_variables
+from granacoustics.runs.prepare import PACKING, prepare
 from granacoustics.runs.states import make_state
+from granacoustics.storage.catalog import CATALOG, STATES, Catalog
+from granacoustics.storage.series import read_series
+
+from conftest import run_on_ranks
 
 BIN = Path(sys.executable).parent
 SCENE = {"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 1e-4}}
@@ -117,25 +118,62 @@ def test_walls_and_contacts_give_the_same_stress_in_a_static_packing(scene, pack
 
 def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
     out = tmp_path / "deck"
-    run = subprocess.run([str(BIN / "lmp"), "-in", str(deck_path("in.biaxial")),
-                          "-var", "vars", str(compression / "biaxial.vars.lmp"),
-                          "-var", "deckdir", str(deck_path("in.biaxial").parent),
-                          "-var", "out", str(out), "-log", "none", "-screen", "none"],
-                         capture_output=True, text=True, timeout=600)
+    run = subprocess.run(
+        [
+            str(BIN / "lmp"),
+            "-in",
+            str(deck_path("in.biaxial")),
+            "-var",
+            "vars",
+            str(compression / "biaxial.vars.lmp"),
+            "-var",
+            "deckdir",
+            str(deck_path("in.biaxial").parent),
+            "-var",
+            "out",
+            str(out),
+            "-log",
+            "none",
+            "-screen",
+            "none",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr
     deck = np.loadtxt(out / "series.txt")
     python, _ = read_series(compression / SERIES)
     assert np.array_equal(deck[:, 0], python["step"])
-    for column, name in ((2, "strain_yy"), (4, "stress_xx_walls"), (5, "stress_yy_walls"),
-                         (6, "stress_xx_contacts"), (7, "stress_yy_contacts"), (9, "sliding_contacts")):
+    for column, name in (
+        (2, "strain_yy"),
+        (4, "stress_xx_walls"),
+        (5, "stress_yy_walls"),
+        (6, "stress_xx_contacts"),
+        (7, "stress_yy_contacts"),
+        (9, "sliding_contacts"),
+    ):
         assert deck[:, column] == pytest.approx(python[name], rel=1e-9, abs=1e-15), name
     assert len(list(out.glob("ckpt_*.restart"))) == len(Catalog(compression).entries)
 
 
 def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     directory = tmp_path / "run"
-    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(directory),
-               "--grains", "100", "--strain-rate", "1e-4", "--max-strain", "2e-4", "--quiet"]
+    command = [
+        str(BIN / "granacoustics"),
+        "biaxial",
+        "--packing",
+        str(packing[0]),
+        "--out",
+        str(directory),
+        "--grains",
+        "100",
+        "--strain-rate",
+        "1e-4",
+        "--max-strain",
+        "2e-4",
+        "--quiet",
+    ]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and len(Catalog(directory).entries) < 4:
@@ -168,11 +206,22 @@ def test_an_existing_run_is_not_overwritten(scene, packing, compression):
         biaxial(scene, packing[0], compression, quiet=True)
 
 
-
-
 def test_quiet_runs_log_plain_lines(packing, tmp_path):
-    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(tmp_path / "q"),
-               "--grains", "100", "--strain-rate", "1e-4", "--max-strain", "2e-5", "--quiet"]
+    command = [
+        str(BIN / "granacoustics"),
+        "biaxial",
+        "--packing",
+        str(packing[0]),
+        "--out",
+        str(tmp_path / "q"),
+        "--grains",
+        "100",
+        "--strain-rate",
+        "1e-4",
+        "--max-strain",
+        "2e-5",
+        "--quiet",
+    ]
     run = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert "ckpt_00001 at strain" in run.stderr and "\r" not in run.stderr  # lines, not a bar
@@ -198,8 +247,9 @@ def test_checkpoints_on_two_ranks_are_the_one_ranks_when_grains_change_ranks(tmp
     # left the one-rank one by 3 % near the 19th checkpoint
     scene = load_scene(overrides=FAST)
     prepare(scene, tmp_path / "packing", quiet=True)
-    result = run_on_ranks("mpi_checkpoints.py", 2, json.dumps(FAST), tmp_path / "packing", tmp_path / "two",
-                          json.dumps(SLOW_STATE))
+    result = run_on_ranks(
+        "mpi_checkpoints.py", 2, json.dumps(FAST), tmp_path / "packing", tmp_path / "two", json.dumps(SLOW_STATE)
+    )
     biaxial(scene, tmp_path / "packing", tmp_path / "one", quiet=True)
     make_state(tmp_path / "one", **SLOW_STATE)
     assert result["checkpoints"] == 20

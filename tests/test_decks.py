@@ -16,7 +16,7 @@ def thermo_table(output):
     start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["Step", "Time"])
     header = lines[start].split()
     rows = []
-    for line in lines[start + 1:]:
+    for line in lines[start + 1 :]:
         if line.startswith("Loop time"):
             break
         rows.append([float(v) for v in line.split()])
@@ -24,8 +24,13 @@ def thermo_table(output):
 
 
 def test_walls_example_runs_with_plain_lmp(tmp_path):
-    run = subprocess.run([str(LMP), "-in", str(DECKS / "in.walls_example"), "-var", "steps", "3000",
-                          "-log", "none"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [str(LMP), "-in", str(DECKS / "in.walls_example"), "-var", "steps", "3000", "-log", "none"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr
     header, rows = thermo_table(run.stdout)
     column = {name: rows[:, k] for k, name in enumerate(header)}

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.measure.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
 from granacoustics.errors import ParameterError
+from granacoustics.measure.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
 from granacoustics.runs.verify import triangular_lattice
 
 
@@ -18,8 +18,9 @@ def test_contact_angles_fold_into_half_a_turn():
     assert contact_angles(-dx, -dy) == pytest.approx(theta, abs=1e-12)
     assert np.tan(theta) == pytest.approx(dy / dx)
     # horizontal and vertical, both ways round; pi/2 is folded onto -pi/2
-    assert contact_angles([1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]) == pytest.approx([0.0, 0.0, -0.5 * math.pi,
-                                                                                         -0.5 * math.pi])
+    assert contact_angles([1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]) == pytest.approx(
+        [0.0, 0.0, -0.5 * math.pi, -0.5 * math.pi]
+    )
 
 
 def test_isotropic_contacts_give_a_flat_density():

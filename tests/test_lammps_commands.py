@@ -11,11 +11,11 @@ do the same arithmetic are compared bitwise."""
 
 import numpy as np
 import pytest
-from conftest import DECKS, run_lmp
-
-from granacoustics.errors import LammpsError
 
 from granacoustics.engine.session import Session
+from granacoustics.errors import LammpsError
+
+from conftest import DECKS, run_lmp
 
 SYSTEM = f"""
 units           lj
@@ -45,8 +45,7 @@ def run_state(gas, directory, name, body, ranks=1, head=None, **variables):
     deck = directory / f"in.{name}"
     deck.write_text((head or SYSTEM).replace("{data}", str(gas)) + body + STATE)
     run_lmp(deck, ranks=ranks, cwd=directory, variables={"out": directory / name, **variables})
-    return (np.loadtxt(directory / f"{name}.dump", skiprows=9),
-            np.loadtxt(directory / f"{name}.walls"))
+    return (np.loadtxt(directory / f"{name}.dump", skiprows=9), np.loadtxt(directory / f"{name}.walls"))
 
 
 def assert_close(a, b, tolerance):
@@ -139,8 +138,9 @@ def restarts(gas, tmp_path_factory):
 @pytest.mark.parametrize("written, read", [(2, 1), (1, 3), (2, 4)])
 def test_a_restart_continues_alike_on_any_rank_count(gas, restarts, tmp_path, written, read):
     head = RESTARTED.replace("{restart}", str(restarts[written]))
-    reference = run_state(gas, tmp_path, "reference", "run 300\n",
-                          head=RESTARTED.replace("{restart}", str(restarts[1])))
+    reference = run_state(
+        gas, tmp_path, "reference", "run 300\n", head=RESTARTED.replace("{restart}", str(restarts[1]))
+    )
     assert_close(run_state(gas, tmp_path, "continued", "run 300\n", ranks=read, head=head), reference, ROUNDING)
 
 
@@ -198,7 +198,11 @@ def test_rolling_resistance_without_a_spring_is_a_capped_dashpot(tmp_path):
     # constant torque R_eff mu F_n against the relative spin from the first step on (the
     # set-up of a new contact carries none, as LAMMPS's)
     steps, dt, spin = 1000, 1e-4, 3.0
-    run_script(tmp_path, "roll", TWO_DISKS + f"""
+    run_script(
+        tmp_path,
+        "roll",
+        TWO_DISKS
+        + f"""
 create_atoms    1 single 0 0 0
 create_atoms    1 single 0.98 0 0
 set             group all diameter 1.0
@@ -212,7 +216,8 @@ fix             pinned all setforce 0 0 0
 fix             rolling all rolling/resistance kn 2000 gamman 5 k 0 gamma 10 mu 0.05
 run             {steps}
 write_dump      all custom {tmp_path / "roll.dump"} id omegaz modify sort id format float %.17g
-""")
+""",
+    )
     omega = np.loadtxt(tmp_path / "roll.dump", skiprows=9)[:, 1]
     inertia = np.pi * 0.5**2 * 0.5**2 / 2
     torque = 0.25 * 0.05 * 2000 * 0.02  # R_eff mu kn delta
@@ -224,7 +229,11 @@ write_dump      all custom {tmp_path / "roll.dump"} id omegaz modify sort id for
 def test_created_atoms_start_without_the_deleted_atoms_state(tmp_path):
     # the last atom slides along the frictional left wall (a spring) and is recorded
     # (frames); deleted, its slot goes to a new atom away from everything
-    run_script(tmp_path, "created", TWO_DISKS + f"""
+    run_script(
+        tmp_path,
+        "created",
+        TWO_DISKS
+        + f"""
 create_atoms    1 single 2 0 0
 create_atoms    1 single -4.49 0 0
 set             group all diameter 1.0
@@ -245,7 +254,8 @@ set             atom 2 diameter 1.0
 set             atom 2 density/disc 1.0
 run             0
 write_dump      all custom {tmp_path / "created.dump"} id f_walls[1] f_frames[2] f_frames[20] modify sort id
-""")
+""",
+    )
     atoms = np.loadtxt(tmp_path / "created.dump", skiprows=9)
     assert atoms[1, 0] == 2 and np.array_equal(atoms[1, 1:], np.zeros(3))
     assert atoms[0, 2] == 1.0  # the other atom's frames are kept: vy
@@ -255,7 +265,11 @@ def test_created_atoms_conserve_spin_under_rolling_resistance(tmp_path):
     # three pinned disks in a row, the middle one spinning; the rolling torques of a
     # contact are equal and opposite, so the total spin is conserved. The right disk is
     # deleted (the last slot takes the left one's state) and a new one created in its place
-    run_script(tmp_path, "spin", TWO_DISKS + f"""
+    run_script(
+        tmp_path,
+        "spin",
+        TWO_DISKS
+        + f"""
 create_atoms    1 single 0 0 0
 create_atoms    1 single 0.98 0 0
 create_atoms    1 single -0.98 0 0
@@ -277,7 +291,8 @@ set             atom 4 density/disc 1.0
 write_dump      all custom {tmp_path / "before.dump"} id omegaz modify sort id format float %.17g
 run             200
 write_dump      all custom {tmp_path / "after.dump"} id omegaz modify sort id format float %.17g
-""")
+""",
+    )
     before, after = (np.loadtxt(tmp_path / f"{name}.dump", skiprows=9) for name in ("before", "after"))
     assert np.array_equal(before[:, 0], [1, 3, 4]) and after[2, 1] != 0.0
     assert abs(after[:, 1].sum() - before[:, 1].sum()) <= 1e-13 * abs(before[:, 1]).max()
@@ -286,8 +301,12 @@ write_dump      all custom {tmp_path / "after.dump"} id omegaz modify sort id fo
 def test_a_wall_recreated_as_fixed_stands_where_its_command_puts_it(tmp_path):
     restart = tmp_path / "walls.restart"
     walls = "fix walls all wall/biaxial left -4 fixed kn 2000 right 4 pressure 1 mass 1 kn 2000 bottom -4 fixed kn 2000"
-    report = "print \"$(f_walls[6]:%.17g) $(f_walls[16]:%.17g) $(f_walls[17]:%.17g)\" file {file} screen no\n"
-    run_script(tmp_path, "moving", TWO_DISKS + f"""
+    report = 'print "$(f_walls[6]:%.17g) $(f_walls[16]:%.17g) $(f_walls[17]:%.17g)" file {file} screen no\n'
+    run_script(
+        tmp_path,
+        "moving",
+        TWO_DISKS
+        + f"""
 create_atoms    1 single 0 0 0
 create_atoms    1 single 2 2 0
 set             group all density/disc 1.0
@@ -298,15 +317,22 @@ fix             integrate all nve/sphere disc
 {walls} top 4 velocity -0.5 kn 2000 gamman 5
 run             100
 write_restart   {restart} noinit
-""" + report.format(file=tmp_path / "moving.txt"))
-    run_script(tmp_path, "fixed", f"""
+"""
+        + report.format(file=tmp_path / "moving.txt"),
+    )
+    run_script(
+        tmp_path,
+        "fixed",
+        f"""
 read_restart    {restart}
 newton          off on
 pair_style      gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3
 pair_coeff      * *
 {walls} top 3.5 fixed kn 2000 gamman 5
 run             0
-""" + report.format(file=tmp_path / "fixed.txt"))
+"""
+        + report.format(file=tmp_path / "fixed.txt"),
+    )
     right, top, _ = np.loadtxt(tmp_path / "moving.txt")
     assert top == pytest.approx(4 - 0.5 * 0.1, rel=1e-12)
     # the pressure wall continues from the file, the fixed top wall stands at rest at 3.5
@@ -315,7 +341,11 @@ run             0
 
 def test_walls_follow_a_timestep_changed_between_runs(tmp_path):
     # the top wall at -1, the bottom one pushed up by P L / M = 20 (L = right - left = 10)
-    run_script(tmp_path, "dt", TWO_DISKS.replace("-5 5 -5 5", "-1 11 -1 11") + f"""
+    run_script(
+        tmp_path,
+        "dt",
+        TWO_DISKS.replace("-5 5 -5 5", "-1 11 -1 11")
+        + f"""
 create_atoms    1 single 5 5 0
 set             group all density/disc 1.0
 pair_style      gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3
@@ -328,14 +358,17 @@ run             100
 timestep        2e-3
 run             100 pre no
 print           "$(f_walls[11]:%.17g) $(f_walls[16]:%.17g)" file {tmp_path / "dt.txt"} screen no
-""")
+""",
+    )
     bottom, top = np.loadtxt(tmp_path / "dt.txt")
     # x = a t1^2 / 2 + a t1 t2 + a t2^2 / 2 with t1 = 0.1, t2 = 0.2 (Verlet is exact here)
     assert bottom == pytest.approx(20 * 0.3**2 / 2, rel=1e-12)
     assert top == pytest.approx(10 - 0.3, rel=1e-12)
 
 
-GAS_WITH_DISKS = TWO_DISKS + """
+GAS_WITH_DISKS = (
+    TWO_DISKS
+    + """
 create_atoms    1 single 0 0 0
 create_atoms    1 single 0.98 0 0
 set             group all density/disc 1.0
@@ -343,15 +376,22 @@ pair_style      gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3
 pair_coeff      * *
 fix             integrate all nve/sphere disc
 """
+)
 
 
-@pytest.mark.parametrize("change, message", [
-    ("", "Pair gran/hooke/disk requires atom IDs (atom_modify id yes)"),
-    ("run 0\nreset_atoms id\n", "Cannot use reset_atoms id with a fix DISK_HISTORY storing atom IDs"),
-    ("run 0\nunfix GRANACOUSTICS_DISK_HISTORY\n", "its springs were deleted with unfix"),
-    ("run 10\ngroup first id 1\ndelete_atoms group first\n",
-     "atom IDs changed since its contact histories were stored (delete_atoms renumbers atoms unless given compress no)"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ("", "Pair gran/hooke/disk requires atom IDs (atom_modify id yes)"),
+        ("run 0\nreset_atoms id\n", "Cannot use reset_atoms id with a fix DISK_HISTORY storing atom IDs"),
+        ("run 0\nunfix GRANACOUSTICS_DISK_HISTORY\n", "its springs were deleted with unfix"),
+        (
+            "run 10\ngroup first id 1\ndelete_atoms group first\n",
+            "atom IDs changed since its contact histories were stored "
+            "(delete_atoms renumbers atoms unless given compress no)",
+        ),
+    ],
+)
 def test_commands_that_would_scramble_the_springs_are_refused(tmp_path, change, message):
     text = GAS_WITH_DISKS + change + "run 0\n"
     if not change:
@@ -362,16 +402,44 @@ def test_commands_that_would_scramble_the_springs_are_refused(tmp_path, change, 
 
 def test_a_pair_style_command_after_unfix_starts_without_springs(tmp_path):
     pair = "pair_style gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3\n"
-    run = run_script(tmp_path, "again", GAS_WITH_DISKS + "run 10\nunfix GRANACOUSTICS_DISK_HISTORY\n" + pair + "run 10\n")
+    run = run_script(
+        tmp_path, "again", GAS_WITH_DISKS + "run 10\nunfix GRANACOUSTICS_DISK_HISTORY\n" + pair + "run 10\n"
+    )
     assert run.returncode == 0
 
 
 def test_a_grain_with_a_non_finite_velocity_stops_the_run():
     with Session() as session:
-        for line in TWO_DISKS.strip().splitlines() + GAS_WITH_DISKS.strip().splitlines()[len(TWO_DISKS.strip().splitlines()):]:
+        for line in (
+            TWO_DISKS.strip().splitlines() + GAS_WITH_DISKS.strip().splitlines()[len(TWO_DISKS.strip().splitlines()) :]
+        ):
             session.command(*line.split())
-        session.command("fix", "walls", "all", "wall/biaxial", "left", -5, "fixed", "kn", 2000, "right", 5, "fixed",
-                        "kn", 2000, "bottom", -5, "fixed", "kn", 2000, "top", 5, "fixed", "kn", 2000)
+        session.command(
+            "fix",
+            "walls",
+            "all",
+            "wall/biaxial",
+            "left",
+            -5,
+            "fixed",
+            "kn",
+            2000,
+            "right",
+            5,
+            "fixed",
+            "kn",
+            2000,
+            "bottom",
+            -5,
+            "fixed",
+            "kn",
+            2000,
+            "top",
+            5,
+            "fixed",
+            "kn",
+            2000,
+        )
         session.run(0)
         v = session.gather("v", 3)
         v[0, 0] = np.nan

@@ -17,9 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.errors import LammpsError
-
 from granacoustics.engine.session import Session
+from granacoustics.errors import LammpsError
 
 LMP = Path(sys.executable).parent / "lmp"
 MU = 0.5
@@ -91,8 +90,13 @@ def start(tmp_path_factory):
     directory = tmp_path_factory.mktemp("gas")
     deck = directory / "in.create"
     deck.write_text(CREATE.replace("{data}", str(directory / "gas.data")))
-    subprocess.run([str(LMP), "-in", str(deck), "-log", "none", "-nocite"], cwd=directory, check=True,
-                   capture_output=True, timeout=120)
+    subprocess.run(
+        [str(LMP), "-in", str(deck), "-log", "none", "-nocite"],
+        cwd=directory,
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
     return directory / "gas.data"
 
 
@@ -147,8 +151,15 @@ def test_springs_survive_a_restart_file(start, tmp_path):
     loaded = LOAD.replace("{data}", str(start)) + DISK + STEPPING
     straight, _ = run_deck(tmp_path, loaded + "run 300\n" + FINISH.format(steps=300), "straight")
     restart = tmp_path / "half.restart"
-    subprocess.run([str(LMP), "-log", "none", "-nocite"], input=loaded + f"run 300\nwrite_restart {restart}\n",
-                   cwd=tmp_path, check=True, capture_output=True, text=True, timeout=120)
+    subprocess.run(
+        [str(LMP), "-log", "none", "-nocite"],
+        input=loaded + f"run 300\nwrite_restart {restart}\n",
+        cwd=tmp_path,
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     # a new LAMMPS: the pair style comes back from the restart file, the springs with
     # it; newton pair does not (LAMMPS's read_restart leaves it on)
     resumed_deck = f"read_restart {restart}\nnewton off on\n" + STEPPING + FINISH.format(steps=300)
@@ -157,8 +168,11 @@ def test_springs_survive_a_restart_file(start, tmp_path):
     assert_same_motion(straight, resumed, 1e-8)
     # the test can fail: the same law with fresh springs (the restored ones dropped
     # with the first pair style, after a run has used them) moves the disks otherwise
-    forgetful, _ = run_deck(tmp_path, resumed_deck.replace(
-        "newton off on\n", f"newton off on\nrun 0\npair_style none\n{DISK}\n", 1), "forgetful")
+    forgetful, _ = run_deck(
+        tmp_path,
+        resumed_deck.replace("newton off on\n", f"newton off on\nrun 0\npair_style none\n{DISK}\n", 1),
+        "forgetful",
+    )
     assert np.abs(forgetful[:, 3] - straight[:, 3]).max() > 1e-4 * np.abs(straight[:, 3]).max()
 
 
@@ -170,12 +184,15 @@ def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
     assert_same_motion(one, two, 1e-8)
 
 
-@pytest.mark.parametrize("settings, message", [
-    ("kn 1000 gamman 5 kt 800 gammat 3", "requires the keyword mu"),
-    ("kn 1000 gamman 5 kt 800 gammat -3 mu 0.5", "gammat must be >= 0"),
-    ("kn -1 gamman 5 kt 800 gammat 3 mu 0.5", "kn must be >= 0"),
-    ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 xgammat 1", "Unknown pair gran/hooke/disk keyword: xgammat"),
-])
+@pytest.mark.parametrize(
+    "settings, message",
+    [
+        ("kn 1000 gamman 5 kt 800 gammat 3", "requires the keyword mu"),
+        ("kn 1000 gamman 5 kt 800 gammat -3 mu 0.5", "gammat must be >= 0"),
+        ("kn -1 gamman 5 kt 800 gammat 3 mu 0.5", "kn must be >= 0"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 xgammat 1", "Unknown pair gran/hooke/disk keyword: xgammat"),
+    ],
+)
 def test_refuses_bad_settings_by_name(settings, message):
     with Session() as session:
         session.commands(("dimension", 2), ("atom_style", "sphere"))
@@ -184,20 +201,28 @@ def test_refuses_bad_settings_by_name(settings, message):
 
 
 TWO_DISKS = (
-    ("dimension", 2), ("atom_style", "sphere"), ("newton", "off", "on"), ("comm_modify", "vel", "yes"),
-    ("region", "box", "block", -5, 5, -5, 5, -0.5, 0.5), ("create_box", 1, "box"),
-    ("create_atoms", 1, "single", 0, 0, 0), ("create_atoms", 1, "single", 0.99, 0, 0),
-    ("set", "type", 1, "density/disc", 1.0), ("pair_coeff", "*", "*"),
+    ("dimension", 2),
+    ("atom_style", "sphere"),
+    ("newton", "off", "on"),
+    ("comm_modify", "vel", "yes"),
+    ("region", "box", "block", -5, 5, -5, 5, -0.5, 0.5),
+    ("create_box", 1, "box"),
+    ("create_atoms", 1, "single", 0, 0, 0),
+    ("create_atoms", 1, "single", 0.99, 0, 0),
+    ("set", "type", 1, "density/disc", 1.0),
+    ("pair_coeff", "*", "*"),
 )
 
 
-@pytest.mark.parametrize("change, message", [
-    (("newton", "on"), "requires newton pair off"),
-    (("comm_modify", "vel", "no"), "requires comm_modify vel yes"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (("newton", "on"), "requires newton pair off"),
+        (("comm_modify", "vel", "no"), "requires comm_modify vel yes"),
+    ],
+)
 def test_refuses_a_setting_it_cannot_honour(change, message):
     with Session() as session:
-        session.commands(*TWO_DISKS[:-1], ("pair_style", "gran/hooke/disk", *DISK.split()[2:12]), TWO_DISKS[-1],
-                         change)
+        session.commands(*TWO_DISKS[:-1], ("pair_style", "gran/hooke/disk", *DISK.split()[2:12]), TWO_DISKS[-1], change)
         with pytest.raises(LammpsError, match=message):
             session.command("run", 0)

@@ -8,13 +8,26 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.paper.pipeline import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
-from granacoustics.paper.figures import FIGURES, speeds
 from granacoustics.errors import ParameterError
+from granacoustics.paper.figures import FIGURES, speeds
+from granacoustics.paper.pipeline import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
 
-TINY = dict(grains=64, strain=3e-5, amplitudes=(1e-6,), table_amplitude=1e-6, gammas=(0.5,), stop_times=(2.0,),
-            radiate=1.0, load_strains=(1.5e-5,), duration=2.0, sliding_amplitudes=(1e-5,), sliding_duration=1.0,
-            wavelet_width=0.05, stiffness=8000.0, workers=1)
+TINY = dict(
+    grains=64,
+    strain=3e-5,
+    amplitudes=(1e-6,),
+    table_amplitude=1e-6,
+    gammas=(0.5,),
+    stop_times=(2.0,),
+    radiate=1.0,
+    load_strains=(1.5e-5,),
+    duration=2.0,
+    sliding_amplitudes=(1e-5,),
+    sliding_duration=1.0,
+    wavelet_width=0.05,
+    stiffness=8000.0,
+    workers=1,
+)
 FAST = {"biaxial": {"strain_rate": 1e-3}}  # 50 x the paper's: three checkpoints in seconds
 
 
@@ -39,7 +52,7 @@ def test_every_figure_and_table_is_written(paper):
 
 def test_the_pulse_crosses_the_undeformed_packing_slower_than_an_ordered_lattice(paper):
     out, _ = paper
-    for p_a, (speed, error) in speeds(out)["compression"]["undeformed"].items():
+    for speed, error in speeds(out)["compression"]["undeformed"].values():
         # a disordered packing is softer than the triangular lattice of SPEC section 6:
         # c_L = d sqrt((9 Kn + 3 Kt)/(8 m)) = 1.17 v_a at Kt = Kn/2, and a pulse does get across
         assert 0.3 < speed < 1.17 and error < 0.2 * speed
@@ -95,8 +108,12 @@ def test_the_paper_command_resumes_a_directory(paper, tmp_path):
     plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in TINY.items()) + "\n")
     scene = tmp_path / "scene.toml"
     scene.write_text((out / "packing" / "scene.toml").read_text())
-    result = subprocess.run([sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene,
-                             "--out", out, "--quiet"], capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        [sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene, "--out", out, "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert result.returncode == 0, result.stderr
     printed = json.loads(result.stdout)
     assert np.allclose(printed["table2"]["compression"]["total"], summary["table2"]["compression"]["total"])
@@ -105,12 +122,17 @@ def test_the_paper_command_resumes_a_directory(paper, tmp_path):
 def test_the_analysis_scripts_draw_from_the_directory(paper, tmp_path):
     out, summary = paper
     analysis = Path(__file__).parent.parent / "analysis"
-    figure = subprocess.run([sys.executable, analysis / "fig09_strip_speed.py", "--dir", out, "--out",
-                             tmp_path / "fig9.png"], capture_output=True, text=True, timeout=300)
+    figure = subprocess.run(
+        [sys.executable, analysis / "fig09_strip_speed.py", "--dir", out, "--out", tmp_path / "fig9.png"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert figure.returncode == 0, figure.stderr
     assert (tmp_path / "fig9.png").stat().st_size > 10_000
-    table = subprocess.run([sys.executable, analysis / "tables.py", "--dir", out], capture_output=True, text=True,
-                           timeout=300)
+    table = subprocess.run(
+        [sys.executable, analysis / "tables.py", "--dir", out], capture_output=True, text=True, timeout=300
+    )
     assert table.returncode == 0, table.stderr
     total = summary["table2"]["compression"]["total"]
     assert f"| compression | total | {total[0]:+.3f} | {total[1]:+.3f} |" in table.stdout
@@ -118,8 +140,12 @@ def test_the_analysis_scripts_draw_from_the_directory(paper, tmp_path):
 
 def test_the_report_sets_our_tables_beside_the_papers(paper, tmp_path):
     out, summary = paper
-    result = subprocess.run([sys.executable, Path(__file__).parent.parent / "analysis" / "report.py", "--dir", out,
-                             "--out", tmp_path], capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, Path(__file__).parent.parent / "analysis" / "report.py", "--dir", out, "--out", tmp_path],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     text = (tmp_path / "numbers.md").read_text()
     total = summary["table2"]["compression"]["total"][0]

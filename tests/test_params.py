@@ -2,8 +2,8 @@
 
 import pytest
 
-from granacoustics.model import units
 from granacoustics.errors import ParameterError
+from granacoustics.model import units
 from granacoustics.model.params import ContactParameters, GrainParameters
 
 

@@ -2,7 +2,13 @@
 
 import numpy as np
 
-from granacoustics.paper.plots import event_figure, largest_event, principal_stresses, sliding_figure, stress_strain_figure
+from granacoustics.paper.plots import (
+    event_figure,
+    largest_event,
+    principal_stresses,
+    sliding_figure,
+    stress_strain_figure,
+)
 
 
 def synthetic_series(n=500, burst=321):
@@ -34,8 +40,11 @@ def test_the_event_window_holds_the_largest_burst():
 
 def test_figures_have_labelled_axes():
     series = synthetic_series()
-    for fig in (stress_strain_figure({"compression": series}), sliding_figure({"compression": series}),
-                event_figure(series, 100)):
+    for fig in (
+        stress_strain_figure({"compression": series}),
+        sliding_figure({"compression": series}),
+        event_figure(series, 100),
+    ):
         for ax in fig.axes:
             assert ax.get_ylabel()
         assert fig.axes[-1].get_xlabel()
@@ -48,5 +57,10 @@ def test_figures_have_labelled_axes():
 def test_amplitudes_are_labelled_as_powers_of_ten():
     from granacoustics.paper.acoustic_plots import amplitude_label
 
-    assert [amplitude_label(p) for p in (1e-9, -1e-5, 2e-6, -2.5e-3, 0.0)] == \
-        ["10^{-9}", "-10^{-5}", r"2 \times 10^{-6}", r"-2.5 \times 10^{-3}", "0"]
+    assert [amplitude_label(p) for p in (1e-9, -1e-5, 2e-6, -2.5e-3, 0.0)] == [
+        "10^{-9}",
+        "-10^{-5}",
+        r"2 \times 10^{-6}",
+        r"-2.5 \times 10^{-3}",
+        "0",
+    ]

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from granacoustics.engine.plugin import plugin_path
-from granacoustics.errors import LammpsError
 from granacoustics.engine.session import Session
+from granacoustics.errors import LammpsError
 
 ROOT = Path(__file__).parent.parent
 VENV_BIN = Path(sys.executable).parent
@@ -36,8 +36,14 @@ def test_plain_lmp_finds_the_plugin_without_a_path(tmp_path):
     deck = tmp_path / "in.count"
     deck.write_text(DECK)
     env = {k: v for k, v in os.environ.items() if k != "LAMMPS_PLUGIN_PATH"}
-    run = subprocess.run([str(VENV_BIN / "lmp"), "-in", str(deck), "-log", "none"], cwd=tmp_path,
-                         capture_output=True, text=True, env=env, timeout=120)
+    run = subprocess.run(
+        [str(VENV_BIN / "lmp"), "-in", str(deck), "-log", "none"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     # one contact, not sliding (no tangential load)
     assert any(line.split() == ["0", "1", "0"] for line in run.stdout.splitlines()), run.stdout
@@ -53,9 +59,18 @@ def test_session_loads_the_plugin():
 def foreign_plugin(tmp_path_factory):
     """The plugin built for another LAMMPS version (20240207)."""
     build = tmp_path_factory.mktemp("foreign")
-    cmake = [str(VENV_BIN / "cmake"), "-S", str(ROOT / "pair_style"), "-B", str(build), "-G", "Ninja",
-             f"-DCMAKE_MAKE_PROGRAM={VENV_BIN / 'ninja'}", f"-DPython_EXECUTABLE={sys.executable}",
-             "-DGRANACOUSTICS_EXPECT_LAMMPS_VERSION=20240207"]
+    cmake = [
+        str(VENV_BIN / "cmake"),
+        "-S",
+        str(ROOT / "pair_style"),
+        "-B",
+        str(build),
+        "-G",
+        "Ninja",
+        f"-DCMAKE_MAKE_PROGRAM={VENV_BIN / 'ninja'}",
+        f"-DPython_EXECUTABLE={sys.executable}",
+        "-DGRANACOUSTICS_EXPECT_LAMMPS_VERSION=20240207",
+    ]
     subprocess.run(cmake, check=True, capture_output=True)
     subprocess.run([str(VENV_BIN / "cmake"), "--build", str(build)], check=True, capture_output=True)
     return build / plugin_path().name
@@ -74,11 +89,15 @@ with Session(log=sys.argv[2], plugin=False) as session:
 def test_plugin_refuses_a_lammps_of_another_version(foreign_plugin, tmp_path):
     # a fresh process: LAMMPS keeps loaded plugins process-wide
     log = tmp_path / "log.lammps"
-    run = subprocess.run([sys.executable, "-c", REFUSAL, str(foreign_plugin), str(log)],
-                         capture_output=True, text=True, timeout=120, check=True)
+    run = subprocess.run(
+        [sys.executable, "-c", REFUSAL, str(foreign_plugin), str(log)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=True,
+    )
     assert run.stdout.strip() == "refused"
-    assert ("was built for LAMMPS version 20240207 and refuses to load into LAMMPS version 20250722"
-            in log.read_text())
+    assert "was built for LAMMPS version 20240207 and refuses to load into LAMMPS version 20250722" in log.read_text()
 
 
 @pytest.mark.parametrize(
@@ -104,10 +123,16 @@ def test_fix_record_scalars_keeps_a_ring_of_rows():
     with Session() as session:
         for line in DECK.strip().splitlines()[:6]:
             session.command(*line.split())
-        session.commands(("set", "type", 1, "density/disc", 1.0), ("velocity", "all", "set", 0.1, 0, 0),
-                         ("pair_style", "zero", 1.0), ("pair_coeff", "*", "*"), ("fix", "move", "all", "nve/sphere"),
-                         ("compute", "ke", "all", "ke"), ("variable", "s", "equal", "step"),
-                         ("fix", "rows", "all", "record/scalars", 3, 4, "v_s", "c_ke"))
+        session.commands(
+            ("set", "type", 1, "density/disc", 1.0),
+            ("velocity", "all", "set", 0.1, 0, 0),
+            ("pair_style", "zero", 1.0),
+            ("pair_coeff", "*", "*"),
+            ("fix", "move", "all", "nve/sphere"),
+            ("compute", "ke", "all", "ke"),
+            ("variable", "s", "equal", "step"),
+            ("fix", "rows", "all", "record/scalars", 3, 4, "v_s", "c_ke"),
+        )
         session.run(12)
         assert np.array_equal(session.fix_rows("rows")[:, 0], [3, 6, 9, 12])
         session.run(6)  # steps 15 and 18 take rows 0 and 1
@@ -135,8 +160,11 @@ def test_fix_record_scalars_validates_its_values(arguments, message):
     with Session() as session:
         for line in DECK.strip().splitlines()[:10]:
             session.command(*line.split())
-        session.commands(("fix", "count", "all", "sliding/contacts", 3, "mu", 0.2), ("compute", "ke", "all", "ke"),
-                         ("variable", "s", "equal", "step"))
+        session.commands(
+            ("fix", "count", "all", "sliding/contacts", 3, "mu", 0.2),
+            ("compute", "ke", "all", "ke"),
+            ("variable", "s", "equal", "step"),
+        )
         with pytest.raises(LammpsError, match=message):
             session.command("fix", "rows", "all", "record/scalars", *arguments)
             session.run(0)

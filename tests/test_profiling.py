@@ -7,9 +7,15 @@ from granacoustics.engine.session import Session
 
 
 def soft_gas(session):
-    session.commands(("region", "box", "block", 0, 10, 0, 10, -0.5, 0.5), ("create_box", 1, "box"),
-                     ("create_atoms", 1, "random", 100, 1, "NULL"), ("mass", 1, 1.0),
-                     ("pair_style", "soft", 1.0), ("pair_coeff", "*", "*", 1.0), ("fix", "move", "all", "nve"))
+    session.commands(
+        ("region", "box", "block", 0, 10, 0, 10, -0.5, 0.5),
+        ("create_box", 1, "box"),
+        ("create_atoms", 1, "random", 100, 1, "NULL"),
+        ("mass", 1, 1.0),
+        ("pair_style", "soft", 1.0),
+        ("pair_coeff", "*", "*", 1.0),
+        ("fix", "move", "all", "nve"),
+    )
 
 
 def test_the_breakdown_sums_every_run_and_its_sections(tmp_path):

@@ -65,8 +65,7 @@ def test_a_walker_at_the_fence_stays_with_the_probability_of_a_positive_step(dri
     assert abs(fraction[0] - stay) <= 5 * math.sqrt(stay * (1 - stay) / walkers)
 
 
-@pytest.mark.parametrize("drift, spread, pulse, pulse_factor", [(0.1, 0.2, (50, 60), 10.0),
-                                                                (0.05, 0.3, (30, 35), 4.0)])
+@pytest.mark.parametrize("drift, spread, pulse, pulse_factor", [(0.1, 0.2, (50, 60), 10.0), (0.05, 0.3, (30, 35), 4.0)])
 def test_the_fraction_at_the_fence_follows_the_walkers_distribution(drift, spread, pulse, pulse_factor):
     walkers = 20_000
     t, fraction = fence_walk(walkers=walkers, drift=drift, spread=spread, pulse=pulse, pulse_factor=pulse_factor)
@@ -96,10 +95,18 @@ def test_the_walk_is_seeded():
     assert not np.array_equal(fence_walk(seed=7)[1], fence_walk(seed=8)[1])
 
 
-@pytest.mark.parametrize("name, value", [
-    ("spread", 0.0), ("spread", -0.2), ("walkers", 0), ("steps", 1.5), ("fence", -1.0), ("pulse_factor", 0.0),
-    ("seed", -1),
-])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("spread", 0.0),
+        ("spread", -0.2),
+        ("walkers", 0),
+        ("steps", 1.5),
+        ("fence", -1.0),
+        ("pulse_factor", 0.0),
+        ("seed", -1),
+    ],
+)
 def test_bad_parameters_are_named(name, value):
     with pytest.raises(ParameterError, match=name):
         fence_walk(**{name: value})

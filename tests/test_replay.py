@@ -10,11 +10,11 @@ import h5py
 import numpy as np
 import pytest
 
-from granacoustics.storage.catalog import Catalog
 from granacoustics.errors import ParameterError
 from granacoustics.runs.probes import Signal, wavelet
-from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
 from granacoustics.runs.replay import replay
+from granacoustics.storage.catalog import Catalog
+from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
 
 BIN = Path(sys.executable).parent
 
@@ -26,8 +26,7 @@ def run(compression_run):
 
 def recorded(run, tmp_path, signal, **options):
     name = f"{signal.kind}_{signal.amplitude:+.1e}_{options.get('mu')}.h5"
-    return read_recording(replay(run, signal, duration=1.0, out=tmp_path / name, checkpoint="ckpt_00002",
-                                 **options))
+    return read_recording(replay(run, signal, duration=1.0, out=tmp_path / name, checkpoint="ckpt_00002", **options))
 
 
 def test_two_references_are_bitwise_identical(run, tmp_path):
@@ -41,8 +40,10 @@ def test_two_references_are_bitwise_identical(run, tmp_path):
 def test_pulses_are_linear_in_a_non_sliding_packing(run, tmp_path):
     # mu = 2 (the paper's non-sliding packing): v(2 p_a) = 2 v(p_a), and v(-p_a) = -v(p_a)
     reference = recorded(run, tmp_path, Signal("delta", 0.0), mu=2.0)[0]
-    once, twice, negative = (perturbed_velocity(recorded(run, tmp_path, Signal("delta", p), mu=2.0)[0], reference)
-                             for p in (1e-6, 2e-6, -1e-6))
+    once, twice, negative = (
+        perturbed_velocity(recorded(run, tmp_path, Signal("delta", p), mu=2.0)[0], reference)
+        for p in (1e-6, 2e-6, -1e-6)
+    )
     scale = np.abs(twice).max()
     assert scale > 0.0
     assert np.abs(twice - 2 * once).max() / scale < 1e-6
@@ -71,8 +72,9 @@ def test_the_scalars_of_a_frame_are_those_of_its_velocities(run, tmp_path):
     # recorded beside the wrong frame would not be. 500 frames: blocks of 200, 200, 100.
     from granacoustics.model.scene import load_scene
 
-    data, attributes = read_recording(replay(run, Signal(), duration=2.5, out=tmp_path / "r.h5",
-                                             checkpoint="ckpt_00002", mu=0.0))
+    data, attributes = read_recording(
+        replay(run, Signal(), duration=2.5, out=tmp_path / "r.h5", checkpoint="ckpt_00002", mu=0.0)
+    )
     scene = load_scene(run / "scene.toml")
     assert np.array_equal(data["diameters"], scene.diameters)  # recorded in the scene's (atom ID) order
     translation = 0.5 * np.sum(scene.masses * np.sum(data["velocity"] ** 2, axis=2), axis=1)
@@ -97,8 +99,9 @@ def test_a_replay_starts_with_the_sliding_contacts_of_its_checkpoint(run, tmp_pa
     entry = Catalog(run).find(name="ckpt_00003")
 
     def start(**options):
-        data = read_recording(replay(run, Signal(), duration=0.1, out=tmp_path / f"{options}.h5",
-                                     checkpoint=entry["name"], **options))[0]
+        data = read_recording(
+            replay(run, Signal(), duration=0.1, out=tmp_path / f"{options}.h5", checkpoint=entry["name"], **options)
+        )[0]
         return data["sliding_contacts"][0], data["contacts"][0]
 
     assert start() == (entry["sliding_contacts"], entry["contacts"]) and entry["sliding_contacts"] > 0
@@ -108,8 +111,16 @@ def test_a_replay_starts_with_the_sliding_contacts_of_its_checkpoint(run, tmp_pa
 
 def test_float32_recordings_cost_a_known_error(run, tmp_path):
     full = recorded(run, tmp_path / "64", Signal("delta", 1e-6))[0]
-    single, attributes = read_recording(replay(run, Signal("delta", 1e-6), duration=1.0, out=tmp_path / "32.h5",
-                                               checkpoint="ckpt_00002", precision="float32"))
+    single, attributes = read_recording(
+        replay(
+            run,
+            Signal("delta", 1e-6),
+            duration=1.0,
+            out=tmp_path / "32.h5",
+            checkpoint="ckpt_00002",
+            precision="float32",
+        )
+    )
     assert attributes["precision"] == "float32"
     error = np.abs(single["velocity"] - full["velocity"]).max() / np.abs(full["velocity"]).max()
     assert 0.0 < error < 1e-7  # float32 rounding: 2^-24 = 6e-8
@@ -118,8 +129,16 @@ def test_float32_recordings_cost_a_known_error(run, tmp_path):
 @pytest.mark.parametrize("frames", [None, 5])  # growing, or laid out for 5 frames
 def test_an_unfinished_recording_says_so(tmp_path, frames):
     recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=frames)
-    recording.append(np.ones((3, 2)), time=0.0, sliding_contacts=0, contacts=2, kinetic_energy=0.0,
-                     right_wall_position=1.0, right_wall_velocity=0.0, right_wall_force=1.0)
+    recording.append(
+        np.ones((3, 2)),
+        time=0.0,
+        sliding_contacts=0,
+        contacts=2,
+        kinetic_energy=0.0,
+        right_wall_position=1.0,
+        right_wall_velocity=0.0,
+        right_wall_force=1.0,
+    )
     recording.file.close()  # as if killed: never finished
     data, attributes = read_recording(tmp_path / "r.h5")
     assert not attributes["complete"] and data["velocity"].shape == (1, 3, 2)
@@ -129,10 +148,22 @@ def test_an_unfinished_recording_says_so(tmp_path, frames):
 
 def test_a_failed_write_in_the_background_is_raised(tmp_path):
     recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=5, background=True)
-    recording.append(np.ones((3, 2)), time=0.0, kinetic_energy=0.0, right_wall_position=1.0,
-                     right_wall_velocity=0.0, right_wall_force=1.0)
-    recording.append(np.ones((4, 2)), time=1.0, kinetic_energy=0.0, right_wall_position=1.0,  # 4 grains, not 3
-                     right_wall_velocity=0.0, right_wall_force=1.0)
+    recording.append(
+        np.ones((3, 2)),
+        time=0.0,
+        kinetic_energy=0.0,
+        right_wall_position=1.0,
+        right_wall_velocity=0.0,
+        right_wall_force=1.0,
+    )
+    recording.append(
+        np.ones((4, 2)),
+        time=1.0,
+        kinetic_energy=0.0,
+        right_wall_position=1.0,  # 4 grains, not 3
+        right_wall_velocity=0.0,
+        right_wall_force=1.0,
+    )
     with pytest.raises(TypeError, match="broadcast"):
         recording.finish()
     assert not read_recording(tmp_path / "r.h5")[1]["complete"]
@@ -166,7 +197,7 @@ def test_a_frame_writer_refuses_frames_beyond_the_layout(tmp_path):
         writer.write(np.zeros((1, 2, 2)))  # a third frame of 2
     writer.close()
     with pytest.raises(ValueError, match="growing recording"):
-        Recording(tmp_path / "g.h5", np.zeros((3, 2)), np.ones(3)).velocity_place
+        _ = Recording(tmp_path / "g.h5", np.zeros((3, 2)), np.ones(3)).velocity_place
 
 
 def test_the_wavelet_is_the_papers_fourth_derivative_of_a_gaussian():
@@ -186,9 +217,27 @@ def test_bad_signals_and_options_are_refused(run):
 
 def test_replay_command(run, tmp_path):
     out = tmp_path / "cli.h5"
-    result = subprocess.run([str(BIN / "granacoustics"), "replay", "--run", str(run), "--strain", "1e-5",
-                             "--signal", "delta", "--amplitude", "1e-7", "--duration", "0.5", "--out", str(out)],
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [
+            str(BIN / "granacoustics"),
+            "replay",
+            "--run",
+            str(run),
+            "--strain",
+            "1e-5",
+            "--signal",
+            "delta",
+            "--amplitude",
+            "1e-7",
+            "--duration",
+            "0.5",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     data, attributes = read_recording(out)
     assert attributes["complete"] and len(data["time"]) == 101
@@ -196,13 +245,16 @@ def test_replay_command(run, tmp_path):
 
 def test_the_wavelet_lammps_evaluates_is_eq_14():
     # the independent reference: Eq. 14 evaluated by Python; LAMMPS gets the expression
-    from granacoustics.runs.probes import wavelet_pressure
     from granacoustics.engine.session import Session
+    from granacoustics.runs.probes import wavelet_pressure
 
     p_a, width, centre = 1e-3, 0.2, 1.0
     with Session() as session:
-        session.commands(("region", "box", "block", 0, 1, 0, 1, -0.5, 0.5), ("create_box", 1, "box"),
-                         ("variable", "p", "equal", wavelet_pressure(1.0, p_a, width, centre)))
+        session.commands(
+            ("region", "box", "block", 0, 1, 0, 1, -0.5, 0.5),
+            ("create_box", 1, "box"),
+            ("variable", "p", "equal", wavelet_pressure(1.0, p_a, width, centre)),
+        )
         for t in (0.2, 0.7, 1.0, 1.3, 1.9):
             session.command("reset_timestep", 0, "time", t)
             expected = 1.0 + p_a * wavelet((t - centre) / width)

@@ -7,9 +7,9 @@ import pytest
 
 from granacoustics.engine.contact import pair_commands, stock_pair_commands
 from granacoustics.engine.disks import disk_scene, integrate_commands, sample
-from granacoustics.model.params import ContactParameters
-from granacoustics.errors import LammpsError
 from granacoustics.engine.session import Session
+from granacoustics.errors import LammpsError
+from granacoustics.model.params import ContactParameters
 from granacoustics.model.units import contact_law, disk_masses
 from granacoustics.runs.verify import triangular_lattice
 
@@ -19,8 +19,22 @@ ROLLING = dict(k=0.25 * LAW.kn, gamma=0.5 * LAW.gamma_n, mu=0.05)
 
 
 def rolling_tokens(k, gamma, mu, law=LAW, fix_id="rolling"):
-    return ("fix", fix_id, "all", "rolling/resistance", "kn", law.kn, "gamman", law.gamma_n,
-            "k", k, "gamma", gamma, "mu", mu)
+    return (
+        "fix",
+        fix_id,
+        "all",
+        "rolling/resistance",
+        "kn",
+        law.kn,
+        "gamman",
+        law.gamma_n,
+        "k",
+        k,
+        "gamma",
+        gamma,
+        "mu",
+        mu,
+    )
 
 
 def sds_pair(k, gamma, mu):
@@ -36,7 +50,8 @@ def spinning_pair(session, pair=None, spins=(0.5, -0.3)):
         session.commands(*pair)
     session.commands(
         *integrate_commands(),
-        ("group", "one", "id", 1), ("group", "two", "id", 2),
+        ("group", "one", "id", 1),
+        ("group", "two", "id", 2),
         ("fix", "press1", "one", "addforce", load, 0.0, 0.0),
         ("fix", "press2", "two", "addforce", -load, 0.0, 0.0),
         ("set", "atom", 1, "omega", 0.0, 0.0, spins[0]),
@@ -49,8 +64,12 @@ def two_disks():
 
 
 def spin_history(session, steps=5000, every=10):
-    return sample(session, steps // every, every,
-                  lambda s: np.concatenate([s.gather("omega", 3)[:, 2], s.gather("torque", 3)[:, 2]]))
+    return sample(
+        session,
+        steps // every,
+        every,
+        lambda s: np.concatenate([s.gather("omega", 3)[:, 2], s.gather("torque", 3)[:, 2]]),
+    )
 
 
 @pytest.mark.parametrize("spins", [(0.5, -0.3), (0.005, -0.005)], ids=["slider", "spring"])
@@ -98,9 +117,16 @@ def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
     stop_time = v0 / deceleration
     top = base_radius + radius - load / law.kn
     box = ((-base_radius - 2, base_radius + 2), (-base_radius - 2, base_radius + 3))
-    with disk_scene([(0.0, 0.0), (0.0, top)], [2 * base_radius, 1.0], box, law,
-                    periodic=(False, False), velocities=[(0, 0), (v0, 0)], omegas=[0.0, -v0 / radius],
-                    binned=False) as session:
+    with disk_scene(
+        [(0.0, 0.0), (0.0, top)],
+        [2 * base_radius, 1.0],
+        box,
+        law,
+        periodic=(False, False),
+        velocities=[(0, 0), (v0, 0)],
+        omegas=[0.0, -v0 / radius],
+        binned=False,
+    ) as session:
         session.commands(
             ("group", "rolling", "id", 2),
             *integrate_commands("rolling"),
@@ -134,11 +160,15 @@ def test_the_rolling_history_survives_a_restart(tmp_path):
 
     def replay(fix_id):
         with Session() as session:
-            session.commands(("read_restart", restart), *pair_commands(LAW), ("comm_modify", "vel", "yes"),
-                             *integrate_commands(),
-                             ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
-                             ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
-                             rolling_tokens(**ROLLING, fix_id=fix_id))
+            session.commands(
+                ("read_restart", restart),
+                *pair_commands(LAW),
+                ("comm_modify", "vel", "yes"),
+                *integrate_commands(),
+                ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
+                ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
+                rolling_tokens(**ROLLING, fix_id=fix_id),
+            )
             return continued(session)
 
     kept = replay("rolling")

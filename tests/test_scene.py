@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
-from granacoustics.model.scene import Scene, load_scene, scene_from_dict
 from granacoustics.measure.strain import strain_increment
+from granacoustics.model.scene import Scene, load_scene, scene_from_dict
 
 GRANACOUSTICS = str(Path(sys.executable).parent / "granacoustics")
 
@@ -54,8 +54,9 @@ def test_bad_scenes_name_the_key(data, message):
 def test_scene_print_shows_derived_values(tmp_path):
     path = tmp_path / "s.toml"
     path.write_text("[grains]\nn_grains = 576\n[biaxial]\nstrain_rate = 1e-4\n")
-    run = subprocess.run([GRANACOUSTICS, "scene", "--print", "--scene", str(path)],
-                         capture_output=True, text=True, timeout=60)
+    run = subprocess.run(
+        [GRANACOUSTICS, "scene", "--print", "--scene", str(path)], capture_output=True, text=True, timeout=60
+    )
     assert run.returncode == 0, run.stderr
     assert "n_grains = 576" in run.stdout and "strain_rate = 0.0001" in run.stdout
     for name in ("v_a", "t_a", "timestep", "wall velocity"):
@@ -66,8 +67,12 @@ def test_scene_print_shows_derived_values(tmp_path):
 def test_bad_scene_file_is_refused_before_lammps(tmp_path):
     path = tmp_path / "s.toml"
     path.write_text("[biaxial]\nstrain_rate = -1\n")
-    run = subprocess.run([GRANACOUSTICS, "prepare", "--scene", str(path), "--out", str(tmp_path / "run")],
-                         capture_output=True, text=True, timeout=60)
+    run = subprocess.run(
+        [GRANACOUSTICS, "prepare", "--scene", str(path), "--out", str(tmp_path / "run")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert run.returncode == 2
     assert "biaxial.strain_rate = -1" in run.stderr
     assert not (tmp_path / "run").exists()

@@ -1,12 +1,13 @@
 """The LAMMPS session wrapper: safe commands, LAMMPS errors, several instances, MPI."""
 
+import lammps
 import numpy as np
 import pytest
-from conftest import run_on_ranks
 
-import lammps
-from granacoustics.errors import LammpsError
 from granacoustics.engine.session import Session, token
+from granacoustics.errors import LammpsError
+
+from conftest import run_on_ranks
 
 
 def test_numbers_are_written_exactly():
@@ -45,11 +46,19 @@ def test_lammps_errors_carry_lammps_message():
 def _history_scene(session_command, pair):
     """Two frictional disks with a loaded tangential spring."""
     for line in (
-        "dimension 2", "atom_style sphere", "boundary p p p",
-        "region box block -5 5 -5 5 -0.5 0.5", "create_box 1 box",
-        "create_atoms 1 single 0 0 0", "create_atoms 1 single 0.99 0 0",
-        "set type 1 diameter 1.0", "set type 1 density/disc 1.0",
-        *pair, "comm_modify vel yes", "fix 1 all nve/sphere disc", "fix 2 all enforce2d",
+        "dimension 2",
+        "atom_style sphere",
+        "boundary p p p",
+        "region box block -5 5 -5 5 -0.5 0.5",
+        "create_box 1 box",
+        "create_atoms 1 single 0 0 0",
+        "create_atoms 1 single 0.99 0 0",
+        "set type 1 diameter 1.0",
+        "set type 1 density/disc 1.0",
+        *pair,
+        "comm_modify vel yes",
+        "fix 1 all nve/sphere disc",
+        "fix 2 all enforce2d",
         "compute pl all pair/local force p4",
     ):
         session_command(line)
@@ -72,8 +81,15 @@ def _tangential_force_after_restart(restart, pair, open_lammps, command):
     before = _extract_ft(first)
     close(first)
     second = open_lammps()
-    for line in (f"read_restart {restart}", *pair, "comm_modify vel yes", "fix 1 all nve/sphere disc",
-                 "fix 2 all enforce2d", "compute pl all pair/local force p4", "run 0"):
+    for line in (
+        f"read_restart {restart}",
+        *pair,
+        "comm_modify vel yes",
+        "fix 1 all nve/sphere disc",
+        "fix 2 all enforce2d",
+        "compute pl all pair/local force p4",
+        "run 0",
+    ):
         command(second, line)
     after = _extract_ft(second)
     close(second)

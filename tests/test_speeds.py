@@ -6,13 +6,18 @@ import math
 import numpy as np
 import pytest
 
-from granacoustics.measure.arrivals import peak_arrival_times
 from granacoustics.engine.disks import disk_scene, integrate_commands, sample
 from granacoustics.errors import ParameterError
-from granacoustics.model.params import ContactParameters
+from granacoustics.measure.arrivals import peak_arrival_times
 from granacoustics.measure.speeds import (
-    anisotropy, centre_front_speeds, pulse_speed, speed_losses, strip_arrivals, strips_across,
+    anisotropy,
+    centre_front_speeds,
+    pulse_speed,
+    speed_losses,
+    strip_arrivals,
+    strips_across,
 )
+from granacoustics.model.params import ContactParameters
 from granacoustics.model.units import contact_law
 from granacoustics.runs.verify import UNIT_MASS, triangular_lattice
 
@@ -106,8 +111,9 @@ def test_pulse_speed_of_a_longitudinal_wave_in_a_triangular_lattice():
     # the half of the pulse moving right, from where the initial profile has died out
     # to where the half moving left comes round the periodic box
     lo, hi = source + 3 * width, source + 0.5 * length - 3 * width
-    speed, error = pulse_speed(positions[:, 0], peak_arrival_times(times, vx), round((hi - lo) / (2 * spacing)),
-                               x_range=(lo, hi), v_a=c_l)
+    speed, error = pulse_speed(
+        positions[:, 0], peak_arrival_times(times, vx), round((hi - lo) / (2 * spacing)), x_range=(lo, hi), v_a=c_l
+    )
     assert speed == pytest.approx(1.0, abs=0.03)
     assert error < 0.01
 
@@ -142,8 +148,9 @@ def test_speed_losses_recover_table_2(c0):
 
 def test_speed_losses_of_single_speeds():
     losses = speed_losses(2.0, 1.5, 1.0, 0.9)
-    assert losses == pytest.approx({"loss_of_contacts": -0.25, "sliding_contacts": -0.25, "strain_rate": -0.05,
-                                    "total": -0.55})
+    assert losses == pytest.approx(
+        {"loss_of_contacts": -0.25, "sliding_contacts": -0.25, "strain_rate": -0.05, "total": -0.55}
+    )
     with pytest.raises(ParameterError, match="undeformed"):
         speed_losses(0.0, 1.5, 1.0, 0.9)
 

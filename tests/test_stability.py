@@ -3,17 +3,17 @@
 import numpy as np
 import pytest
 
-from granacoustics.runs.biaxial import SERIES, biaxial
 from granacoustics.engine.decks import deck_path
+from granacoustics.engine.session import Session
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.biaxial import SERIES, biaxial
 from granacoustics.runs.prepare import prepare
 from granacoustics.runs.probes import Signal
-from granacoustics.storage.recording import perturbed_velocity, read_recording
 from granacoustics.runs.replay import replay
-from granacoustics.model.scene import load_scene
-from granacoustics.storage.series import read_series
-from granacoustics.engine.session import Session
 from granacoustics.runs.states import checkpoint_setup
 from granacoustics.runs.verify import kinetic_energy_growth
+from granacoustics.storage.recording import perturbed_velocity, read_recording
+from granacoustics.storage.series import read_series
 
 
 def test_the_validators_timestep_limit_is_where_a_packing_blows_up(compression_run):
@@ -44,8 +44,12 @@ def test_grains_100_times_stiffer_carry_the_same_stress_at_rest(tmp_path):
     # makes forces sqrt(100) times larger: measured 0.9 % on the top wall, 0.2 % inside
     scene, _, series = deformed(tmp_path, contact={"kn_over_p": 2e5})
     assert scene.law.timestep == pytest.approx(scene.law.contact_time / 50)
-    for column, tolerance in (("stress_xx_walls", 1e-3), ("stress_xx_contacts", 1e-3),
-                              ("stress_yy_walls", 2e-2), ("stress_yy_contacts", 1e-2)):
+    for column, tolerance in (
+        ("stress_xx_walls", 1e-3),
+        ("stress_xx_contacts", 1e-3),
+        ("stress_yy_walls", 2e-2),
+        ("stress_yy_contacts", 1e-2),
+    ):
         assert series[column][0] == pytest.approx(1.0, rel=tolerance)
 
 
@@ -70,8 +74,14 @@ def test_a_strongly_polydisperse_packing_holds_its_load(tmp_path):
 
 
 def _replay(run, tmp_path, amplitude, **options):
-    path = replay(run, Signal("delta", amplitude), duration=1.0, out=tmp_path / f"{amplitude:+.1e}.h5",
-                  checkpoint="ckpt_00002", **options)
+    path = replay(
+        run,
+        Signal("delta", amplitude),
+        duration=1.0,
+        out=tmp_path / f"{amplitude:+.1e}.h5",
+        checkpoint="ckpt_00002",
+        **options,
+    )
     return read_recording(path)[0]
 
 

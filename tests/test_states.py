@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from granacoustics.storage.catalog import STATES, Catalog
 from granacoustics.errors import ParameterError
-from granacoustics.runs.probes import Signal
-from granacoustics.storage.recording import perturbed_velocity, read_recording
-from granacoustics.runs.replay import replay
 from granacoustics.model.scene import load_scene
+from granacoustics.runs.probes import Signal
+from granacoustics.runs.replay import replay
 from granacoustics.runs.states import make_state, read_variables
+from granacoustics.storage.catalog import STATES, Catalog
+from granacoustics.storage.recording import perturbed_velocity, read_recording
 
 
 @pytest.fixture
@@ -39,7 +39,9 @@ def test_a_stopped_state_moves_the_wall_by_the_ramps_integral(run, tmp_path):
     # v0 (1 + cos(pi t / t_s)) / 2 over t_s moves the wall by v0 t_s / 2
     moved = state["walls"]["top"] - source["walls"]["top"]
     assert moved == pytest.approx(v0 * stop * scene.acoustic_time / 2, rel=1e-2)
-    moving = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "m.h5", checkpoint="ckpt_00002"))[0]
+    moving = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "m.h5", checkpoint="ckpt_00002"))[
+        0
+    ]
     still = read_recording(replay(directory, Signal(), duration=0.5, out=tmp_path / "s.h5", state="stopped"))[0]
     assert np.median(still["kinetic_energy"]) < np.median(moving["kinetic_energy"])
 
@@ -58,8 +60,9 @@ def test_a_state_made_from_a_state_stops_the_slower_wall(run):
 
 def test_the_packing_is_a_starting_point_at_strain_zero_with_the_top_wall_at_rest(run, tmp_path):
     directory, scene = run
-    data, attributes = read_recording(replay(directory, Signal(), duration=1.0, out=tmp_path / "p.h5",
-                                             checkpoint="packing"))
+    data, attributes = read_recording(
+        replay(directory, Signal(), duration=1.0, out=tmp_path / "p.h5", checkpoint="packing")
+    )
     assert attributes["strain_yy"] == 0.0 and attributes["checkpoint"] == "packing"
     # a packing at rest under p* (prepare's threshold: E < 0.1 of the affine energy, so
     # speeds below ~0.3 of the imposed ones): the right wall creeps, far slower than the top would move
@@ -85,13 +88,21 @@ def test_state_and_replay_commands(run, tmp_path):
 
     directory, _ = run
     granacoustics = str(Path(sys.executable).parent / "granacoustics")
-    made = subprocess.run([granacoustics, "state", "--run", str(directory), "--name", "cli", "--strain", "2e-5",
-                           "--mu", "2"], capture_output=True, text=True, timeout=300)
+    made = subprocess.run(
+        [granacoustics, "state", "--run", str(directory), "--name", "cli", "--strain", "2e-5", "--mu", "2"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert made.returncode == 0, made.stderr
     assert Catalog(directory, STATES).find(name="cli")["variables"]["mu"] == 2.0
     out = tmp_path / "cli.h5"
-    replayed = subprocess.run([granacoustics, "replay", "--run", str(directory), "--state", "cli",
-                               "--duration", "0.2", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    replayed = subprocess.run(
+        [granacoustics, "replay", "--run", str(directory), "--state", "cli", "--duration", "0.2", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert replayed.returncode == 0, replayed.stderr
     assert read_recording(out)[1]["mu"] == 2.0
 
@@ -107,17 +118,47 @@ def test_state_and_replay_commands_under_mpirun(run, tmp_path):
     directory, _ = run
     bin_dir = Path(sys.executable).parent
     mpiexec = [shutil.which("mpiexec", path=os.path.dirname(sys.executable)), "-n", "2"]
-    made = subprocess.run([*mpiexec, str(bin_dir / "granacoustics"), "state", "--run", str(directory), "--name",
-                           "two_ranks", "--checkpoint", "ckpt_00002", "--radiate", "0.1"],
-                          capture_output=True, text=True, timeout=300)
+    made = subprocess.run(
+        [
+            *mpiexec,
+            str(bin_dir / "granacoustics"),
+            "state",
+            "--run",
+            str(directory),
+            "--name",
+            "two_ranks",
+            "--checkpoint",
+            "ckpt_00002",
+            "--radiate",
+            "0.1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert made.returncode == 0, made.stderr
     states = Catalog(directory, STATES)
     assert [e["name"] for e in states.entries].count("two_ranks") == 1
     states.verify(states.find(name="two_ranks"))
     out = tmp_path / "two.h5"
-    replayed = subprocess.run([*mpiexec, str(bin_dir / "granacoustics"), "replay", "--run", str(directory),
-                               "--state", "two_ranks", "--duration", "0.2", "--out", str(out)],
-                              capture_output=True, text=True, timeout=300)
+    replayed = subprocess.run(
+        [
+            *mpiexec,
+            str(bin_dir / "granacoustics"),
+            "replay",
+            "--run",
+            str(directory),
+            "--state",
+            "two_ranks",
+            "--duration",
+            "0.2",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert replayed.returncode == 0, replayed.stderr
     data, attributes = read_recording(out)
     assert attributes["complete"] and len(data["time"]) == 41
@@ -136,8 +177,9 @@ def test_catalogs_written_by_processes_side_by_side_keep_every_entry(tmp_path):
 
     context = multiprocessing.get_context("spawn")
     start = context.Barrier(4)
-    processes = [context.Process(target=_add, args=(tmp_path, [f"p{k}_{i}" for i in range(20)], start))
-                 for k in range(4)]
+    processes = [
+        context.Process(target=_add, args=(tmp_path, [f"p{k}_{i}" for i in range(20)], start)) for k in range(4)
+    ]
     for process in processes:
         process.start()
     for process in processes:

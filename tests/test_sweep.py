@@ -4,12 +4,13 @@ import importlib
 
 import numpy as np
 import pytest
-from conftest import run_on_ranks
 
 from granacoustics.runs.probes import Signal
-from granacoustics.storage.recording import read_recording
 from granacoustics.runs.replay import replay
 from granacoustics.runs.sweep import sweep
+from granacoustics.storage.recording import read_recording
+
+from conftest import run_on_ranks
 
 # the worker pool sweeps and the pipeline share
 pool = importlib.import_module("granacoustics.runs.pool")

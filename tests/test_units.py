@@ -96,7 +96,7 @@ def _lattice_stiffness(kn, kt, m, cells=6):
                 a, b = index[i, j], index[(i + di) % cells, (j + dj) % cells]
                 normal = np.array([math.cos(angle), math.sin(angle)])
                 tangent = np.array([-normal[1], normal[0]])
-                dofs = np.r_[3 * a:3 * a + 3, 3 * b:3 * b + 3]
+                dofs = np.r_[3 * a : 3 * a + 3, 3 * b : 3 * b + 3]
                 # the contact's displacement, b minus a: normal, and tangential with both rotations
                 for spring, row in ((kn, np.r_[-normal, 0.0, normal, 0.0]), (kt, np.r_[-tangent, -1.0, tangent, -1.0])):
                     stiffness[np.ix_(dofs, dofs)] += spring * np.outer(row, row)

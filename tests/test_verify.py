@@ -64,8 +64,12 @@ def test_energy_is_conserved():
 
 
 def test_verify_command_prints_json_within_two_minutes():
-    run = subprocess.run([GRANACOUSTICS, "verify", "--json", "--restitution", "0.8", "--kt-over-kn", "0.3"],
-                         capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [GRANACOUSTICS, "verify", "--json", "--restitution", "0.8", "--kt-over-kn", "0.3"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     result = json.loads(run.stdout)
     assert result["seconds"] < 120

@@ -4,16 +4,16 @@ import math
 
 import numpy as np
 import pytest
-from conftest import run_on_ranks
 
 from granacoustics.engine.disks import disk_scene, integrate_commands
-from granacoustics.errors import ParameterError
-from granacoustics.model.params import ContactParameters
-from granacoustics.errors import LammpsError
 from granacoustics.engine.session import Expression
-from granacoustics.model.units import contact_law, disk_masses
 from granacoustics.engine.walls import Wall, wall_fix_command, wall_index, wall_state
+from granacoustics.errors import LammpsError, ParameterError
+from granacoustics.model.params import ContactParameters
+from granacoustics.model.units import contact_law, disk_masses
 from granacoustics.model.walls import SIDES, absorbing_wall
+
+from conftest import run_on_ranks
 
 KN = 2000.0
 LAW = contact_law(ContactParameters(), disk_masses([1.0, 1.0]))
@@ -21,8 +21,7 @@ LAW = contact_law(ContactParameters(), disk_masses([1.0, 1.0]))
 
 def box_walls(size=10.0, **right):
     """Fixed left, bottom, top walls and a right wall given by keywords."""
-    return [Wall("left", 0.0, KN), Wall("bottom", 0.0, KN), Wall("top", size, KN),
-            Wall("right", size, KN, **right)]
+    return [Wall("left", 0.0, KN), Wall("bottom", 0.0, KN), Wall("top", size, KN), Wall("right", size, KN, **right)]
 
 
 def lone_grain_scene(**right):
@@ -33,8 +32,12 @@ def lone_grain_scene(**right):
 
 
 def test_outputs_are_read_by_name():
-    walls = [Wall("left", 0.5, KN), Wall("bottom", 1.5, KN), Wall("top", 9.5, KN),
-             Wall("right", 8.5, KN, motion="velocity", value=-0.25)]
+    walls = [
+        Wall("left", 0.5, KN),
+        Wall("bottom", 1.5, KN),
+        Wall("top", 9.5, KN),
+        Wall("right", 8.5, KN, motion="velocity", value=-0.25),
+    ]
     scene, _ = lone_grain_scene()
     with scene as session:
         session.commands(*integrate_commands(), wall_fix_command("walls", "all", walls))
@@ -52,8 +55,9 @@ def test_a_free_pressure_wall_follows_newton():
     mass, length = 1.0, 10.0
     scene, walls = lone_grain_scene(motion="pressure", value="v_p", mass=mass)
     with scene as session:
-        session.commands(*integrate_commands(), ("variable", "p", "equal", 1.0),
-                         wall_fix_command("walls", "all", walls))
+        session.commands(
+            *integrate_commands(), ("variable", "p", "equal", 1.0), wall_fix_command("walls", "all", walls)
+        )
         session.run(100)
         x0, v0 = (wall_state(session, "walls")["right"][q] for q in ("position", "velocity"))
         t0 = session.lmp.get_thermo("time")
@@ -70,8 +74,9 @@ def test_a_delta_pulse_is_the_impulse_p_a_p_L_t_in_one_step():
     pressure = Expression(f"{p_star!r}*(1+(step=={pulse_step})*{p_a!r}*{t_star!r}/dt)")
     scene, walls = lone_grain_scene(motion="pressure", value="v_p", mass=mass)
     with scene as session:
-        session.commands(*integrate_commands(), ("variable", "p", "equal", pressure),
-                         wall_fix_command("walls", "all", walls))
+        session.commands(
+            *integrate_commands(), ("variable", "p", "equal", pressure), wall_fix_command("walls", "all", walls)
+        )
         momentum = []
         session.run(0)
         for _ in range(100):
@@ -101,8 +106,18 @@ def confined_scene(pressure=1.0, mass=0.1, right_mu=0.0):
     walls = [
         Wall("left", 0.0, law.kn, law.gamma_n),
         Wall("bottom", 0.0, law.kn, law.gamma_n),
-        Wall("right", size, law.kn, law.gamma_n, motion="pressure", value=pressure, mass=mass,
-             mu=right_mu, kt=law.kt, gammat=law.gamma_t),
+        Wall(
+            "right",
+            size,
+            law.kn,
+            law.gamma_n,
+            motion="pressure",
+            value=pressure,
+            mass=mass,
+            mu=right_mu,
+            kt=law.kt,
+            gammat=law.gamma_t,
+        ),
         Wall("top", size, law.kn, law.gamma_n, motion="pressure", value=pressure, mass=mass),
     ]
     box = ((-2.0, size + 2.0), (-2.0, size + 2.0))
@@ -113,8 +128,12 @@ def test_a_confined_packing_comes_to_rest_with_the_wall_force_p_times_l():
     pressure = 20.0
     scene, walls, law = confined_scene(pressure)
     with scene as session:
-        session.commands(*integrate_commands(), wall_fix_command("walls", "all", walls),
-                         ("fix", "calm", "all", "viscous", 0.2), ("compute", "ke", "all", "ke"))
+        session.commands(
+            *integrate_commands(),
+            wall_fix_command("walls", "all", walls),
+            ("fix", "calm", "all", "viscous", 0.2),
+            ("compute", "ke", "all", "ke"),
+        )
         session.run(30_000)
         state = wall_state(session, "walls")
         kinetic = session.lmp.get_thermo("c_ke")
@@ -133,12 +152,19 @@ def test_wall_friction_caps_the_tangential_force_at_mu_f_n():
     # a grain pressed on the bottom wall, rotation held, pushed along it at 2 mu F_n:
     # it slides with the acceleration (F_push - mu F_n) / m
     mu, load, m = 0.2, 2.0, disk_masses(1.0)
-    walls = [Wall("left", -50.0, KN), Wall("right", 50.0, KN), Wall("top", 50.0, KN),
-             Wall("bottom", 0.0, KN, mu=mu, kt=KN / 2)]
+    walls = [
+        Wall("left", -50.0, KN),
+        Wall("right", 50.0, KN),
+        Wall("top", 50.0, KN),
+        Wall("bottom", 0.0, KN, mu=mu, kt=KN / 2),
+    ]
     box = ((-51.0, 51.0), (-1.0, 51.0))
     with disk_scene([(0.0, 0.5 - load / KN)], 1.0, box, LAW, periodic=(False, False)) as session:
-        session.commands(*integrate_commands(rotation=False), wall_fix_command("walls", "all", walls),
-                         ("fix", "push", "all", "addforce", 2 * mu * load, -load, 0.0))
+        session.commands(
+            *integrate_commands(rotation=False),
+            wall_fix_command("walls", "all", walls),
+            ("fix", "push", "all", "addforce", 2 * mu * load, -load, 0.0),
+        )
         session.run(200)
         v1, t1 = session.gather("v", 3)[0, 0], session.lmp.get_thermo("time")
         session.run(200)
@@ -169,8 +195,13 @@ def test_restart_keeps_walls_and_their_springs(tmp_path):
         from granacoustics.engine.session import Session
 
         with Session() as session:
-            session.commands(("read_restart", restart), *pair_commands(law),
-                             ("comm_modify", "vel", "yes"), *integrate_commands(), command)
+            session.commands(
+                ("read_restart", restart),
+                *pair_commands(law),
+                ("comm_modify", "vel", "yes"),
+                *integrate_commands(),
+                command,
+            )
             session.run(0)
             start = wall_state(session, "walls"), springs_by_atom_id(session)
             session.run(500)

@@ -59,12 +59,12 @@ os.environ["OMP_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
+from granacoustics.engine.session import Session  # noqa: E402
+from granacoustics.model.scene import load_scene  # noqa: E402
+from granacoustics.model.walls import SIDES  # noqa: E402
 from granacoustics.runs.biaxial import SERIES, biaxial  # noqa: E402
 from granacoustics.runs.prepare import PACKING, SUMMARY, prepare  # noqa: E402
-from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.storage.series import read_series  # noqa: E402
-from granacoustics.engine.session import Session  # noqa: E402
-from granacoustics.model.walls import SIDES  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 CODES = ("bare", "ours", "liggghts", "yade")
@@ -83,17 +83,17 @@ GOALS = (
 # where each code's physics or masses are not bare LAMMPS's, and why
 DIFFERENCES = {
     "ours": "walls of the biaxial test, not fixed planes: the right one under the pressure p* "
-            "(mass M*/100), the top one moving at the strain rate; the packing compresses slowly.",
+    "(mass M*/100), the top one moving at the strain rate; the packing compresses slowly.",
     "liggghts": "sliding contacts: LIGGGHTS caps the tangential spring at mu F_n and drops the "
-                "tangential dashpot, LAMMPS caps spring plus dashpot. Masses: density column = our "
-                "mass / (pi r^2), which LIGGGHTS in 2D turns back into the mass (equal to rounding); "
-                "inertia m r^2 / 2 (nve/sphere in 2D). Grains start with no tangential history.",
+    "tangential dashpot, LAMMPS caps spring plus dashpot. Masses: density column = our "
+    "mass / (pi r^2), which LIGGGHTS in 2D turns back into the mass (equal to rounding); "
+    "inertia m r^2 / 2 (nve/sphere in 2D). Grains start with no tangential history.",
     "yade": "normal force clipped at zero (the dashpot never pulls); sliding contacts as LIGGGHTS; "
-            "kn, ks, cn, cs of two materials combine in series (grains: 2 x the target); the "
-            "absorbing walls' damping exceeds what series can give, so their contacts present at "
-            "the start get it set by hand and contacts made later have the grains' gamma_n. "
-            "Masses and inertia set per body to ours exactly (utils.sphere would make them 3D). "
-            "Grains start with no tangential history.",
+    "kn, ks, cn, cs of two materials combine in series (grains: 2 x the target); the "
+    "absorbing walls' damping exceeds what series can give, so their contacts present at "
+    "the start get it set by hand and contacts made later have the grains' gamma_n. "
+    "Masses and inertia set per body to ours exactly (utils.sphere would make them 3D). "
+    "Grains start with no tangential history.",
 }
 
 
@@ -123,8 +123,9 @@ class Packing:
     def elastic_energy_scale(self):
         """p^2 A / 2 kn: the elastic energy of the packing, which a blow-up turns into motion."""
         area = (self.walls["right"]["position"] - self.walls["left"]["position"]) * (
-            self.walls["top"]["position"] - self.walls["bottom"]["position"])
-        return self.scene.units.p_star ** 2 * area / (2.0 * self.law.kn)
+            self.walls["top"]["position"] - self.walls["bottom"]["position"]
+        )
+        return self.scene.units.p_star**2 * area / (2.0 * self.law.kn)
 
 
 @dataclass(frozen=True)
@@ -145,9 +146,15 @@ def load_packing(directory):
     with Session() as session:
         session.command("read_restart", directory / PACKING)
         x, v = session.gather("x", 3), session.gather("v", 3)
-        grains = {"x": x[:, 0], "y": x[:, 1], "radius": session.gather("radius")[:, 0],
-                  "mass": session.gather("rmass")[:, 0], "vx": v[:, 0], "vy": v[:, 1],
-                  "omega": session.gather("omega", 3)[:, 2]}
+        grains = {
+            "x": x[:, 0],
+            "y": x[:, 1],
+            "radius": session.gather("radius")[:, 0],
+            "mass": session.gather("rmass")[:, 0],
+            "vx": v[:, 0],
+            "vy": v[:, 1],
+            "omega": session.gather("omega", 3)[:, 2],
+        }
         low, high = session.lmp.extract_box()[:2]
     return Packing(directory, scene, walls, ((low[0], high[0]), (low[1], high[1])), grains)
 
@@ -159,13 +166,27 @@ def write_liggghts_data(path, packing):
     # in 2D LIGGGHTS takes the density per area: m = density pi r^2
     density = g["mass"] / (math.pi * g["radius"] ** 2)
     (xlo, xhi), (ylo, yhi) = packing.box
-    lines = ["granacoustics packing for LIGGGHTS", "", f"{packing.n} atoms", f"{1 + len(SIDES)} atom types",
-             f"{xlo!r} {xhi!r} xlo xhi", f"{ylo!r} {yhi!r} ylo yhi", "-0.5 0.5 zlo zhi", "", "Atoms", ""]
-    lines += [f"{i} 1 {float(2 * r)!r} {float(rho)!r} {float(x)!r} {float(y)!r} 0.0"
-              for i, (r, rho, x, y) in enumerate(zip(g["radius"], density, g["x"], g["y"]), start=1)]
+    lines = [
+        "granacoustics packing for LIGGGHTS",
+        "",
+        f"{packing.n} atoms",
+        f"{1 + len(SIDES)} atom types",
+        f"{xlo!r} {xhi!r} xlo xhi",
+        f"{ylo!r} {yhi!r} ylo yhi",
+        "-0.5 0.5 zlo zhi",
+        "",
+        "Atoms",
+        "",
+    ]
+    lines += [
+        f"{i} 1 {float(2 * r)!r} {float(rho)!r} {float(x)!r} {float(y)!r} 0.0"
+        for i, (r, rho, x, y) in enumerate(zip(g["radius"], density, g["x"], g["y"]), start=1)
+    ]
     lines += ["", "Velocities", ""]
-    lines += [f"{i} {float(vx)!r} {float(vy)!r} 0.0 0.0 0.0 {float(w)!r}"
-              for i, (vx, vy, w) in enumerate(zip(g["vx"], g["vy"], g["omega"]), start=1)]
+    lines += [
+        f"{i} {float(vx)!r} {float(vy)!r} 0.0 0.0 0.0 {float(w)!r}"
+        for i, (vx, vy, w) in enumerate(zip(g["vx"], g["vy"], g["omega"]), start=1)
+    ]
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -190,8 +211,10 @@ def write_liggghts_materials(path, packing):
         "gammat_abs": matrix(law.gamma_t, [law.gamma_t] * len(walls)),
         "coefficientFriction": matrix(law.mu, frictionless),
     }
-    lines = [f"fix m_{name} all property/global {name} peratomtypepair {size} {values}"
-             for name, values in properties.items()]
+    lines = [
+        f"fix m_{name} all property/global {name} peratomtypepair {size} {values}"
+        for name, values in properties.items()
+    ]
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -200,7 +223,11 @@ def write_yade_input(path, packing, warmup, steps):
     spec = {
         "grains": {name: values.tolist() for name, values in packing.grains.items()},
         "law": {"kn": law.kn, "gamman": law.gamma_n, "kt": law.kt, "gammat": law.gamma_t, "mu": law.mu},
-        "walls": packing.walls, "dt": law.timestep, "skin": packing.skin, "warmup": warmup, "steps": steps,
+        "walls": packing.walls,
+        "dt": law.timestep,
+        "skin": packing.skin,
+        "warmup": warmup,
+        "steps": steps,
     }
     Path(path).write_text(json.dumps(spec))
 
@@ -245,11 +272,20 @@ def peers_line(output):
 
 def run_bare(packing, warmup, steps, workdir):
     law = packing.law
-    variables = {"packing": packing.directory.resolve() / PACKING, "kn": law.kn, "gamman": law.gamma_n,
-                 "kt": law.kt, "xgammat": law.xgammat, "mu": law.mu, "dt": law.timestep, "skin": packing.skin,
-                 **wall_vars(packing), "warmup": warmup, "steps": steps}
-    output = run([str(LMP), "-in", str(HERE / "bare.lmp"), "-log", "none", "-nocite", *lammps_vars(variables)],
-                 workdir)
+    variables = {
+        "packing": packing.directory.resolve() / PACKING,
+        "kn": law.kn,
+        "gamman": law.gamma_n,
+        "kt": law.kt,
+        "xgammat": law.xgammat,
+        "mu": law.mu,
+        "dt": law.timestep,
+        "skin": packing.skin,
+        **wall_vars(packing),
+        "warmup": warmup,
+        "steps": steps,
+    }
+    output = run([str(LMP), "-in", str(HERE / "bare.lmp"), "-log", "none", "-nocite", *lammps_vars(variables)], workdir)
     numbers = peers_line(output)
     return Result(loop_time(output, steps), steps, numbers["contacts"] / packing.n, numbers["kinetic"])
 
@@ -259,11 +295,20 @@ def run_liggghts(packing, warmup, steps, workdir):
     data, materials = workdir / "liggghts.data", workdir / "liggghts_materials.in"
     write_liggghts_data(data, packing)
     write_liggghts_materials(materials, packing)
-    variables = {"data": data, "materials": materials, "dt": law.timestep, "skin": packing.skin,
-                 **{side: packing.walls[side]["position"] for side in SIDES}, "warmup": warmup, "steps": steps}
+    variables = {
+        "data": data,
+        "materials": materials,
+        "dt": law.timestep,
+        "skin": packing.skin,
+        **{side: packing.walls[side]["position"] for side in SIDES},
+        "warmup": warmup,
+        "steps": steps,
+    }
     # LIGGGHTS's errors die in its stdout buffer on MPI_Abort: line buffering keeps them
-    output = run(["stdbuf", "-oL", "liggghts", "-in", str(HERE / "liggghts.in"), "-log", "none",
-                  *lammps_vars(variables)], workdir)
+    output = run(
+        ["stdbuf", "-oL", "liggghts", "-in", str(HERE / "liggghts.in"), "-log", "none", *lammps_vars(variables)],
+        workdir,
+    )
     numbers = peers_line(output)
     return Result(loop_time(output, steps), steps, numbers["contacts"] / packing.n, numbers["kinetic"])
 
@@ -282,8 +327,9 @@ def run_ours(packing, warmup, steps, workdir):
     run_dir = workdir / "ours"
     shutil.rmtree(run_dir, ignore_errors=True)
     start = time.perf_counter()
-    biaxial(scene, packing.directory, run_dir, quiet=True,
-            max_strain=steps * scene.law.timestep * scene.biaxial.strain_rate)
+    biaxial(
+        scene, packing.directory, run_dir, quiet=True, max_strain=steps * scene.law.timestep * scene.biaxial.strain_rate
+    )
     seconds = time.perf_counter() - start
     series = read_series(run_dir / SERIES)[0]
     done = int(series["step"][-1] - series["step"][0])
@@ -311,11 +357,14 @@ def measure(packing, codes, warmup, steps, repeats, workdir):
     """{code: [Result of each round]}, the codes in a rotating order."""
     rounds = {code: [] for code in codes}
     for k in range(repeats):
-        order = codes[k % len(codes):] + codes[:k % len(codes)]
+        order = codes[k % len(codes) :] + codes[: k % len(codes)]
         for code in order:
             rounds[code].append(RUNNERS[code](packing, warmup, steps, workdir))
-            print(f"  round {k + 1}: {code} {1e9 * rounds[code][-1].seconds_per_step / packing.n:.0f} ns "
-                  "per particle-step", flush=True)
+            print(
+                f"  round {k + 1}: {code} {1e9 * rounds[code][-1].seconds_per_step / packing.n:.0f} ns "
+                "per particle-step",
+                flush=True,
+            )
     return rounds
 
 
@@ -341,20 +390,29 @@ def summarize(packing, rounds):
     for slow, fast, sense, bound in GOALS:
         if slow in rounds and fast in rounds:
             value = ratio(rounds, slow, fast)
-            goals.append({"goal": f"{slow} / {fast} {sense} {bound}", "value": value,
-                          "met": value <= bound if sense == "<=" else value >= bound})
+            goals.append(
+                {
+                    "goal": f"{slow} / {fast} {sense} {bound}",
+                    "value": value,
+                    "met": value <= bound if sense == "<=" else value >= bound,
+                }
+            )
     return table, goals
 
 
 def print_table(packing, table, goals, check):
     rounds = len(next(iter(table.values()))["rounds_ns_per_particle_step"])
     print(f"\n{packing.n} grains, one core, medians of {rounds} rounds; z: grain-grain contacts per grain")
-    print(f"{'code':9s} {'ns/particle-step':>17s} {'x bare':>7s} {'z (check)':>10s} {'z (end)':>8s} "
-          f"{'E_kin (end)':>12s}  expected")
+    print(
+        f"{'code':9s} {'ns/particle-step':>17s} {'x bare':>7s} {'z (check)':>10s} {'z (end)':>8s} "
+        f"{'E_kin (end)':>12s}  expected"
+    )
     for code, row in table.items():
-        print(f"{code:9s} {row['ns_per_particle_step']:17.0f} {row['ratio_to_bare']:7.2f} "
-              f"{check[code].coordination:10.3f} "
-              f"{row['coordination']:8.3f} {row['kinetic']:12.3g}  {EXPECTED.get(code, '')}")
+        print(
+            f"{code:9s} {row['ns_per_particle_step']:17.0f} {row['ratio_to_bare']:7.2f} "
+            f"{check[code].coordination:10.3f} "
+            f"{row['coordination']:8.3f} {row['kinetic']:12.3g}  {EXPECTED.get(code, '')}"
+        )
     print("\ngoals (issue 7):")
     for goal in goals:
         print(f"  {goal['goal']:24s} {goal['value']:.2f}  {'met' if goal['met'] else 'NOT met'}")
@@ -415,12 +473,26 @@ def main():
     table, goals = summarize(packing, rounds)
     print_table(packing, table, goals, check)
     if args.out:
-        args.out.write_text(json.dumps({
-            "grains": packing.n, "packing": str(args.packing), "steps": steps, "warmup": args.warmup,
-            "repeats": args.repeats, "load_average_at_start": load, "load_average_at_end": os.getloadavg()[0],
-            "versions": versions(codes), "check": {code: vars(r) for code, r in check.items()},
-            "results": table, "goals": goals, "expected": EXPECTED, "differences": DIFFERENCES,
-        }, indent=1))
+        args.out.write_text(
+            json.dumps(
+                {
+                    "grains": packing.n,
+                    "packing": str(args.packing),
+                    "steps": steps,
+                    "warmup": args.warmup,
+                    "repeats": args.repeats,
+                    "load_average_at_start": load,
+                    "load_average_at_end": os.getloadavg()[0],
+                    "versions": versions(codes),
+                    "check": {code: vars(r) for code, r in check.items()},
+                    "results": table,
+                    "goals": goals,
+                    "expected": EXPECTED,
+                    "differences": DIFFERENCES,
+                },
+                indent=1,
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -19,9 +19,17 @@ import time
 from yade import O, utils
 from yade.minieigenHP import Vector3
 from yade.wrapper import (
-    Bo1_Sphere_Aabb, Bo1_Wall_Aabb, ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
-    InsertionSortCollider, InteractionLoop, Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
-    NewtonIntegrator, ViscElMat,
+    Bo1_Sphere_Aabb,
+    Bo1_Wall_Aabb,
+    ForceResetter,
+    Ig2_Sphere_Sphere_ScGeom,
+    Ig2_Wall_Sphere_ScGeom,
+    InsertionSortCollider,
+    InteractionLoop,
+    Ip2_ViscElMat_ViscElMat_ViscElPhys,
+    Law2_ScGeom_ViscElPhys_Basic,
+    NewtonIntegrator,
+    ViscElMat,
 )
 
 AXES = {"left": 0, "right": 0, "bottom": 1, "top": 1}
@@ -36,9 +44,16 @@ def series_partner(target, own):
 def add_grains(grains, law):
     """Disks of the given masses and inertia, free in x, y and the rotation about z."""
     # each grain material value twice the target: two equal materials in series give the target
-    material = O.materials.append(ViscElMat(
-        kn=2 * law["kn"], ks=2 * law["kt"], cn=2 * law["gamman"], cs=2 * law["gammat"],
-        frictionAngle=math.atan(law["mu"]), density=1.0))
+    material = O.materials.append(
+        ViscElMat(
+            kn=2 * law["kn"],
+            ks=2 * law["kt"],
+            cn=2 * law["gamman"],
+            cs=2 * law["gammat"],
+            frictionAngle=math.atan(law["mu"]),
+            density=1.0,
+        )
+    )
     ids = []
     for x, y, r, m, vx, vy, w in zip(*(grains[k] for k in ("x", "y", "radius", "mass", "vx", "vy", "omega"))):
         body = utils.sphere(Vector3(x, y, 0.0), r, material=material)
@@ -64,9 +79,15 @@ def add_walls(walls, law):
         if kn is None:
             raise ValueError(f"{side} wall: kn {wall['kn']} >= 2 kn of the grains, which series cannot give")
         cn = series_partner(wall["gamman"], 2 * law["gamman"])
-        material = O.materials.append(ViscElMat(
-            kn=kn, ks=2 * law["kt"],
-            cn=2 * law["gamman"] if cn is None else cn, cs=2 * law["gammat"], frictionAngle=0.0))
+        material = O.materials.append(
+            ViscElMat(
+                kn=kn,
+                ks=2 * law["kt"],
+                cn=2 * law["gamman"] if cn is None else cn,
+                cs=2 * law["gammat"],
+                frictionAngle=0.0,
+            )
+        )
         wall_id = O.bodies.append(utils.wall(wall["position"], AXES[side], material=material))
         added.append((wall_id, AXES[side], wall["gamman"] if cn is None else None))
     return added
@@ -122,7 +143,15 @@ if spec["warmup"]:
 start = time.perf_counter()
 O.run(spec["steps"], True)
 seconds = time.perf_counter() - start
-print("PEERS " + json.dumps({
-    "seconds": seconds, "steps": spec["steps"], "contacts": grain_contacts(len(grain_ids)),
-    "kinetic": kinetic_energy(grain_ids),
-}), flush=True)
+print(
+    "PEERS "
+    + json.dumps(
+        {
+            "seconds": seconds,
+            "steps": spec["steps"],
+            "contacts": grain_contacts(len(grain_ids)),
+            "kinetic": kinetic_energy(grain_ids),
+        }
+    ),
+    flush=True,
+)

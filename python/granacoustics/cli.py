@@ -62,8 +62,14 @@ def _overrides(args):
     overrides = {}
     if getattr(args, "grains", None) is not None:
         overrides["grains"] = {"n_grains": args.grains}
-    biaxial = {k: v for k, v in (("strain_rate", getattr(args, "strain_rate", None)),
-                                  ("max_strain", getattr(args, "max_strain", None))) if v is not None}
+    biaxial = {
+        k: v
+        for k, v in (
+            ("strain_rate", getattr(args, "strain_rate", None)),
+            ("max_strain", getattr(args, "max_strain", None)),
+        )
+        if v is not None
+    }
     if biaxial:
         overrides["biaxial"] = biaxial
     return overrides
@@ -112,9 +118,19 @@ def _replay(args):
     from .runs.replay import replay
 
     signal = Signal(args.signal, args.amplitude, width=args.width)
-    out = replay(args.run_dir, signal, duration=args.duration, out=args.out, checkpoint=args.checkpoint,
-                 strain=args.strain, state=args.state, record_interval=args.record_interval,
-                 sliding_interval=args.sliding_interval, precision=args.precision, mu=args.mu)
+    out = replay(
+        args.run_dir,
+        signal,
+        duration=args.duration,
+        out=args.out,
+        checkpoint=args.checkpoint,
+        strain=args.strain,
+        state=args.state,
+        record_interval=args.record_interval,
+        sliding_interval=args.sliding_interval,
+        precision=args.precision,
+        mu=args.mu,
+    )
     if _first_rank():
         print(out)
     return 0
@@ -123,9 +139,18 @@ def _replay(args):
 def _state(args):
     from .runs.states import make_state
 
-    state = make_state(args.run_dir, args.name, checkpoint=args.checkpoint, strain=args.strain, gamma=args.gamma,
-                       add_strain=args.add_strain, stop_time=args.stop_time, radiate=args.radiate, mu=args.mu,
-                       state=args.state)
+    state = make_state(
+        args.run_dir,
+        args.name,
+        checkpoint=args.checkpoint,
+        strain=args.strain,
+        gamma=args.gamma,
+        add_strain=args.add_strain,
+        stop_time=args.stop_time,
+        radiate=args.radiate,
+        mu=args.mu,
+        state=args.state,
+    )
     if _first_rank():
         print(json.dumps(state, indent=1))
     return 0
@@ -135,11 +160,23 @@ def _sweep(args):
     from .runs.sweep import sweep
 
     amplitudes = [float(a) for a in args.amplitudes.split(",") if a]
-    paths = sweep(args.run_dir, amplitudes, args.out, kind=args.signal, workers=args.workers, groups=args.groups,
-                  signal_options={"width": args.width}, checkpoint=args.checkpoint, strain=args.strain,
-                  state=args.state, duration=args.duration, record_interval=args.record_interval,
-                  sliding_interval=args.sliding_interval,
-                  precision=args.precision, mu=args.mu)
+    paths = sweep(
+        args.run_dir,
+        amplitudes,
+        args.out,
+        kind=args.signal,
+        workers=args.workers,
+        groups=args.groups,
+        signal_options={"width": args.width},
+        checkpoint=args.checkpoint,
+        strain=args.strain,
+        state=args.state,
+        duration=args.duration,
+        record_interval=args.record_interval,
+        sliding_interval=args.sliding_interval,
+        precision=args.precision,
+        mu=args.mu,
+    )
     if _first_rank():
         print("\n".join(str(p) for p in paths))
     return 0

@@ -8,10 +8,17 @@ package's plugin entry point, which must not import lammps again."""
 from .._lazy import lazy_exports
 
 _EXPORTS = {
-    "Session": ".session", "Expression": ".session", "token": ".session",
-    "plugin_path": ".plugin", "deck_path": ".decks",
-    "pair_commands": ".contact", "stock_pair_commands": ".contact",
-    "Wall": ".walls", "wall_fix_command": ".walls", "wall_index": ".walls", "wall_state": ".walls",
+    "Session": ".session",
+    "Expression": ".session",
+    "token": ".session",
+    "plugin_path": ".plugin",
+    "deck_path": ".decks",
+    "pair_commands": ".contact",
+    "stock_pair_commands": ".contact",
+    "Wall": ".walls",
+    "wall_fix_command": ".walls",
+    "wall_index": ".walls",
+    "wall_state": ".walls",
     "lammps_timing": ".profiling",
 }
 __all__ = list(_EXPORTS)

@@ -29,8 +29,20 @@ def pair_commands(law: ContactLaw):
     """newton, pair_style and pair_coeff for grain-grain contacts, as token tuples for Session.commands."""
     return (
         ("newton", "off", "on"),
-        ("pair_style", "gran/hooke/disk", "kn", law.kn, "gamman", law.gamma_n, "kt", law.kt,
-         "gammat", law.gamma_t, "mu", law.mu),
+        (
+            "pair_style",
+            "gran/hooke/disk",
+            "kn",
+            law.kn,
+            "gamman",
+            law.gamma_n,
+            "kt",
+            law.kt,
+            "gammat",
+            law.gamma_t,
+            "mu",
+            law.mu,
+        ),
         ("pair_coeff", "*", "*"),
     )
 
@@ -40,9 +52,18 @@ def stock_pair_commands(law: ContactLaw):
     return (
         ("pair_style", "granular"),
         (
-            "pair_coeff", "*", "*",
-            "hooke", law.kn, law.gamma_n,
-            "tangential", "linear_history", law.kt, law.xgammat, law.mu,
-            "damping", "velocity",
+            "pair_coeff",
+            "*",
+            "*",
+            "hooke",
+            law.kn,
+            law.gamma_n,
+            "tangential",
+            "linear_history",
+            law.kt,
+            law.xgammat,
+            law.mu,
+            "damping",
+            "velocity",
         ),
     )

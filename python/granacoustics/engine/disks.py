@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..model.units import ContactLaw
 from .contact import pair_commands
 from .session import Session
-from ..model.units import ContactLaw
 
 
 def _exact(value):
@@ -45,17 +45,13 @@ def write_data(path, box, positions, diameters, velocities=None, omegas=None, ty
     ]
     # the density column is overwritten by `set ... density/disc`
     lines += [
-        f"{i} {t} {_exact(d)} 1 {_exact(x)} {_exact(y)} 0"
-        for i, t, d, (x, y) in zip(ids, types, diameters, positions)
+        f"{i} {t} {_exact(d)} 1 {_exact(x)} {_exact(y)} 0" for i, t, d, (x, y) in zip(ids, types, diameters, positions)
     ]
     if velocities is not None or omegas is not None:
         v = np.zeros((n, 2)) if velocities is None else np.asarray(velocities, dtype=float)
         w = np.zeros(n) if omegas is None else np.asarray(omegas, dtype=float)
         lines += ["", "Velocities", ""]
-        lines += [
-            f"{i} {_exact(vx)} {_exact(vy)} 0 0 0 {_exact(wz)}"
-            for i, (vx, vy), wz in zip(ids, v, w)
-        ]
+        lines += [f"{i} {_exact(vx)} {_exact(vy)} 0 0 0 {_exact(wz)}" for i, (vx, vy), wz in zip(ids, v, w)]
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -93,8 +89,7 @@ def integrate_commands(group="all", rotation=True, disc=True):
 
 
 @contextmanager
-def disk_scene(positions, diameters, box, law, periodic=(True, True), velocities=None, omegas=None,
-               binned=True):
+def disk_scene(positions, diameters, box, law, periodic=(True, True), velocities=None, omegas=None, binned=True):
     """A Session holding the given disks with the contact law, not yet integrated."""
     with tempfile.TemporaryDirectory(prefix="granacoustics-") as tmp:
         data = Path(tmp) / "disks.data"

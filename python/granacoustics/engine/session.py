@@ -12,15 +12,21 @@ import numbers
 import re
 from pathlib import Path
 
-# lammps.core needs libmpi.so.12 loaded first (SPEC section 4); mpi4py loads the
-# mpich wheel's library, which is also what lammps links to
-from mpi4py import MPI
-
 import lammps  # noqa: E402
 import numpy as np  # noqa: E402
 from lammps import (  # noqa: E402
-    LMP_SIZE_COLS, LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR,
+    LMP_SIZE_COLS,
+    LMP_STYLE_ATOM,
+    LMP_STYLE_GLOBAL,
+    LMP_STYLE_LOCAL,
+    LMP_TYPE_ARRAY,
+    LMP_TYPE_SCALAR,
+    LMP_TYPE_VECTOR,
 )
+
+# lammps.core needs libmpi.so.12 loaded first (SPEC section 4); mpi4py loads the
+# mpich wheel's library, which is also what lammps links to
+from mpi4py import MPI
 
 from ..errors import LammpsError, PluginError  # noqa: E402
 from .plugin import plugin_path  # noqa: E402
@@ -37,9 +43,14 @@ class Expression(str):
     """A LAMMPS variable expression, e.g. Expression("1.0+(step==50)*2.0"): no
     spaces, no $ or # or quotes, so LAMMPS reads it as one word and expands nothing."""
 
+
 PLUGIN_STYLES = (
-    ("fix", "sliding/contacts"), ("fix", "wall/biaxial"), ("fix", "rolling/resistance"), ("fix", "record/velocities"),
-    ("fix", "record/scalars"), ("pair", "gran/hooke/disk"),
+    ("fix", "sliding/contacts"),
+    ("fix", "wall/biaxial"),
+    ("fix", "rolling/resistance"),
+    ("fix", "record/velocities"),
+    ("fix", "record/scalars"),
+    ("pair", "gran/hooke/disk"),
 )
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
@@ -61,20 +72,19 @@ def token(value):
         return repr(value)  # round-trips exactly
     if isinstance(value, Expression):
         if not _EXPRESSION.match(value) or value.endswith("&"):
-            raise ValueError(f"LAMMPS expression {str(value)!r}: may only hold letters, digits and _ . + - * / ^ ( ) < > = ! & | , [ ]")
+            raise ValueError(
+                f"LAMMPS expression {str(value)!r}: may only hold letters, digits and "
+                "_ . + - * / ^ ( ) < > = ! & | , [ ]"
+            )
         return str(value)
     if isinstance(value, Path):
         text = str(value)
         if not _PATH.match(text):
-            raise ValueError(
-                f"LAMMPS path {text!r}: may only hold letters, digits and _ . : / + - = , @"
-            )
+            raise ValueError(f"LAMMPS path {text!r}: may only hold letters, digits and _ . : / + - = , @")
         return text
     if isinstance(value, str):
         if not _WORD.match(value):
-            raise ValueError(
-                f"LAMMPS word {value!r}: may only hold letters, digits and _ . : / * + - [ ] = , @"
-            )
+            raise ValueError(f"LAMMPS word {value!r}: may only hold letters, digits and _ . : / * + - [ ] = , @")
         return value
     raise TypeError(f"LAMMPS token {value!r}: must be a number, a word or a pathlib.Path")
 

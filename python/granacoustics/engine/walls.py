@@ -59,8 +59,11 @@ class Wall:
             check_number(f"{self.side} mass", self.mass, low=0.0, low_open=True)
 
     def tokens(self):
-        motion = {"fixed": ("fixed",), "velocity": ("velocity", self.value),
-                  "pressure": ("pressure", self.value, "mass", self.mass)}[self.motion]
+        motion = {
+            "fixed": ("fixed",),
+            "velocity": ("velocity", self.value),
+            "pressure": ("pressure", self.value, "mass", self.mass),
+        }[self.motion]
         contact = ("kn", self.kn, "gamman", self.gamman)
         if self.mu > 0.0:
             contact += ("mu", self.mu, "kt", self.kt, "gammat", self.gammat)

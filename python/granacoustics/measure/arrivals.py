@@ -4,7 +4,6 @@ them (paper Sec. 2.3, 4.1): arrays in, arrays out."""
 import numpy as np
 
 from ..errors import ParameterError
-
 from ..model.params import check_count, check_number
 from .signals import peak_times
 
@@ -14,8 +13,9 @@ def _record(times, signals, name, samples):
     times = np.asarray(times, dtype=float)
     signals = np.asarray(signals, dtype=float)
     if signals.ndim != 2 or times.shape != (signals.shape[0],) or len(times) < samples:
-        raise ParameterError(f"{name} has shape {signals.shape} and times {times.shape}: "
-                             f"must be (T, N) and (T,) with T >= {samples}")
+        raise ParameterError(
+            f"{name} has shape {signals.shape} and times {times.shape}: must be (T, N) and (T,) with T >= {samples}"
+        )
     return times, signals
 
 

@@ -6,7 +6,6 @@ import math
 import numpy as np
 
 from ..errors import ParameterError
-
 from ..model.params import check_count, check_number
 
 
@@ -25,8 +24,9 @@ def sliding_mask(normal_force, tangential_force, mu, tolerance=1e-9):
     so both count the same contacts). With mu = 0 nothing slides (no friction)."""
     mu = check_number("mu", mu, low=0.0)
     tolerance = check_number("tolerance", tolerance, low=0.0, high=1.0, high_open=True)
-    f_n, f_t = np.broadcast_arrays(np.abs(np.asarray(normal_force, dtype=float)),
-                                   np.abs(np.asarray(tangential_force, dtype=float)))
+    f_n, f_t = np.broadcast_arrays(
+        np.abs(np.asarray(normal_force, dtype=float)), np.abs(np.asarray(tangential_force, dtype=float))
+    )
     return (f_t >= mu * f_n * (1.0 - tolerance)) & (mu > 0.0)
 
 

@@ -10,12 +10,10 @@ vibrations the contact feels.
 import numpy as np
 
 from ..errors import ParameterError
-
 from ..model.params import check_count, check_number
 
 
-def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=(50, 60), pulse_factor=10.0,
-               seed=1):
+def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=(50, 60), pulse_factor=10.0, seed=1):
     """Fraction of walkers at the fence after each step (Fig. 6).
 
     Walkers start at x = 0. The step taken at time t (from t to t + 1) is drawn

@@ -4,7 +4,6 @@ the losses of Table 2 and the anisotropy of Eq. 12 (paper Sec. 4.2, 4.4, 5.1).""
 import numpy as np
 
 from ..errors import ParameterError
-
 from ..model.params import check_count, check_number
 
 
@@ -58,8 +57,10 @@ def pulse_speed(x, arrival_times, strips, rank=3, x_range=None, v_a=1.0):
     v_a = check_number("v_a", v_a, low=0.0, low_open=True)
     centres, times = strip_arrivals(x, arrival_times, strips, rank, x_range)
     if len(centres) < 3:
-        raise ParameterError(f"{len(centres)} strips hold at least rank = {rank} timed grains: must be >= 3 "
-                             "for a fit with an uncertainty")
+        raise ParameterError(
+            f"{len(centres)} strips hold at least rank = {rank} timed grains: must be >= 3 "
+            "for a fit with an uncertainty"
+        )
     (slope, _), cov = np.polyfit(centres, times, 1, cov=True)
     return float(1.0 / abs(slope) / v_a), float(np.sqrt(cov[0, 0]) / slope**2 / v_a)
 
@@ -74,8 +75,10 @@ def centre_front_speeds(positions, arrival_times, band, strips, rank=3):
     source = positions[np.nanargmin(arrival_times)]
     distance_x, distance_y = np.abs(positions - source).T
     along_x, along_y = distance_y < band, distance_x < band
-    return (pulse_speed(distance_x[along_x], arrival_times[along_x], strips, rank),
-            pulse_speed(distance_y[along_y], arrival_times[along_y], strips, rank))
+    return (
+        pulse_speed(distance_x[along_x], arrival_times[along_x], strips, rank),
+        pulse_speed(distance_y[along_y], arrival_times[along_y], strips, rank),
+    )
 
 
 def speed_losses(undeformed, non_sliding, static, deforming):
@@ -86,7 +89,8 @@ def speed_losses(undeformed, non_sliding, static, deforming):
     The three processes add up to the total.
     """
     c0, non_sliding, static, deforming = np.broadcast_arrays(
-        *(np.asarray(c, dtype=float) for c in (undeformed, non_sliding, static, deforming)))
+        *(np.asarray(c, dtype=float) for c in (undeformed, non_sliding, static, deforming))
+    )
     if not np.all(c0 > 0.0):
         raise ParameterError(f"undeformed = {undeformed!r}: must be > 0")
     return {

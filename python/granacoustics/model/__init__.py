@@ -8,8 +8,19 @@ from .units import ContactLaw, PaperUnits, acoustic_speed, acoustic_time, contac
 from .walls import SIDES, absorbing_wall
 
 __all__ = [
-    "ContactParameters", "GrainParameters", "check_count", "check_number",
-    "Scene", "load_scene", "save_scene", "scene_from_dict",
-    "ContactLaw", "PaperUnits", "acoustic_speed", "acoustic_time", "contact_law",
-    "SIDES", "absorbing_wall",
+    "ContactParameters",
+    "GrainParameters",
+    "check_count",
+    "check_number",
+    "Scene",
+    "load_scene",
+    "save_scene",
+    "scene_from_dict",
+    "ContactLaw",
+    "PaperUnits",
+    "acoustic_speed",
+    "acoustic_time",
+    "contact_law",
+    "SIDES",
+    "absorbing_wall",
 ]

@@ -12,7 +12,6 @@ from functools import cached_property
 from pathlib import Path
 
 from ..errors import ParameterError
-
 from .params import ContactParameters, GrainParameters, check_number
 from .units import PaperUnits, acoustic_speed, acoustic_time, contact_law, disk_masses, grain_diameters
 from .walls import ABSORBING_RULES, SIDES, absorbing_wall
@@ -114,7 +113,7 @@ class Scene:
     units: PaperUnits = field(default_factory=PaperUnits)
 
     def __post_init__(self):
-        self.law  # the timestep against the stability limit, now
+        _ = self.law  # the timestep against the stability limit, now
 
     # derived once: a frozen scene does not change (cached_property writes __dict__ directly)
     @cached_property

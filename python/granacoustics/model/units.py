@@ -11,7 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
-
 from .params import ContactParameters, GrainParameters, check_number
 
 
@@ -128,8 +127,10 @@ def lattice_frequency(kn, kt, m, samples=48):
             # contact displacements (neighbour minus this disk) as linear forms on (u_x, u_y, R theta)
             normal = (shift - 1.0) * np.array([sign * n[0], sign * n[1], 0.0])
             tangential = np.column_stack([(shift - 1.0) * -sign * n[1], (shift - 1.0) * sign * n[0], -(1.0 + shift)])
-            hessian += 0.5 * (kn * normal.conj()[:, :, None] * normal[:, None, :]
-                              + kt * tangential.conj()[:, :, None] * tangential[:, None, :])
+            hessian += 0.5 * (
+                kn * normal.conj()[:, :, None] * normal[:, None, :]
+                + kt * tangential.conj()[:, :, None] * tangential[:, None, :]
+            )
     scale = 1.0 / np.sqrt(np.array([m, m, 0.5 * m]))  # R theta has inertia I / R^2 = m / 2
     return math.sqrt(np.linalg.eigvalsh(scale[:, None] * hessian * scale[None, :]).max())
 

@@ -18,7 +18,7 @@ def amplitude_label(p_a):
     if p_a == 0:
         return "0"
     exponent = int(np.floor(np.log10(abs(p_a)) + 1e-12))
-    mantissa = p_a / 10.0 ** exponent
+    mantissa = p_a / 10.0**exponent
     if np.isclose(abs(mantissa), 1.0):
         return f"{'-' if p_a < 0 else ''}10^{{{exponent}}}"
     return rf"{mantissa:g} \times 10^{{{exponent}}}"
@@ -28,12 +28,19 @@ def grain_map_figure(panels, title, passes):
     """Figs. 2 and 8: every grain drawn at its place, its grey level from its arrival
     time (Eq. 2, `passes` white-to-black passes); grains the signal never reached in
     red. panels: {label: (positions, diameters, grey)}."""
-    fig, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 4.0), layout="constrained",
-                             squeeze=False)
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 4.0), layout="constrained", squeeze=False)
     greys = plt.get_cmap("Greys").with_extremes(bad="tab:red")
     for ax, (label, (positions, diameters, grey)) in zip(axes[0], panels.items()):
-        disks = EllipseCollection(diameters, diameters, 0.0, units="xy", offsets=positions,
-                                  offset_transform=ax.transData, cmap=greys, edgecolors="none")
+        disks = EllipseCollection(
+            diameters,
+            diameters,
+            0.0,
+            units="xy",
+            offsets=positions,
+            offset_transform=ax.transData,
+            cmap=greys,
+            edgecolors="none",
+        )
         disks.set_array(np.ma.masked_invalid(grey))
         disks.set_clim(0.0, 1.0)
         ax.add_collection(disks)
@@ -54,8 +61,15 @@ def perturbed_velocity_figure(columns, title):
     """Fig. 7: v_x of the perturbed velocity against time for a few grains.
     columns: {label: (times, {row label: v_x / v_a})}; one scale for all panels."""
     rows = list(next(iter(columns.values()))[1])
-    fig, axes = plt.subplots(len(rows), len(columns), sharex=True, sharey=True, squeeze=False,
-                             figsize=(3.2 * len(columns), 1.7 * len(rows)), layout="constrained")
+    fig, axes = plt.subplots(
+        len(rows),
+        len(columns),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
+        figsize=(3.2 * len(columns), 1.7 * len(rows)),
+        layout="constrained",
+    )
     for j, (label, (times, series)) in enumerate(columns.items()):
         axes[0, j].set_title(label, fontsize=10)
         for i, row in enumerate(rows):
@@ -72,8 +86,9 @@ def arrival_strips_figure(panels, title):
     """Fig. 9: above, every grain's arrival time against x; below, the third smallest
     arrival time of each vertical strip and the fit whose slope gives the speed.
     panels: {label: (x, arrivals, strip_x, strip_t, speed)}, speed in v_a."""
-    fig, axes = plt.subplots(2, len(panels), sharex=True, squeeze=False, figsize=(3.6 * len(panels), 5),
-                             layout="constrained")
+    fig, axes = plt.subplots(
+        2, len(panels), sharex=True, squeeze=False, figsize=(3.6 * len(panels), 5), layout="constrained"
+    )
     for j, (label, (x, arrivals, strip_x, strip_t, speed)) in enumerate(panels.items()):
         axes[0, j].plot(x, arrivals, ".", ms=1.5, color="k")
         axes[0, j].set_title(label, fontsize=10)
@@ -96,8 +111,19 @@ def speed_figure(curves, title, ylabel=r"pulse speed $c$ ($v_a$)"):
         for sign, fill in ((1, colour), (-1, "none")):
             amplitudes = sorted(a for a in speeds if np.sign(a) == sign)
             c, error = np.array([speeds[a] for a in amplitudes]).reshape(-1, 2).T
-            ax.errorbar(np.abs(amplitudes), c, yerr=error, color=colour, marker=marker, mfc=fill, ms=5, lw=0.8,
-                        ls="-" if sign > 0 else "--", capsize=2, label=label if sign > 0 else None)
+            ax.errorbar(
+                np.abs(amplitudes),
+                c,
+                yerr=error,
+                color=colour,
+                marker=marker,
+                mfc=fill,
+                ms=5,
+                lw=0.8,
+                ls="-" if sign > 0 else "--",
+                capsize=2,
+                label=label if sign > 0 else None,
+            )
     ax.set_xscale("log")
     ax.set_xlabel(r"$|p_a|$ (filled, solid: $p_a > 0$; open, dashed: $p_a < 0$)")
     ax.set_ylabel(ylabel)

@@ -7,20 +7,19 @@ from pathlib import Path
 
 import numpy as np
 
-from . import acoustic_plots
-from . import plots
-from .acoustic_plots import amplitude_label
 from ..measure.arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
-from ..runs.biaxial import SERIES
 from ..measure.fabric import contact_angles, orientation_histogram, sliding_mask
-from ..runs.network import contact_network
 from ..measure.random_walk import fence_walk
-from ..storage.recording import perturbed_velocity, read_recording
-from ..model.scene import load_scene
-from ..storage.series import read_series
 from ..measure.speeds import strip_arrivals, strips_across
-from ..runs.states import INITIAL
+from ..model.scene import load_scene
 from ..model.units import acoustic_speed
+from ..runs.biaxial import SERIES
+from ..runs.network import contact_network
+from ..runs.states import INITIAL
+from ..storage.recording import perturbed_velocity, read_recording
+from ..storage.series import read_series
+from . import acoustic_plots, plots
+from .acoustic_plots import amplitude_label
 
 MEASUREMENTS = "measurements.json"
 PLAN = "plan.json"
@@ -51,15 +50,20 @@ def _perturbation(out, mode, name, amplitude):
     reference, attributes = _recording(files[0.0])
     data, _ = _recording(files[amplitude])
     scene = _scene(out)
-    return (reference["time"] / attributes["t_a"],
-            perturbed_velocity(data, reference) / acoustic_speed(scene.law.kn, scene.units), reference)
+    return (
+        reference["time"] / attributes["t_a"],
+        perturbed_velocity(data, reference) / acoustic_speed(scene.law.kn, scene.units),
+        reference,
+    )
 
 
 def speeds(out):
     """{mode: {sweep: {p_a: (c / v_a, error)}}} of measurements.json."""
     data = json.loads((Path(out) / MEASUREMENTS).read_text())
-    return {mode: {name: {float(a): tuple(v) for a, v in values.items()} for name, values in by_name.items()}
-            for mode, by_name in data.items()}
+    return {
+        mode: {name: {float(a): tuple(v) for a, v in values.items()} for name, values in by_name.items()}
+        for mode, by_name in data.items()
+    }
 
 
 def _series(out, mode):
@@ -74,12 +78,18 @@ def fig2(out):
     plan = _plan(out)
     passes = 4  # J, the paper's
     panels = {}
-    for label, mode, name in (("initial condition", "compression", "centre_undeformed"),
-                              ("compression", "compression", "centre"), ("extension", "extension", "centre")):
+    for label, mode, name in (
+        ("initial condition", "compression", "centre_undeformed"),
+        ("compression", "compression", "centre"),
+        ("extension", "extension", "centre"),
+    ):
         times, v, reference = _perturbation(out, mode, name, plan["radius_change"])
         arrivals = centre_arrival_times(times, v)
-        panels[label] = (reference["initial_positions"], reference["diameters"],
-                         grey_levels(arrivals, times[-1], passes))
+        panels[label] = (
+            reference["initial_positions"],
+            reference["diameters"],
+            grey_levels(arrivals, times[-1], passes),
+        )
     return acoustic_plots.grain_map_figure(panels, "a perturbation from the centre (Fig. 2)", passes)
 
 
@@ -102,8 +112,9 @@ def fig5(out):
 def fig6(out):
     options = {"pulse": (50, 60), **_plan(out)["fence_walk"]}
     steps, fraction = fence_walk(**options)
-    return acoustic_plots.random_walk_figure(steps, fraction, options["pulse"],
-                                             "biased random walk with a fence (Fig. 6)")
+    return acoustic_plots.random_walk_figure(
+        steps, fraction, options["pulse"], "biased random walk with a fence (Fig. 6)"
+    )
 
 
 def fig7(out):
@@ -114,9 +125,11 @@ def fig7(out):
         x, y = reference["initial_positions"].T
         middle = np.abs(y - np.median(y)) < 0.1 * np.ptp(y)  # a band at mid-height
         band = np.flatnonzero(middle)
-        picks = {"near the right wall": band[np.argmax(x[band])],
-                 "centre": band[np.argmin(np.abs(x[band] - np.median(x)))],
-                 "near the left wall": band[np.argmin(x[band])]}
+        picks = {
+            "near the right wall": band[np.argmax(x[band])],
+            "centre": band[np.argmin(np.abs(x[band] - np.median(x)))],
+            "near the left wall": band[np.argmin(x[band])],
+        }
         columns[label] = (times, {row: v[:, k, 0] for row, k in picks.items()})
     title = f"perturbed velocity, $p_a = {amplitude_label(p_a)}$ (Fig. 7)"
     return acoustic_plots.perturbed_velocity_figure(columns, title)
@@ -133,8 +146,11 @@ def fig8(out):
     panels = {}
     for label, name in (("undeformed", "undeformed"), ("deforming, 1 %", "deforming"), ("stopped, 1 %", "static")):
         times, arrivals, reference = _pulse_arrivals(out, "compression", name, p_a)
-        panels[label] = (reference["initial_positions"], reference["diameters"],
-                         grey_levels(arrivals, times[-1], passes))
+        panels[label] = (
+            reference["initial_positions"],
+            reference["diameters"],
+            grey_levels(arrivals, times[-1], passes),
+        )
     return acoustic_plots.grain_map_figure(panels, f"pulse arrival, $p_a = {amplitude_label(p_a)}$ (Fig. 8)", passes)
 
 
@@ -145,8 +161,9 @@ def fig9(out):
     for label, name in (("undeformed", "undeformed"), ("deforming, 1 %", "deforming")):
         _, arrivals, reference = _pulse_arrivals(out, "compression", name, p_a)
         x = reference["initial_positions"][:, 0]
-        strip_x, strip_t = strip_arrivals(x, arrivals, strips_across(reference["initial_positions"],
-                                                                      reference["diameters"]))
+        strip_x, strip_t = strip_arrivals(
+            x, arrivals, strips_across(reference["initial_positions"], reference["diameters"])
+        )
         panels[label] = (x, arrivals, strip_x, strip_t, measured[name][p_a][0])
     title = f"pulse speed by strips, $p_a = {amplitude_label(p_a)}$ (Fig. 9)"
     return acoustic_plots.arrival_strips_figure(panels, title)
@@ -166,8 +183,12 @@ def fig10(out):
 def _mechanisms(out, mode):
     everything = speeds(out)
     measured, undeformed = everything[mode], everything["compression"]["undeformed"]
-    return {"deforming": measured["deforming"], "static": measured["static"],
-            "non-sliding": measured["non_sliding"], "undeformed": undeformed}
+    return {
+        "deforming": measured["deforming"],
+        "static": measured["static"],
+        "non-sliding": measured["non_sliding"],
+        "undeformed": undeformed,
+    }
 
 
 def fig11(out):
@@ -184,8 +205,11 @@ def fig12(out, bins=18):
     scene = load_scene(run / "scene.toml")
     panels = {}
     deformed = read_recording(sweep_files(out, "compression", "deforming")[0.0])[1]["checkpoint"]
-    for label, start in (("undeformed", dict(checkpoint=INITIAL)), ("deformed", dict(checkpoint=deformed)),
-                         ("zero strain rate", dict(state=f"stop_{max(plan['stop_times']):g}"))):
+    for label, start in (
+        ("undeformed", dict(checkpoint=INITIAL)),
+        ("deformed", dict(checkpoint=deformed)),
+        ("zero strain rate", dict(state=f"stop_{max(plan['stop_times']):g}")),
+    ):
         network = contact_network(run, **start)
         angles = contact_angles(network["dx"], network["dy"])
         sliding = sliding_mask(network["normal_force"], network["tangential_force"], scene.contact.mu)
@@ -213,13 +237,30 @@ def fig14(out):
 
 def fig15(out):
     measured = speeds(out)["compression"]
-    return acoustic_plots.speed_figure({"wavelet (Eq. 14)": measured["wavelet"], r"$\delta$ pulse": measured["static"]},
-                                       "wavelets in the stopped compression (Fig. 15)")
+    return acoustic_plots.speed_figure(
+        {"wavelet (Eq. 14)": measured["wavelet"], r"$\delta$ pulse": measured["static"]},
+        "wavelets in the stopped compression (Fig. 15)",
+    )
 
 
-FIGURES = {"fig1": fig1, "fig2": fig2, "fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
-           "fig8": fig8, "fig9": fig9, "fig10": fig10, "fig11": fig11, "fig11_extension": fig11_extension,
-           "fig12": fig12, "fig13": fig13, "fig14": fig14, "fig15": fig15}
+FIGURES = {
+    "fig1": fig1,
+    "fig2": fig2,
+    "fig3": fig3,
+    "fig4": fig4,
+    "fig5": fig5,
+    "fig6": fig6,
+    "fig7": fig7,
+    "fig8": fig8,
+    "fig9": fig9,
+    "fig10": fig10,
+    "fig11": fig11,
+    "fig11_extension": fig11_extension,
+    "fig12": fig12,
+    "fig13": fig13,
+    "fig14": fig14,
+    "fig15": fig15,
+}
 
 
 def write_figures(out, names=None, suffix="png"):

@@ -22,20 +22,20 @@ from pathlib import Path
 
 import numpy as np
 
-from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
-from ..runs.biaxial import biaxial
-from ..storage.catalog import STATES, Catalog
-from .figures import MEASUREMENTS, PLAN, write_figures
 from ..errors import ParameterError
+from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
+from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..model.params import check_count, check_number
+from ..model.scene import load_scene
+from ..runs.biaxial import biaxial
+from ..runs.pool import parallel
 from ..runs.prepare import SUMMARY, prepare
 from ..runs.progress import Progress
-from ..storage.recording import perturbed_velocity, read_recording
-from ..model.scene import load_scene
-from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..runs.states import INITIAL, make_state
-from ..runs.pool import parallel
 from ..runs.sweep import sweep
+from ..storage.catalog import STATES, Catalog
+from ..storage.recording import perturbed_velocity, read_recording
+from .figures import MEASUREMENTS, PLAN, write_figures
 
 MODES = ("compression", "extension")
 # Table 2's experiments (Sec. 4.4), in the order of the table
@@ -145,9 +145,19 @@ def state_jobs(plan, runs):
         for stop in stops:
             second.append((run, f"stop_{stop:g}", dict(state=plan.slowest, stop_time=stop, radiate=plan.radiate)))
     for strain in plan.load_strains:  # the whole chain at once: slower, more strain, stopped, radiated
-        first.append((runs["compression"], f"static_{strain:g}", dict(
-            strain=strain, gamma=min(plan.gammas), add_strain=plan.add_strain, stop_time=max(plan.stop_times),
-            radiate=plan.radiate)))
+        first.append(
+            (
+                runs["compression"],
+                f"static_{strain:g}",
+                dict(
+                    strain=strain,
+                    gamma=min(plan.gammas),
+                    add_strain=plan.add_strain,
+                    stop_time=max(plan.stop_times),
+                    radiate=plan.radiate,
+                ),
+            )
+        )
     return first, second
 
 
@@ -157,8 +167,11 @@ def sweep_plan(plan, runs):
     sweeps = []
     for mode, run in runs.items():
         deformed = deformed_checkpoint(plan, run)
-        starts = {"deforming": dict(checkpoint=deformed), "static": dict(state=plan.static),
-                  "non_sliding": dict(state=plan.static, mu=2.0)}
+        starts = {
+            "deforming": dict(checkpoint=deformed),
+            "static": dict(state=plan.static),
+            "non_sliding": dict(state=plan.static, mu=2.0),
+        }
         if mode == "compression":
             starts["undeformed"] = dict(checkpoint=INITIAL)  # one packing for both modes
             starts.update({f"gamma_{g:g}": dict(state=f"gamma_{g:g}") for g in plan.gammas})
@@ -167,18 +180,46 @@ def sweep_plan(plan, runs):
             starts.update({f"static_{e:g}": dict(state=f"static_{e:g}") for e in plan.load_strains})
         for name, start in starts.items():
             sweeps.append((mode, name, run, {**pulses, **start}))
-        sweeps.append((mode, "centre", run, dict(kind="radius", amplitudes=[plan.radius_change], checkpoint=deformed,
-                                                 duration=plan.duration)))
+        sweeps.append(
+            (
+                mode,
+                "centre",
+                run,
+                dict(kind="radius", amplitudes=[plan.radius_change], checkpoint=deformed, duration=plan.duration),
+            )
+        )
     compression = runs["compression"]
     deformed = deformed_checkpoint(plan, compression)
     sweeps += [
-        ("compression", "centre_undeformed", compression, dict(kind="radius", amplitudes=[plan.radius_change],
-                                                              checkpoint=INITIAL, duration=plan.duration)),
-        ("compression", "sliding", compression, dict(amplitudes=plan.sliding_amplitudes, checkpoint=deformed,
-                                                     duration=plan.sliding_duration, record_interval=0.05)),
-        ("compression", "wavelet", compression, dict(
-            kind="wavelet", amplitudes=pulses["amplitudes"], state=plan.static, signal_options={
-                "width": plan.wavelet_width}, duration=plan.duration + 4 * plan.wavelet_width)),
+        (
+            "compression",
+            "centre_undeformed",
+            compression,
+            dict(kind="radius", amplitudes=[plan.radius_change], checkpoint=INITIAL, duration=plan.duration),
+        ),
+        (
+            "compression",
+            "sliding",
+            compression,
+            dict(
+                amplitudes=plan.sliding_amplitudes,
+                checkpoint=deformed,
+                duration=plan.sliding_duration,
+                record_interval=0.05,
+            ),
+        ),
+        (
+            "compression",
+            "wavelet",
+            compression,
+            dict(
+                kind="wavelet",
+                amplitudes=pulses["amplitudes"],
+                state=plan.static,
+                signal_options={"width": plan.wavelet_width},
+                duration=plan.duration + 4 * plan.wavelet_width,
+            ),
+        ),
     ]
     return sweeps
 
@@ -209,13 +250,15 @@ def centre_speeds(paths):
     times = reference["time"] / attributes["t_a"]
     arrivals = centre_arrival_times(times, perturbed_velocity(data, reference))
     positions, diameters = reference["initial_positions"], reference["diameters"]
-    return centre_front_speeds(positions, arrivals, band=2 * np.mean(diameters),
-                               strips=strips_across(positions, diameters) // 2)
+    return centre_front_speeds(
+        positions, arrivals, band=2 * np.mean(diameters), strips=strips_across(positions, diameters) // 2
+    )
 
 
 def tables(speeds, amplitude):
     """Table 2 (relative losses of speed, Sec. 4.4) and Table 5 (anisotropy, Eq. 12)
     at p_a = -amplitude and +amplitude."""
+
     def at(mode, experiment):
         source = speeds["compression"]["undeformed"] if experiment == "undeformed" else speeds[mode][experiment]
         return np.array([source[-amplitude][0], source[amplitude][0]])
@@ -311,19 +354,29 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
             parallel(_state, wave, plan.workers)
         sweeps = sweep_plan(plan, runs)
         if plan.stiffness:
-            stiff = stiff_branch(plan, load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
-                                 out / "stiff", quiet)
-            sweeps.append(("stiff", "static", stiff, dict(
-                amplitudes=plan.pulse_amplitudes, duration=plan.duration,
-                state=plan.static)))
+            stiff = stiff_branch(
+                plan,
+                load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
+                out / "stiff",
+                quiet,
+            )
+            sweeps.append(
+                (
+                    "stiff",
+                    "static",
+                    stiff,
+                    dict(amplitudes=plan.pulse_amplitudes, duration=plan.duration, state=plan.static),
+                )
+            )
     with stages.stage("sweeps"):
         recordings = {}
         progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
         for k, (mode, name, run, options) in enumerate(sweeps):
             options = dict(options)
             amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
-            recordings[mode, name] = sweep(run, amplitudes, out / "sweeps" / mode / name, kind=kind,
-                                           workers=plan.workers, **options)
+            recordings[mode, name] = sweep(
+                run, amplitudes, out / "sweeps" / mode / name, kind=kind, workers=plan.workers, **options
+            )
             progress.update(k + 1)
         progress.close()
     with stages.stage("measure"):
@@ -331,23 +384,34 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
         for (mode, name), paths in recordings.items():
             if name not in ("centre", "centre_undeformed", "sliding"):
                 speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
-        (out / MEASUREMENTS).write_text(json.dumps(
-            {mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
-             for mode, by_name in speeds.items()}, indent=1))
+        (out / MEASUREMENTS).write_text(
+            json.dumps(
+                {
+                    mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
+                    for mode, by_name in speeds.items()
+                },
+                indent=1,
+            )
+        )
         table2, table5 = tables(speeds, plan.table_amplitude)
         write_tables(out / "tables", table2, table5)
         amplitudes = (-plan.table_amplitude, plan.table_amplitude)
         summary = {
             "grains": plan.grains,
-            "pulse_speeds": {mode: {name: {f"{a:+.0e}": values[a][0] for a in amplitudes}
-                                    for name, values in by_name.items()} for mode, by_name in speeds.items()},
+            "pulse_speeds": {
+                mode: {name: {f"{a:+.0e}": values[a][0] for a in amplitudes} for name, values in by_name.items()}
+                for mode, by_name in speeds.items()
+            },
             "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
             "table5": {k: list(map(float, v)) for k, v in table5.items()},
             # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal
             # stress in compression, where it is vertical)
-            "centre_front": {f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
-                             for (mode, name), paths in recordings.items() if name.startswith("centre")
-                             for cx, cy in [centre_speeds(paths)]},
+            "centre_front": {
+                f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
+                for (mode, name), paths in recordings.items()
+                if name.startswith("centre")
+                for cx, cy in [centre_speeds(paths)]
+            },
         }
         (out / "summary.json").write_text(json.dumps(summary, indent=1))
     with stages.stage("draw"):

@@ -14,5 +14,14 @@ from .states import checkpoint_setup, make_state
 from .sweep import sweep
 from .verify import run_all
 
-__all__ = ["biaxial", "contact_network", "prepare", "Signal", "replay", "checkpoint_setup", "make_state",
-           "sweep", "run_all"]
+__all__ = [
+    "biaxial",
+    "contact_network",
+    "prepare",
+    "Signal",
+    "replay",
+    "checkpoint_setup",
+    "make_state",
+    "sweep",
+    "run_all",
+]

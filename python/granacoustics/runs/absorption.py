@@ -19,9 +19,9 @@ import math
 import numpy as np
 
 from ..engine.disks import disk_scene, integrate_commands, sample
+from ..engine.walls import Wall, wall_fix_command
 from ..model.params import ContactParameters
 from ..model.units import contact_law, disk_masses
-from ..engine.walls import Wall, wall_fix_command
 
 PRECOMPRESSION = 1e-3  # grain-grain overlap / diameter
 
@@ -75,9 +75,11 @@ def chain_reflection(wall_kn, wall_gamman, width=10.0, n_grains=1024, kn_over_p=
     end = (probe + source - 6 * width) / speed
     every = 4
     with disk_scene(positions, 1.0, box, law, periodic=(False, False), velocities=velocities) as session:
-        session.commands(*integrate_commands(), wall_fix_command("walls", "all", walls),
-                         ("variable", "probe", "equal", f"vx[{probe + 1}]"))
-        v = sample(session, int(end / (every * law.timestep)), every,
-                   lambda s: s.lmp.extract_variable("probe"))
+        session.commands(
+            *integrate_commands(),
+            wall_fix_command("walls", "all", walls),
+            ("variable", "probe", "equal", f"vx[{probe + 1}]"),
+        )
+        v = sample(session, int(end / (every * law.timestep)), every, lambda s: s.lmp.extract_variable("probe"))
     t = every * law.timestep * np.arange(1, len(v) + 1)
     return float(np.sum(v[t >= split] ** 2) / np.sum(v[t < split] ** 2))

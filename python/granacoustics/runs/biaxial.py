@@ -13,28 +13,47 @@ from pathlib import Path
 
 import numpy as np
 
-from ..storage.catalog import Catalog, sha256, write_atomically
-from ..errors import ParameterError
 from ..engine.decks import deck_path
+from ..engine.session import Session, token
+from ..engine.walls import wall_state
+from ..errors import ParameterError
+from ..measure.strain import strain_increment
+from ..storage.catalog import Catalog, sha256, write_atomically
+from ..storage.series import Series, read_attributes
 from .prepare import SUMMARY
 from .progress import Progress
-from ..storage.series import Series, read_attributes
-from ..engine.session import Session, token
-from ..measure.strain import strain_increment
-from ..engine.walls import wall_state
 
 SERIES = "series.h5"
 COLUMNS = (
-    "step", "time", "strain_yy", "strain_xx",
-    "stress_xx_walls", "stress_yy_walls", "stress_xx_contacts", "stress_yy_contacts", "stress_xy_contacts",
-    "contacts", "sliding_contacts", "kinetic_translation", "kinetic_rotation",
-    "width", "height",
+    "step",
+    "time",
+    "strain_yy",
+    "strain_xx",
+    "stress_xx_walls",
+    "stress_yy_walls",
+    "stress_xx_contacts",
+    "stress_yy_contacts",
+    "stress_xy_contacts",
+    "contacts",
+    "sliding_contacts",
+    "kinetic_translation",
+    "kinetic_rotation",
+    "width",
+    "height",
 )
 UNITS = {
-    "time": "t*", "strain_yy": "1 (compression > 0)", "strain_xx": "1 (compression > 0)",
-    "stress_xx_walls": "p*", "stress_yy_walls": "p*", "stress_xx_contacts": "p*",
-    "stress_yy_contacts": "p*", "stress_xy_contacts": "p*",
-    "kinetic_translation": "E*", "kinetic_rotation": "E*", "width": "L*", "height": "L*",
+    "time": "t*",
+    "strain_yy": "1 (compression > 0)",
+    "strain_xx": "1 (compression > 0)",
+    "stress_xx_walls": "p*",
+    "stress_yy_walls": "p*",
+    "stress_xx_contacts": "p*",
+    "stress_yy_contacts": "p*",
+    "stress_xy_contacts": "p*",
+    "kinetic_translation": "E*",
+    "kinetic_rotation": "E*",
+    "width": "L*",
+    "height": "L*",
 }
 
 
@@ -50,12 +69,26 @@ def setup_variables(scene, packing, walls, mode):
     height = walls["top"] - walls["bottom"]
     sign = -1.0 if mode == "compression" else 1.0
     variables = dict(
-        packing=Path(packing), dt=law.timestep, skin=0.3 * float(scene.diameters.mean()), every=record_steps(scene),
-        kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu,
-        pressure=scene.units.p_star, wall_mass=scene.wall_mass, top_velocity=sign * scene.biaxial.strain_rate * height,
-        x_left=walls["left"], x_right=walls["right"], y_bottom=walls["bottom"], y_top=walls["top"],
-        rolling=int(scene.rolling.enabled), rolling_k=scene.rolling.k_over_kn * law.kn,
-        rolling_gamma=scene.rolling.gamma_over_gamman * law.gamma_n, rolling_mu=scene.rolling.mu,
+        packing=Path(packing),
+        dt=law.timestep,
+        skin=0.3 * float(scene.diameters.mean()),
+        every=record_steps(scene),
+        kn=law.kn,
+        gamman=law.gamma_n,
+        kt=law.kt,
+        gammat=law.gamma_t,
+        mu=law.mu,
+        pressure=scene.units.p_star,
+        wall_mass=scene.wall_mass,
+        top_velocity=sign * scene.biaxial.strain_rate * height,
+        x_left=walls["left"],
+        x_right=walls["right"],
+        y_bottom=walls["bottom"],
+        y_top=walls["top"],
+        rolling=int(scene.rolling.enabled),
+        rolling_k=scene.rolling.k_over_kn * law.kn,
+        rolling_gamma=scene.rolling.gamma_over_gamman * law.gamma_n,
+        rolling_mu=scene.rolling.mu,
     )
     for side in ("left", "right", "bottom", "top"):
         variables[f"{side}_kn"], variables[f"{side}_gamman"] = scene.wall_contact(side)
@@ -141,18 +174,31 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
         with Series(directory / SERIES, COLUMNS, units=UNITS) if writer else contextlib.nullcontext() as series:
             if start is None:
                 if series is not None:
-                    series.file.attrs.update({"scene": scene.to_toml(), "mode": mode,
-                                              "lammps_version": session.version,
-                                              "packing": str(prepared / packing["restart"])})
+                    series.file.attrs.update(
+                        {
+                            "scene": scene.to_toml(),
+                            "mode": mode,
+                            "lammps_version": session.version,
+                            "packing": str(prepared / packing["restart"]),
+                        }
+                    )
             elif series is not None:
                 series.truncate_after(start["step"])
             # the packing's walls set the top wall's velocity, rate x initial height, also on
             # resuming; the restart file (packing or checkpoint) holds where the walls are now
             variables = setup_variables(scene, restart, packing["walls"], mode)
             if start is None and writer:
-                write_variables(directory / "biaxial.vars.lmp", {
-                    **variables, "max_strain": max_strain, "checkpoint_strain": scene.biaxial.checkpoint_strain,
-                    "t_a": scene.acoustic_time, "t_star": scene.units.time, "p_star": scene.units.p_star})
+                write_variables(
+                    directory / "biaxial.vars.lmp",
+                    {
+                        **variables,
+                        "max_strain": max_strain,
+                        "checkpoint_strain": scene.biaxial.checkpoint_strain,
+                        "t_a": scene.acoustic_time,
+                        "t_star": scene.units.time,
+                        "p_star": scene.units.p_star,
+                    },
+                )
             session.include(deck_path("biaxial_setup.lmp"), **variables)
             session.run(0)
             reference = session.gather("x", 3)[:, :2]
@@ -166,8 +212,9 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                 row, x, increment = record(session, reference, strain)
                 if series is not None:
                     series.append(row)
-                progress.update(abs(row["strain_yy"]), checkpoints=len(catalog.entries),
-                                M_s=int(row["sliding_contacts"]))
+                progress.update(
+                    abs(row["strain_yy"]), checkpoints=len(catalog.entries), M_s=int(row["sliding_contacts"])
+                )
                 if abs(increment[1]) >= scene.biaxial.checkpoint_strain:
                     strain = strain + increment
                     reference = x
@@ -178,14 +225,20 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                     # write_restart is collective; the writer renames the file and hashes it
                     write_atomically(path, session.write_restart, commit=writer)
                     state = wall_state(session, "walls")
-                    catalog.add({
-                        "name": name, "file": str(path.relative_to(directory)),
-                        "sha256": sha256(path) if writer else None,
-                        "strain_yy": float(strain[1]), "strain_xx": float(strain[0]),
-                        "time": row["time"], "step": int(row["step"]),
-                        "contacts": row["contacts"], "sliding_contacts": row["sliding_contacts"],
-                        "walls": {side: state[side]["position"] for side in state},
-                    })
+                    catalog.add(
+                        {
+                            "name": name,
+                            "file": str(path.relative_to(directory)),
+                            "sha256": sha256(path) if writer else None,
+                            "strain_yy": float(strain[1]),
+                            "strain_xx": float(strain[0]),
+                            "time": row["time"],
+                            "step": int(row["step"]),
+                            "contacts": row["contacts"],
+                            "sliding_contacts": row["sliding_contacts"],
+                            "walls": {side: state[side]["position"] for side in state},
+                        }
+                    )
                     progress.log(f"{name} at strain {strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")
             progress.close()
         session.barrier()  # the files are complete before any rank returns

@@ -18,9 +18,15 @@ def contact_network(run, checkpoint=None, strain=None, state=None):
     _, _, variables = checkpoint_setup(run, checkpoint, strain, state)
     with Session() as session:
         session.include(deck_path("biaxial_setup.lmp"), **variables)
-        session.commands(("compute", "network", "all", "pair/local", "dx", "dy", "force", "p4", "cutoff", "radius"),
-                         ("run", 0))
+        session.commands(
+            ("compute", "network", "all", "pair/local", "dx", "dy", "force", "p4", "cutoff", "radius"), ("run", 0)
+        )
         # cutoff radius: only pairs closer than the sum of their radii, not every neighbour
         dx, dy, normal, tangential = session.local_array("network").T
-        return {"dx": dx, "dy": dy, "normal_force": normal, "tangential_force": tangential,
-                "n_grains": session.lmp.get_natoms()}
+        return {
+            "dx": dx,
+            "dy": dy,
+            "normal_force": normal,
+            "tangential_force": tangential,
+            "n_grains": session.lmp.get_natoms(),
+        }

@@ -31,8 +31,9 @@ class _Workers:
         context = multiprocessing.get_context("spawn")
         self.jobs, self.results = context.Queue(), context.Queue()
         # daemons: they end with this process
-        self.processes = [context.Process(target=_serve, args=(self.jobs, self.results), daemon=True)
-                          for _ in range(count)]
+        self.processes = [
+            context.Process(target=_serve, args=(self.jobs, self.results), daemon=True) for _ in range(count)
+        ]
         for process in self.processes:
             process.start()
 

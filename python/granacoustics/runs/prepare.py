@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..storage.catalog import sha256, write_atomically
 from ..engine.disks import disk_commands, integrate_commands, write_data
-from ..errors import ParameterError
-from .progress import Progress
 from ..engine.session import Session
-from ..model.units import contact_law, disk_kinetic_energy
 from ..engine.walls import SIDES, Wall, wall_fix_command, wall_state
+from ..errors import ParameterError
+from ..model.units import contact_law, disk_kinetic_energy
+from ..storage.catalog import sha256, write_atomically
+from .progress import Progress
 
 PACKING = "packing.restart"
 SUMMARY = "packing.json"

@@ -7,10 +7,9 @@ expression, p(t) = p* [1 + f(t)] (Eq. 1); adding a shape is one function.
 import math
 from dataclasses import dataclass
 
-from ..errors import ParameterError
-
-from ..model.params import check_number
 from ..engine.session import Expression
+from ..errors import ParameterError
+from ..model.params import check_number
 
 KINDS = ("none", "delta", "wavelet", "radius")
 

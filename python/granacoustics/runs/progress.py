@@ -17,9 +17,17 @@ class Progress:
         self.quiet = quiet or not sys.stderr.isatty() or not show
         self.total, self.unit, self.description = total, unit, description
         self.done, self.started = start, time.perf_counter()
-        self.bar = None if self.quiet else tqdm(total=total, initial=start, desc=description, unit=unit,
-                                                bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} {unit} "
-                                                           "[{elapsed}<{remaining}{postfix}]")
+        self.bar = (
+            None
+            if self.quiet
+            else tqdm(
+                total=total,
+                initial=start,
+                desc=description,
+                unit=unit,
+                bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} {unit} [{elapsed}<{remaining}{postfix}]",
+            )
+        )
         if self.quiet and not logging.getLogger().handlers:
             logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", stream=sys.stderr)
 
@@ -41,8 +49,9 @@ class Progress:
             self.bar.write(message)
         else:
             elapsed = time.perf_counter() - self.started
-            log.info("%s: %s (%.3g/%.3g %s, %.0f s)", self.description, message, self.done, self.total,
-                     self.unit, elapsed)
+            log.info(
+                "%s: %s (%.3g/%.3g %s, %.0f s)", self.description, message, self.done, self.total, self.unit, elapsed
+            )
 
     def close(self):
         if self.bar is not None:

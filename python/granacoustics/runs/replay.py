@@ -9,18 +9,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .biaxial import SERIES
 from ..engine.decks import deck_path
+from ..engine.session import Expression, Session
+from ..engine.walls import wall_state
 from ..model.params import check_number
-from .probes import Signal, pressure
+from ..model.scene import load_scene
 from ..storage.frames import exchange_frames, id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording
-from ..model.scene import load_scene
 from ..storage.series import read_series
-from ..engine.session import Expression, Session
+from .biaxial import SERIES
+from .probes import Signal, pressure
 from .states import checkpoint_setup
-from ..engine.walls import wall_state
-
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
 # and at most this many bytes of them: at 16384 grains (32 frames) the writer thread
@@ -50,13 +49,27 @@ def open_frame_writer(session, recording, first):
     if failed:
         if writer is not None:
             writer.close()
-        raise OSError(f"ranks {failed} cannot open {path} to write their share of the velocities: every rank "
-                      f"writes into the recording, so it must be on a file system they all see") from error
+        raise OSError(
+            f"ranks {failed} cannot open {path} to write their share of the velocities: every rank "
+            f"writes into the recording, so it must be on a file system they all see"
+        ) from error
     return writer
 
 
-def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain=None, state=None,
-           record_interval=0.005, sliding_interval=0.05, precision="float64", mu=None, comm=None):
+def replay(
+    run,
+    signal=Signal(),
+    duration=3.0,
+    out=None,
+    checkpoint=None,
+    strain=None,
+    state=None,
+    record_interval=0.005,
+    sliding_interval=0.05,
+    precision="float64",
+    mu=None,
+    comm=None,
+):
     """Replay a checkpoint or a state of a biaxial run with a signal, recording for
     `duration` t_a.
 
@@ -101,39 +114,63 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
             grain = nearest_to_centre(positions, entry["walls"])
             diameter, mass = session.gather("radius", 1)[grain, 0] * 2, session.gather("rmass", 1)[grain, 0]
             # only the size changes: the grain keeps its mass
-            session.commands(("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
-                             ("set", "atom", grain + 1, "mass", mass))
+            session.commands(
+                ("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
+                ("set", "atom", grain + 1, "mass", mass),
+            )
         # LAMMPS keeps `block` frames, their scalars and counts; Python takes each in
         # one call per block (no stop per frame, no file)
         count_rows = math.ceil(block * every / count_every)
         # no thermo output: its pair virial would be computed at every count
-        session.commands(("thermo", 0),
-                         ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
-                         ("fix", "frames", "all", "record/velocities", every, block),
-                         ("fix", "scalars", "all", "record/scalars", every, block, *SCALAR_SOURCES),
-                         ("fix", "counts", "all", "record/scalars", count_every, count_rows, *COUNT_SOURCES))
+        session.commands(
+            ("thermo", 0),
+            ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
+            ("fix", "frames", "all", "record/velocities", every, block),
+            ("fix", "scalars", "all", "record/scalars", every, block, *SCALAR_SOURCES),
+            ("fix", "counts", "all", "record/scalars", count_every, count_rows, *COUNT_SOURCES),
+        )
         session.run(0)
         attributes = {
-            "scene": scene.to_toml(), "signal": asdict(signal), "checkpoint": entry["name"],
-            "strain_yy": entry["strain_yy"], "mode": read_series(run / SERIES)[1]["mode"],
-            "t_a": t_a, "record_interval": record_interval, "duration": duration, "precision": precision,
-            "mu": variables["mu"], "lammps_version": session.version,
+            "scene": scene.to_toml(),
+            "signal": asdict(signal),
+            "checkpoint": entry["name"],
+            "strain_yy": entry["strain_yy"],
+            "mode": read_series(run / SERIES)[1]["mode"],
+            "t_a": t_a,
+            "record_interval": record_interval,
+            "duration": duration,
+            "precision": precision,
+            "mu": variables["mu"],
+            "lammps_version": session.version,
         }
         diameters = 2.0 * session.gather("radius", 1)[:, 0]
         # rank 0 writes the scalars, in the background while LAMMPS runs the next block;
         # every rank writes its share of the velocities (FrameWriter), at the same time
-        recording = (Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
-                     if session.writer else None)
+        recording = (
+            Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
+            if session.writer
+            else None
+        )
         n_grains = session.lmp.get_natoms()
         first, count = id_range(n_grains, session.comm.Get_rank(), session.comm.Get_size())
         frame_writer = open_frame_writer(session, recording, first)
         try:
             walls = wall_state(session, "walls")["right"]
-            frame_writer.write(session.gather("v", 3)[None, first:first + count, :2])
+            frame_writer.write(session.gather("v", 3)[None, first : first + count, :2])
             # rank 0: the scalars of the frames last handed to the writers, appended once
             # every rank has written those frames (the rows of `time` say what is in the file)
-            handed = dict(zip(SCALARS, (0.0, session.lmp.extract_variable("kinetic_energy"),
-                                        walls["position"], walls["velocity"], walls["force"])))
+            handed = dict(
+                zip(
+                    SCALARS,
+                    (
+                        0.0,
+                        session.lmp.extract_variable("kinetic_energy"),
+                        walls["position"],
+                        walls["velocity"],
+                        walls["force"],
+                    ),
+                )
+            )
             if recording is not None:
                 recording.append_sliding(0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0))
             done = 0
@@ -152,8 +189,13 @@ def replay(run, signal=Signal(), duration=3.0, out=None, checkpoint=None, strain
                 counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
                 sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
                 recording.append(None, **handed)
-                handed = dict(time=steps * variables["dt"], kinetic_energy=kinetic, right_wall_position=position,
-                              right_wall_velocity=velocity, right_wall_force=force)
+                handed = dict(
+                    time=steps * variables["dt"],
+                    kinetic_energy=kinetic,
+                    right_wall_position=position,
+                    right_wall_velocity=velocity,
+                    right_wall_force=force,
+                )
                 recording.append_sliding(counted * variables["dt"], sliding, contacts)
         finally:
             frame_writer.close()

@@ -12,16 +12,15 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from ..storage.catalog import STATES, Catalog, sha256, write_atomically
 from ..engine.decks import deck_path
-from ..errors import ParameterError
-from ..model.params import check_number
-from .prepare import SUMMARY
-from ..model.scene import load_scene
 from ..engine.session import Expression, Session
-from ..measure.strain import strain_increment
 from ..engine.walls import wall_state
-
+from ..errors import ParameterError
+from ..measure.strain import strain_increment
+from ..model.params import check_number
+from ..model.scene import load_scene
+from ..storage.catalog import STATES, Catalog, sha256, write_atomically
+from .prepare import SUMMARY
 
 _VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
 # the name of a run's packing as a starting point: strain 0, before any deformation (top wall at rest)
@@ -53,8 +52,15 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     elif checkpoint == INITIAL:
         catalog = Catalog(run)
         summary = json.loads((variables["packing"].parent / SUMMARY).read_text())
-        entry = {"name": INITIAL, "file": str(variables["packing"].resolve()), "sha256": summary["sha256"],
-                 "strain_yy": 0.0, "strain_xx": 0.0, "walls": summary["walls"], "variables": {"top_velocity": 0.0}}
+        entry = {
+            "name": INITIAL,
+            "file": str(variables["packing"].resolve()),
+            "sha256": summary["sha256"],
+            "strain_yy": 0.0,
+            "strain_xx": 0.0,
+            "walls": summary["walls"],
+            "variables": {"top_velocity": 0.0},
+        }
     else:
         if checkpoint is None and strain is None:
             raise ParameterError("checkpoint, strain or state: one is needed to choose where to start")
@@ -66,8 +72,9 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     return entry, restart, variables
 
 
-def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.0, stop_time=None,
-               radiate=0.0, mu=None, state=None):
+def make_state(
+    run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.0, stop_time=None, radiate=0.0, mu=None, state=None
+):
     """Make a state from a checkpoint (or from another state) and enter it in the
     run's states.json.
 
@@ -110,8 +117,12 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
         if stop_time is not None:
             ramp = stop_time * t_a
             start = session.lmp.get_thermo("time")
-            session.command("variable", "top_wall_velocity", "equal", Expression(
-                f"{velocity!r}*(1+cos(PI*(time-{start!r})/{ramp!r}))/2*((time-{start!r})<{ramp!r})"))
+            session.command(
+                "variable",
+                "top_wall_velocity",
+                "equal",
+                Expression(f"{velocity!r}*(1+cos(PI*(time-{start!r})/{ramp!r}))/2*((time-{start!r})<{ramp!r})"),
+            )
             session.run(math.ceil(ramp / dt), pre=False)
             velocity = 0.0
             session.command("variable", "top_wall_velocity", "equal", velocity)
@@ -122,15 +133,25 @@ def make_state(run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.
         # write_restart is collective (under mpirun): rank 0 renames, hashes and enters it
         write_atomically(path, session.write_restart, commit=session.writer)
         walls = wall_state(session, "walls")
-        states.add({
-            "name": name, "file": str(path.relative_to(run)), "sha256": sha256(path) if session.writer else None,
-            "source": source["name"], "gamma": gamma, "add_strain": float(added), "stop_time": stop_time,
-            "radiate": radiate, "strain_yy": source["strain_yy"] + float(added),
-            "time": session.lmp.get_thermo("time"), "step": int(session.lmp.get_thermo("step")),
-            "contacts": session.fix_value("sliding", 0), "sliding_contacts": session.fix_value("sliding", 1),
-            "walls": {side: walls[side]["position"] for side in walls},
-            # what a replay of this state sets up: the imposed velocity now, the friction
-            "variables": {"top_velocity": velocity, "mu": variables["mu"]},
-        })
+        states.add(
+            {
+                "name": name,
+                "file": str(path.relative_to(run)),
+                "sha256": sha256(path) if session.writer else None,
+                "source": source["name"],
+                "gamma": gamma,
+                "add_strain": float(added),
+                "stop_time": stop_time,
+                "radiate": radiate,
+                "strain_yy": source["strain_yy"] + float(added),
+                "time": session.lmp.get_thermo("time"),
+                "step": int(session.lmp.get_thermo("step")),
+                "contacts": session.fix_value("sliding", 0),
+                "sliding_contacts": session.fix_value("sliding", 1),
+                "walls": {side: walls[side]["position"] for side in walls},
+                # what a replay of this state sets up: the imposed velocity now, the friction
+                "variables": {"top_velocity": velocity, "mu": variables["mu"]},
+            }
+        )
         session.barrier()  # the state is entered before any rank returns
     return states.last

@@ -15,12 +15,12 @@ import numpy as np
 from ..engine.contact import pair_commands
 from ..engine.decks import deck_path
 from ..engine.disks import disk_scene, integrate_commands, sample
-from ..model.params import ContactParameters, check_number
-from ..model.scene import load_scene
 from ..engine.session import Session
 from ..measure.signals import front_speed, peak_times
-from .states import checkpoint_setup
+from ..model.params import ContactParameters, check_number
+from ..model.scene import load_scene
 from ..model.units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
+from .states import checkpoint_setup
 
 
 @dataclass(frozen=True)
@@ -123,10 +123,13 @@ def check_collision(restitution_coefficient=0.92, kn_over_p=2000.0, steps_per_co
     m_eff = UNIT_MASS / 2.0
     label = f"(e = {restitution_coefficient:g}, dt -> 0 from t_c/{steps_per_contact}, t_c/{2 * steps_per_contact})"
     return [
-        Check(f"collision: restitution {label}", 2 * e_fine - e_coarse,
-              restitution(law.kn, law.gamma_n, m_eff), 1e-3),
-        Check(f"collision: contact time / t* {label}", 2 * t_fine - t_coarse,
-              contact_time(law.kn, law.gamma_n, m_eff), 1e-3),
+        Check(f"collision: restitution {label}", 2 * e_fine - e_coarse, restitution(law.kn, law.gamma_n, m_eff), 1e-3),
+        Check(
+            f"collision: contact time / t* {label}",
+            2 * t_fine - t_coarse,
+            contact_time(law.kn, law.gamma_n, m_eff),
+            1e-3,
+        ),
     ]
 
 
@@ -145,9 +148,7 @@ def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100
     load = law.kn * 1e-3 * d  # normal load: overlap 1e-3 d at rest
     top = _BASE_RADIUS + 0.5 * d - load / law.kn
     box = ((-_BASE_RADIUS - 2.0, _BASE_RADIUS + 2.0), (-_BASE_RADIUS - 2.0, _BASE_RADIUS + 3.0))
-    scene = disk_scene(
-        [(0.0, 0.0), (0.0, top)], [2 * _BASE_RADIUS, d], box, law, periodic=(False, False), binned=False
-    )
+    scene = disk_scene([(0.0, 0.0), (0.0, top)], [2 * _BASE_RADIUS, d], box, law, periodic=(False, False), binned=False)
     return scene, law, load, m
 
 
@@ -211,16 +212,31 @@ def check_coulomb(mu=0.2, push_ratio=2.0):
     slip_range = mu * load / law.kt
     cap_ratio = f_t[sliding] / (mu * f_n[sliding])
     return [
-        Check("Coulomb: |F_t| / (mu F_n) while sliding (worst sample)",
-              float(cap_ratio[np.argmax(np.abs(cap_ratio - 1.0))]), 1.0, 1e-9),
-        Check("Coulomb: sliding acceleration (Newton: (F_push - mu F_n) / m)",
-              acceleration, (push - mu * load) / m, 1e-3),
-        Check("Coulomb: time to stop after the push (v1 m / (mu F_n))",
-              t[stopped_at] - t[len(pushed) - 1], v1 * m / (mu * load), 1e-2),
-        Check("Coulomb: sliding samples after it stopped", float(np.count_nonzero(sliding[stuck])), 0.0, 0.0,
-              "absolute"),
-        Check("Coulomb: excursion after it stopped / (mu F_n / Kt)",
-              float(np.ptp(x[stuck]) / slip_range), 2.0, 0.0, "at_most"),
+        Check(
+            "Coulomb: |F_t| / (mu F_n) while sliding (worst sample)",
+            float(cap_ratio[np.argmax(np.abs(cap_ratio - 1.0))]),
+            1.0,
+            1e-9,
+        ),
+        Check(
+            "Coulomb: sliding acceleration (Newton: (F_push - mu F_n) / m)", acceleration, (push - mu * load) / m, 1e-3
+        ),
+        Check(
+            "Coulomb: time to stop after the push (v1 m / (mu F_n))",
+            t[stopped_at] - t[len(pushed) - 1],
+            v1 * m / (mu * load),
+            1e-2,
+        ),
+        Check(
+            "Coulomb: sliding samples after it stopped", float(np.count_nonzero(sliding[stuck])), 0.0, 0.0, "absolute"
+        ),
+        Check(
+            "Coulomb: excursion after it stopped / (mu F_n / Kt)",
+            float(np.ptp(x[stuck]) / slip_range),
+            2.0,
+            0.0,
+            "at_most",
+        ),
     ]
 
 
@@ -243,12 +259,16 @@ def check_slip_rule(mu=0.2):
         read = lambda s: (*_contact_forces(s, np.zeros(2)), _sliding_contacts(s))  # noqa: E731
         drag = sample(session, 100, 1, read)
         session.commands(("unfix", "drag"), ("fix", "drag", "slider", "move", "linear", 0.0, 0.0, 0.0))
-        (f_n, f_t, n_sliding), = sample(session, 1, 1, read)
+        ((f_n, f_t, n_sliding),) = sample(session, 1, 1, read)
     if not np.all(drag[10:, 2] == 1):
         raise RuntimeError("the dragged contact did not slide")
     return [
-        Check("slip rule: drop of |F_t| at an abrupt stop / (gamma_t v) (paper's rule: 0)",
-              (mu * f_n - f_t) / (law.gamma_t * speed), 1.0, 1e-3),
+        Check(
+            "slip rule: drop of |F_t| at an abrupt stop / (gamma_t v) (paper's rule: 0)",
+            (mu * f_n - f_t) / (law.gamma_t * speed),
+            1.0,
+            1e-3,
+        ),
     ]
 
 
@@ -346,9 +366,7 @@ def check_lattice(kt_over_kn=0.5, length=160):
     for name, (positions, box), axis, polarisation, expected in cases:
         spacing = a if axis == 0 else a * math.sqrt(3) / 2
         measured = _pulse_speed(positions, box, law, axis, polarisation, spacing, expected)
-        checks.append(
-            Check(f"lattice: {name} speed / SPEC (Kt/Kn = {kt_over_kn:g})", measured / expected, 1.0, 2e-2)
-        )
+        checks.append(Check(f"lattice: {name} speed / SPEC (Kt/Kn = {kt_over_kn:g})", measured / expected, 1.0, 2e-2))
     return checks
 
 
@@ -376,10 +394,16 @@ def check_disk_inertia(mu=0.2, disc=True):
     skidding = np.flatnonzero(n_sliding > 0)
     if len(skidding) == 0 or skidding[-1] > len(v) // 2:
         raise RuntimeError("the spinning disk did not skid, or did not settle into rolling")
-    final = v[len(v) // 2:].mean()
+    final = v[len(v) // 2 :].mean()
     shape, ratio = ("disk", 1.0 / 3.0) if disc else ("sphere", 2.0 / 7.0)
-    return [Check(f"{shape} inertia: rolling speed / (omega0 R) after skidding ({shape}: {ratio:.4g})",
-                  final / (abs(omega0) * radius), ratio, 1e-2)]
+    return [
+        Check(
+            f"{shape} inertia: rolling speed / (omega0 R) after skidding ({shape}: {ratio:.4g})",
+            final / (abs(omega0) * radius),
+            ratio,
+            1e-2,
+        )
+    ]
 
 
 # ---------------------------------------------------------------- energy
@@ -425,8 +449,9 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
         energy = sample(session, samples, steps // samples, read)
     trend = np.polyfit(np.linspace(0.0, 1.0, samples), energy, 1)[0]
     drift = abs(trend) / energy.mean()
-    return [Check(f"energy: relative drift over {steps} steps, frictionless undamped packing", drift, 1e-5, 0.0,
-                  "at_most")]
+    return [
+        Check(f"energy: relative drift over {steps} steps, frictionless undamped packing", drift, 1e-5, 0.0, "at_most")
+    ]
 
 
 def run_all(restitution_coefficient=0.92, kt_over_kn=0.5, mu=0.2):

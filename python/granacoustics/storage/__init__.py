@@ -8,8 +8,19 @@ from .recording import FrameWriter, Recording, perturbed_velocity, read_recordin
 from .series import Series, read_attributes, read_series
 
 __all__ = [
-    "CATALOG", "STATES", "Catalog", "sha256", "write_atomically",
-    "exchange_frames", "frames_in_id_order", "id_range",
-    "FrameWriter", "Recording", "perturbed_velocity", "read_recording",
-    "Series", "read_attributes", "read_series",
+    "CATALOG",
+    "STATES",
+    "Catalog",
+    "sha256",
+    "write_atomically",
+    "exchange_frames",
+    "frames_in_id_order",
+    "id_range",
+    "FrameWriter",
+    "Recording",
+    "perturbed_velocity",
+    "read_recording",
+    "Series",
+    "read_attributes",
+    "read_series",
 ]

@@ -24,7 +24,7 @@ def frames_in_id_order(rows, ids, frames):
     ordered = np.empty((frames, len(ids), 2))
     atoms = max(1, PASS_BYTES // (16 * frames))
     for first in range(0, len(ids), atoms):
-        ordered[:, first:first + atoms] = rows[row_of[first:first + atoms]].transpose(1, 0, 2)
+        ordered[:, first : first + atoms] = rows[row_of[first : first + atoms]].transpose(1, 0, 2)
     return ordered
 
 

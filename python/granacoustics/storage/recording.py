@@ -22,8 +22,17 @@ SCALARS = ("time", "kinetic_energy", "right_wall_position", "right_wall_velocity
 # counted less often than the frames are taken (a count costs a pass over all contacts)
 SLIDING = ("sliding_time", "sliding_contacts", "contacts")
 CHUNK_BYTES = 1 << 20  # frames per HDF5 chunk: about a megabyte, whatever the grain count
-UNITS = {"time": "t*", "sliding_time": "t*", "velocity": "L*/t*", "kinetic_energy": "E*", "right_wall_position": "L*",
-         "right_wall_velocity": "L*/t*", "right_wall_force": "p* L*", "initial_positions": "L*", "diameters": "L*"}
+UNITS = {
+    "time": "t*",
+    "sliding_time": "t*",
+    "velocity": "L*/t*",
+    "kinetic_energy": "E*",
+    "right_wall_position": "L*",
+    "right_wall_velocity": "L*/t*",
+    "right_wall_force": "p* L*",
+    "initial_positions": "L*",
+    "diameters": "L*",
+}
 
 
 class Recording:
@@ -31,8 +40,7 @@ class Recording:
     caller goes on (a replay's LAMMPS runs the next block meanwhile: the ctypes call
     releases the GIL); a failed write is raised at the next append or at finish."""
 
-    def __init__(self, path, positions, diameters, precision="float64", attributes=None, frames=None,
-                 background=False):
+    def __init__(self, path, positions, diameters, precision="float64", attributes=None, frames=None, background=False):
         if precision not in PRECISIONS:
             raise ValueError(f"precision = {precision!r}: must be one of {', '.join(PRECISIONS)}")
         n = len(positions)
@@ -45,8 +53,9 @@ class Recording:
         self.file["diameters"] = np.asarray(diameters, dtype="f8")
         if frames is None:
             frames_per_chunk = max(1, CHUNK_BYTES // (2 * n * dtype.itemsize))
-            velocity = self.file.create_dataset("velocity", shape=(0, n, 2), maxshape=(None, n, 2),
-                                                chunks=(frames_per_chunk, n, 2), dtype=dtype)
+            velocity = self.file.create_dataset(
+                "velocity", shape=(0, n, 2), maxshape=(None, n, 2), chunks=(frames_per_chunk, n, 2), dtype=dtype
+            )
         else:
             # its bytes are placed now and never filled, so that FrameWriters can write them
             # while this file is open: no HDF5 call touches them again
@@ -57,8 +66,9 @@ class Recording:
         # handles kept: looking a dataset up by name costs more than writing a block of frames
         self.datasets = {"velocity": velocity}
         for name in SCALARS + SLIDING:
-            self.datasets[name] = self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,),
-                                                           dtype="f8")
+            self.datasets[name] = self.file.create_dataset(
+                name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8"
+            )
         for name, unit in UNITS.items():
             self.file[name].attrs["units"] = unit
         self.file.flush()
@@ -102,7 +112,7 @@ class Recording:
         for name, values in columns:
             if self.datasets[name].maxshape[0] is None:
                 self.datasets[name].resize(k + m, axis=0)
-            self.datasets[name][k:k + m] = values
+            self.datasets[name][k : k + m] = values
         self.file.flush()
 
     def _append_sliding(self, times, sliding, contacts):
@@ -146,8 +156,10 @@ class FrameWriter:
         self.wait()
         velocity = np.ascontiguousarray(velocity, dtype=self.dtype)
         if self.frames + len(velocity) > self.frames_total or self.first + velocity.shape[1] > self.n:
-            raise ValueError(f"frames {self.frames} + {len(velocity)} of grains {self.first} + "
-                             f"{velocity.shape[1]}: beyond the recording's {self.frames_total} x {self.n}")
+            raise ValueError(
+                f"frames {self.frames} + {len(velocity)} of grains {self.first} + "
+                f"{velocity.shape[1]}: beyond the recording's {self.frames_total} x {self.n}"
+            )
         self.pending = self.writes.submit(self._write, self.frames, velocity)
         self.frames += len(velocity)
 
