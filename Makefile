@@ -16,15 +16,22 @@ PLUGIN_SOURCES := $(wildcard pair_style/*.cpp pair_style/*.h lammps_inputs/*) pa
 
 DEMO ?= demo
 
-# a 24 x 24 packing, compressed to 0.2 %, checkpoints, Figs. 1 and 3 (scenes/demo.toml)
+# a 24 x 24 packing compressed to 0.2 % (scenes/demo.toml); its last checkpoint replayed
+# with a delta pulse on the right wall and without (the reference); the pulse's arrival
+# map and speed, the stress-strain curve and the sliding contacts
+DEMO_RUN = $(DEMO)/biaxial_compression
+DEMO_REPLAY = --run $(DEMO_RUN) --strain 0.002 --duration 4
 demo: $(INSTALLED)
 	$(VENV)/bin/granacoustics info
 	rm -rf $(DEMO)
 	$(VENV)/bin/granacoustics prepare --scene scenes/demo.toml --out $(DEMO)
 	$(VENV)/bin/granacoustics biaxial --scene scenes/demo.toml --packing $(DEMO) --mode compression
-	$(PY) analysis/fig01_stress_strain.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig1_stress_strain.png
-	$(PY) analysis/fig03_sliding_contacts.py --run compression=$(DEMO)/biaxial_compression --out $(DEMO)/fig3_sliding_contacts.png
-	@echo "demo: packing, checkpoints and figures in $(DEMO)/"
+	$(VENV)/bin/granacoustics replay $(DEMO_REPLAY) --signal delta --amplitude 1e-4 --out $(DEMO)/pulse.h5
+	$(VENV)/bin/granacoustics replay $(DEMO_REPLAY) --signal none --out $(DEMO)/reference.h5
+	$(PY) analysis/pulse.py --replay $(DEMO)/pulse.h5 --reference $(DEMO)/reference.h5 --out $(DEMO)
+	$(PY) analysis/fig01_stress_strain.py --run compression=$(DEMO_RUN) --out $(DEMO)/fig1_stress_strain.png
+	$(PY) analysis/fig03_sliding_contacts.py --run compression=$(DEMO_RUN) --out $(DEMO)/fig3_sliding_contacts.png
+	@echo "demo: packing, run, replays and figures in $(DEMO)/"
 
 test: $(INSTALLED) lint
 	$(PY) -m pytest

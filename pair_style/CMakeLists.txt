@@ -1,5 +1,5 @@
 # granacoustics LAMMPS plugin, built against the PyPI lammps wheel.
-# The wheel's LAMMPSConfig.cmake has a wrong prefix (SPEC section 4), so the
+# The wheel's LAMMPSConfig.cmake has a wrong prefix, so the
 # include directory and liblammps.so.0 are located through Python instead.
 cmake_minimum_required(VERSION 3.20)
 project(granacoustics_plugin LANGUAGES CXX)

@@ -3,6 +3,7 @@ and the same with the plain deck."""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -234,6 +235,30 @@ def test_resuming_with_another_mode_or_scene_is_refused(scene, packing, compress
     other = load_scene(overrides={**SCENE, "biaxial": {**SCENE["biaxial"], "strain_rate": 2e-4}})
     with pytest.raises(ParameterError, match="made with another scene"):
         biaxial(other, packing[0], compression, resume=True, quiet=True)
+
+
+def test_a_finished_run_resumed_with_a_larger_maximum_strain_goes_on(scene, packing, compression, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(compression, run)
+    before = Catalog(run).entries
+    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(run), "--quiet"]
+    grains = ["--grains", "100", "--strain-rate", "1e-4"]
+    extended = subprocess.run([*command, *grains, "--resume", "--max-strain", "1.3e-4"], capture_output=True, text=True)
+    assert extended.returncode == 0, extended.stderr
+    after = Catalog(run).entries
+    assert after[: len(before)] == before and len(after) > len(before)
+    assert abs(after[-1]["strain_yy"]) >= 1.3e-4 > abs(before[-1]["strain_yy"])
+    series = read_series(run / SERIES)[0]
+    assert (np.diff(series["step"]) > 0).all() and series["step"][-1] == after[-1]["step"]
+    assert load_scene(run / "scene.toml").biaxial.max_strain == 1.3e-4
+    assert "variable max_strain index 0.00013" in (run / "biaxial.vars.lmp").read_text()
+    # a smaller maximum, or any other change of scene, is refused by name
+    smaller = subprocess.run([*command, *grains, "--resume", "--max-strain", "1e-5"], capture_output=True, text=True)
+    assert smaller.returncode != 0 and "biaxial.max_strain = 1e-05" in smaller.stderr
+    faster = subprocess.run(
+        [*command, "--grains", "100", "--strain-rate", "2e-4", "--resume"], capture_output=True, text=True
+    )
+    assert faster.returncode != 0 and "biaxial.strain_rate = 0.0002 (the run's: 0.0001)" in faster.stderr
 
 
 FAST = {"grains": {"n_grains": 256}, "biaxial": {"strain_rate": 1e-2, "max_strain": 2e-3, "checkpoint_strain": 1e-4}}

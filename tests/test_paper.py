@@ -53,7 +53,7 @@ def test_every_figure_and_table_is_written(paper):
 def test_the_pulse_crosses_the_undeformed_packing_slower_than_an_ordered_lattice(paper):
     out, _ = paper
     for speed, error in speeds(out)["compression"]["undeformed"].values():
-        # a disordered packing is softer than the triangular lattice of SPEC section 6:
+        # a disordered packing is softer than the triangular lattice:
         # c_L = d sqrt((9 Kn + 3 Kt)/(8 m)) = 1.17 v_a at Kt = Kn/2, and a pulse does get across
         assert 0.3 < speed < 1.17 and error < 0.2 * speed
 

@@ -61,7 +61,7 @@ def test_a_walker_at_the_fence_stays_with_the_probability_of_a_positive_step(dri
     # a fence at x = 0: every walker starts on it
     walkers = 100_000
     _, fraction = fence_walk(walkers=walkers, steps=1, drift=drift, spread=spread, fence=0.0)
-    stay = (drift + spread) / (2 * spread)  # 0.75 for (0.1, 0.2), SPEC section 6
+    stay = (drift + spread) / (2 * spread)  # 0.75 for (0.1, 0.2)
     assert abs(fraction[0] - stay) <= 5 * math.sqrt(stay * (1 - stay) / walkers)
 
 

@@ -1,5 +1,5 @@
 """Pulse speed by the strip method on synthetic fronts and on a LAMMPS lattice
-wave (SPEC section 6); the losses and anisotropy against the paper's tables."""
+wave (2D Lame speeds); the losses and anisotropy against the paper's tables."""
 
 import math
 
@@ -91,7 +91,7 @@ def test_pulse_speed_needs_three_strips():
 def test_pulse_speed_of_a_longitudinal_wave_in_a_triangular_lattice():
     """A plane Gaussian pulse of v_x in a precompressed periodic triangular lattice
     (kt/kn = 0.5): per-grain peak times and strips of two columns give the 2D Lame
-    speed c_L = d sqrt((9 kn + 3 kt) / (8 m)) of SPEC section 6."""
+    speed c_L = d sqrt((9 kn + 3 kt) / (8 m)) of a triangular lattice."""
     columns, rows = 120, 8
     spacing = 1.0 - 1e-3  # overlap 1e-3 d: contacts stay closed under the pulse
     width = 4.0 * spacing  # Gaussian width: long waves, little dispersion

@@ -1,6 +1,6 @@
 """The verification suite: each check of `granacoustics verify` as a test.
 
-Every check compares a LAMMPS run with an analytic result (SPEC section 6):
+Every check compares a LAMMPS run with an analytic result:
 the binary collision, Coulomb sliding, the slip-rule difference from the
 paper, disk inertia, wave speeds in a chain and a triangular lattice, and
 energy conservation.

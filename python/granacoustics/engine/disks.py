@@ -2,7 +2,7 @@
 
 LAMMPS's `atom_style sphere` holds disks when `dimension 2`; the mass must be
 set with `density/disc` (area density) and the integrator must be
-`nve/sphere disc` for the moment of inertia m r^2 / 2 (SPEC section 3).
+`nve/sphere disc` for the moment of inertia m r^2 / 2.
 """
 
 import tempfile

@@ -24,7 +24,7 @@ from lammps import (  # noqa: E402
     LMP_TYPE_VECTOR,
 )
 
-# lammps.core needs libmpi.so.12 loaded first (SPEC section 4); mpi4py loads the
+# lammps.core needs libmpi.so.12 loaded first; mpi4py loads the
 # mpich wheel's library, which is also what lammps links to
 from mpi4py import MPI
 
@@ -55,7 +55,7 @@ PLUGIN_STYLES = (
 
 # pair styles whose history fix takes its ID from a process-wide counter: in the
 # second LAMMPS instance of a process, read_restart silently drops their contact
-# history (SPEC section 4). pair_style granular has a fixed ID and is safe.
+# history. pair_style granular has a fixed ID and is safe.
 _COUNTER_HISTORY_STYLES = re.compile(r"^gran/(hooke|hertz)/history$")
 
 

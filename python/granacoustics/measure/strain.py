@@ -1,4 +1,4 @@
-"""Strain of a packing from its grains' displacements (SPEC section 3).
+"""Strain of a packing from its grains' displacements.
 
 With soft walls the walls' displacement is not the strain: a large part of the
 deformation happens between a wall and the first layer of grains. The strain

@@ -37,7 +37,7 @@ def check_count(name, value, low=1):
 
 @dataclass(frozen=True)
 class ContactParameters:
-    """The grain contact law of Eqs. 3-5, dimensionless (paper Sec. 2.4, SPEC section 3)."""
+    """The grain contact law of Eqs. 3-5, dimensionless (paper Sec. 2.4)."""
 
     kn_over_p: float = 2000.0  # Kn / p*
     restitution: float = 0.92  # of a binary collision of two grains of the mean mass

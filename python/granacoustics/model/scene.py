@@ -1,7 +1,7 @@
 """A scene: every parameter of a run, in the paper's units, from a TOML file.
 
 Each [section] of the file is a dataclass with the paper's values as
-defaults (SPEC section 3); a missing file or section means the defaults.
+defaults (the paper's values); a missing file or section means the defaults.
 Unknown keys and out-of-range values raise ParameterError naming the key.
 """
 
@@ -179,6 +179,14 @@ class Scene:
             "steps per checkpoint": int(round(checkpoint_time / law.timestep)),
             "checkpoints to max_strain": int(round(self.biaxial.max_strain / self.biaxial.checkpoint_strain)),
         }
+
+    def differences(self, other):
+        """{"section.key": (this value, other's)} for every key where the two scenes differ."""
+        found = {}
+        for section in SECTIONS:
+            mine, theirs = asdict(getattr(self, section)), asdict(getattr(other, section))
+            found.update({f"{section}.{key}": (mine[key], theirs[key]) for key in mine if mine[key] != theirs[key]})
+        return found
 
     def to_toml(self):
         """The resolved scene as TOML text (reads back to the same Scene)."""

@@ -80,7 +80,7 @@ def damping_ratio(restitution):
 
 
 def restitution(k, gamma, m_eff):
-    """Restitution of a binary collision, F = -k D - gamma dD/dt (SPEC section 6)."""
+    """Restitution of a binary collision, F = -k D - gamma dD/dt (e = exp(-pi zeta / sqrt(1 - zeta^2)))."""
     zeta = gamma / (2.0 * math.sqrt(k * m_eff))
     if zeta >= 1.0:
         return 0.0

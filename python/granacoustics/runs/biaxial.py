@@ -18,6 +18,7 @@ from ..engine.session import Session, token
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
+from ..model.scene import load_scene
 from ..storage.catalog import Catalog, sha256, write_atomically
 from ..storage.series import Series, read_attributes
 from .prepare import SUMMARY
@@ -135,6 +136,23 @@ def record(session, reference, strain):
     return row, x, increment
 
 
+def check_resumable(scene, saved):
+    """Whether resuming a run with `scene` extends it (a larger biaxial.max_strain); any
+    other difference from the scene it was made with (`saved`, its scene.toml) is refused."""
+    made_with = load_scene(saved)
+    differences = scene.differences(made_with)
+    extension = differences.pop("biaxial.max_strain", None)
+    if extension is not None and extension[0] < extension[1]:
+        raise ParameterError(
+            f"biaxial.max_strain = {extension[0]!r}: the run was made to {extension[1]!r}; a resumed run can only "
+            "be extended"
+        )
+    if differences:
+        listed = ", ".join(f"{key} = {new!r} (the run's: {old!r})" for key, (new, old) in differences.items())
+        raise ParameterError(f"{saved}: the run was made with another scene: {listed}; resume it with that one")
+    return extension is not None
+
+
 def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None):
     """Run the biaxial test from the packing in `prepared` into `directory`.
 
@@ -164,8 +182,9 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
             if writer:
                 saved.write_text(scene.to_toml())
         else:
-            if saved.read_text() != scene.to_toml():
-                raise ParameterError(f"{saved}: the run was made with another scene; resume it with that one")
+            extended = check_resumable(scene, saved)
+            if extended and writer:
+                saved.write_text(scene.to_toml())
             restart = catalog.verify(start)
             strain = np.array([start["strain_xx"], start["strain_yy"]])
             run_mode = read_attributes(directory / SERIES)["mode"]
@@ -184,14 +203,16 @@ def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, ma
                     )
             elif series is not None:
                 series.truncate_after(start["step"])
+                series.file.attrs["scene"] = scene.to_toml()
             # the packing's walls set the top wall's velocity, rate x initial height, also on
             # resuming; the restart file (packing or checkpoint) holds where the walls are now
             variables = setup_variables(scene, restart, packing["walls"], mode)
-            if start is None and writer:
+            if writer and (start is None or extended):
+                # the plain deck's run from the packing (in.biaxial), to this run's maximum strain
                 write_variables(
                     directory / "biaxial.vars.lmp",
                     {
-                        **variables,
+                        **setup_variables(scene, prepared / packing["restart"], packing["walls"], mode),
                         "max_strain": max_strain,
                         "checkpoint_strain": scene.biaxial.checkpoint_strain,
                         "t_a": scene.acoustic_time,

@@ -1,4 +1,4 @@
-"""The contact law and integrator checked against analytic results (SPEC section 6).
+"""The contact law and integrator checked against analytic results.
 
 Each check_* function runs a small LAMMPS scene through Session and returns
 Check records: the measured value, the analytic one and the tolerance. The
@@ -106,7 +106,7 @@ def _collision(restitution_coefficient, kn_over_p, steps_per_contact):
 
 def check_collision(restitution_coefficient=0.92, kn_over_p=2000.0, steps_per_contact=1000):
     """Two equal disks collide head on: restitution (the velocity ratio when the
-    overlap returns to zero) and contact time, against SPEC section 6.
+    overlap returns to zero) and contact time, against the spring-dashpot's analytic values.
 
     LAMMPS's dashpot acts on the half-step velocity, a first-order error in dt
     that the restitution of a strongly damped contact amplifies (1.9 % at
@@ -349,7 +349,8 @@ def triangular_lattice(columns, rows, spacing):
 
 def check_lattice(kt_over_kn=0.5, length=160):
     """Longitudinal (along x and y) and transverse speeds of a triangular lattice
-    against the 2D Lame result of SPEC section 6, for the given Kt/Kn."""
+    against the 2D Lame result, c_L = d sqrt((9 kn + 3 kt)/(8 m)) and
+    c_T = d sqrt(3 (kn + kt)/(8 m)), for the given Kt/Kn."""
     law, m = _wave_law(kt_over_kn)
     a = 1.0 - _PRECOMPRESSION
     kn, kt = law.kn, law.kt
@@ -366,7 +367,9 @@ def check_lattice(kt_over_kn=0.5, length=160):
     for name, (positions, box), axis, polarisation, expected in cases:
         spacing = a if axis == 0 else a * math.sqrt(3) / 2
         measured = _pulse_speed(positions, box, law, axis, polarisation, spacing, expected)
-        checks.append(Check(f"lattice: {name} speed / SPEC (Kt/Kn = {kt_over_kn:g})", measured / expected, 1.0, 2e-2))
+        checks.append(
+            Check(f"lattice: {name} speed / 2D Lame (Kt/Kn = {kt_over_kn:g})", measured / expected, 1.0, 2e-2)
+        )
     return checks
 
 
