@@ -4,7 +4,8 @@ import lammps
 import numpy as np
 import pytest
 
-from granacoustics.engine.session import Session, token
+from granacoustics.engine.session import Session
+from granacoustics.engine.tokens import token
 from granacoustics.errors import LammpsError
 
 from conftest import run_on_ranks

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from granacoustics.engine.contact import sliding_counts
 from granacoustics.engine.decks import deck_path
 from granacoustics.engine.session import Session
 from granacoustics.model.scene import load_scene
@@ -112,7 +113,8 @@ def test_frictionless_grains_keep_their_spin(compression_run):
         spin = session.gather("omega", 3)
         session.run(2000, pre=False)
         assert np.array_equal(session.gather("omega", 3), spin)
-        assert session.fix_value("sliding", 1) == 0 and session.fix_value("sliding", 0) > 0
+        counts = sliding_counts(session, "sliding")
+        assert counts["sliding_contacts"] == 0 and counts["contacts"] > 0
 
 
 def test_with_mu_2_no_contact_slides(compression_run, tmp_path):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from granacoustics.engine.disks import disk_scene, integrate_commands
-from granacoustics.engine.session import Expression
+from granacoustics.engine.tokens import Expression
 from granacoustics.engine.walls import Wall, wall_fix_command, wall_index, wall_state
 from granacoustics.errors import LammpsError, ParameterError
 from granacoustics.model.params import ContactParameters

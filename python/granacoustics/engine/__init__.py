@@ -9,8 +9,8 @@ from .._lazy import lazy_exports
 
 _EXPORTS = {
     "Session": ".session",
-    "Expression": ".session",
-    "token": ".session",
+    "Expression": ".tokens",
+    "token": ".tokens",
     "plugin_path": ".plugin",
     "deck_path": ".decks",
     "pair_commands": ".contact",

@@ -23,28 +23,13 @@ mu F_n - gamma_t v_t where the paper's stays at mu F_n.
 """
 
 from ..model.units import ContactLaw
+from .decks import deck_commands
 
 
 def pair_commands(law: ContactLaw):
-    """newton, pair_style and pair_coeff for grain-grain contacts, as token tuples for Session.commands."""
-    return (
-        ("newton", "off", "on"),
-        (
-            "pair_style",
-            "gran/hooke/disk",
-            "kn",
-            law.kn,
-            "gamman",
-            law.gamma_n,
-            "kt",
-            law.kt,
-            "gammat",
-            law.gamma_t,
-            "mu",
-            law.mu,
-        ),
-        ("pair_coeff", "*", "*"),
-    )
+    """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
+    as token tuples for Session.commands."""
+    return deck_commands("contact.lmp", kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu)
 
 
 def stock_pair_commands(law: ContactLaw):
@@ -67,3 +52,17 @@ def stock_pair_commands(law: ContactLaw):
             "velocity",
         ),
     )
+
+
+# fix sliding/contacts's global vector, in order
+SLIDING_OUTPUTS = ("contacts", "sliding_contacts")
+
+
+def sliding_reference(fix_id, quantity):
+    """A count of fix sliding/contacts as a LAMMPS reference, f_ID[k]."""
+    return f"f_{fix_id}[{SLIDING_OUTPUTS.index(quantity) + 1}]"
+
+
+def sliding_counts(session, fix_id):
+    """{"contacts": ..., "sliding_contacts": ...} of fix sliding/contacts at its last count."""
+    return {q: session.fix_value(fix_id, k) for k, q in enumerate(SLIDING_OUTPUTS)}

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..model.units import ContactLaw
 from .contact import pair_commands
+from .decks import deck_commands
 from .session import Session
 
 
@@ -79,8 +80,11 @@ def disk_commands(data_path, law: ContactLaw, skin, density=1.0, periodic=(True,
 
 
 def integrate_commands(group="all", rotation=True, disc=True):
-    """Velocity Verlet for disks in the plane; rotation=False keeps omega = 0 (pure
-    sliding); disc=False gives them a sphere's inertia (only to show the difference)."""
+    """Velocity Verlet for disks in the plane (lammps_inputs/integrate.lmp); for a test
+    rig, rotation=False keeps omega = 0 (pure sliding) and disc=False gives the disks a
+    sphere's inertia (only to show the difference)."""
+    if group == "all" and rotation and disc:
+        return deck_commands("integrate.lmp")
     style = ("nve",) if not rotation else ("nve/sphere", "disc") if disc else ("nve/sphere",)
     return (
         ("fix", "integrate", group, *style),

@@ -7,14 +7,17 @@ without spaces or LAMMPS's special characters. A LAMMPS error becomes a
 LammpsError carrying LAMMPS's own message and the command that raised it.
 """
 
-import math
-import numbers
 import re
 from pathlib import Path
 
-import lammps  # noqa: E402
-import numpy as np  # noqa: E402
-from lammps import (  # noqa: E402
+# a LAMMPS instance needs libmpi.so.12 loaded before it opens; mpi4py loads the mpich
+# wheel's library, which is also what lammps links to
+from mpi4py import MPI
+
+# isort: split
+import lammps
+import numpy as np
+from lammps import (
     LMP_SIZE_COLS,
     LMP_STYLE_ATOM,
     LMP_STYLE_GLOBAL,
@@ -24,25 +27,9 @@ from lammps import (  # noqa: E402
     LMP_TYPE_VECTOR,
 )
 
-# lammps.core needs libmpi.so.12 loaded first; mpi4py loads the
-# mpich wheel's library, which is also what lammps links to
-from mpi4py import MPI
-
-from ..errors import LammpsError, PluginError  # noqa: E402
-from .plugin import plugin_path  # noqa: E402
-
-# words: style names, IDs, group names, keywords, v_/c_/f_ references, "*"
-_WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
-# paths: the same alphabet, so nothing a LAMMPS input line would expand or cut
-_PATH = re.compile(r"^[A-Za-z0-9_.:/+\-=,@]+$")
-# equal-style expressions: arithmetic, comparisons, functions, v_/c_/f_ references
-_EXPRESSION = re.compile(r"^[A-Za-z0-9_.+\-*/^()<>=!&|,\[\]]+$")
-
-
-class Expression(str):
-    """A LAMMPS variable expression, e.g. Expression("1.0+(step==50)*2.0"): no
-    spaces, no $ or # or quotes, so LAMMPS reads it as one word and expands nothing."""
-
+from ..errors import LammpsError, PluginError
+from .plugin import plugin_path
+from .tokens import token
 
 PLUGIN_STYLES = (
     ("fix", "sliding/contacts"),
@@ -57,36 +44,6 @@ PLUGIN_STYLES = (
 # second LAMMPS instance of a process, read_restart silently drops their contact
 # history. pair_style granular has a fixed ID and is safe.
 _COUNTER_HISTORY_STYLES = re.compile(r"^gran/(hooke|hertz)/history$")
-
-
-def token(value):
-    """One LAMMPS command token from a checked value."""
-    if isinstance(value, bool):
-        raise TypeError(f"LAMMPS token {value!r}: booleans are ambiguous, use a word or 0/1")
-    if isinstance(value, numbers.Integral):
-        return str(int(value))
-    if isinstance(value, numbers.Real):
-        value = float(value)
-        if not math.isfinite(value):
-            raise ValueError(f"LAMMPS token {value!r}: numbers must be finite")
-        return repr(value)  # round-trips exactly
-    if isinstance(value, Expression):
-        if not _EXPRESSION.match(value) or value.endswith("&"):
-            raise ValueError(
-                f"LAMMPS expression {str(value)!r}: may only hold letters, digits and "
-                "_ . + - * / ^ ( ) < > = ! & | , [ ]"
-            )
-        return str(value)
-    if isinstance(value, Path):
-        text = str(value)
-        if not _PATH.match(text):
-            raise ValueError(f"LAMMPS path {text!r}: may only hold letters, digits and _ . : / + - = , @")
-        return text
-    if isinstance(value, str):
-        if not _WORD.match(value):
-            raise ValueError(f"LAMMPS word {value!r}: may only hold letters, digits and _ . : / * + - [ ] = , @")
-        return value
-    raise TypeError(f"LAMMPS token {value!r}: must be a number, a word or a pathlib.Path")
 
 
 def _rows(data, columns):

@@ -84,6 +84,11 @@ def wall_index(side, quantity):
     return len(QUANTITIES) * SIDES.index(side) + QUANTITIES.index(quantity) + 1
 
 
+def wall_reference(fix_id, side, quantity):
+    """A wall quantity as a LAMMPS reference, f_ID[k], for a compute, a variable or a record."""
+    return f"f_{fix_id}[{wall_index(side, quantity)}]"
+
+
 def wall_state(session, fix_id):
     """{side: {quantity: value}} read from the fix's global vector."""
     return {side: {q: session.fix_value(fix_id, wall_index(side, q) - 1) for q in QUANTITIES} for side in SIDES}

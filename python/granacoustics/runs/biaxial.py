@@ -13,8 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..engine.contact import sliding_counts
 from ..engine.decks import deck_path
-from ..engine.session import Session, token
+from ..engine.session import Session
+from ..engine.tokens import token
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
@@ -70,6 +72,7 @@ def setup_variables(scene, packing, walls, mode):
     height = walls["top"] - walls["bottom"]
     sign = -1.0 if mode == "compression" else 1.0
     variables = dict(
+        deckdir=deck_path("contact.lmp").parent,
         packing=Path(packing),
         dt=law.timestep,
         skin=0.3 * float(scene.diameters.mean()),
@@ -126,8 +129,7 @@ def record(session, reference, strain):
         "stress_xx_contacts": (virial[0] + walls["left"]["lever"] + walls["right"]["lever"]) / area,
         "stress_yy_contacts": (virial[1] + walls["bottom"]["lever"] + walls["top"]["lever"]) / area,
         "stress_xy_contacts": virial[2] / area,
-        "contacts": session.fix_value("sliding", 0),
-        "sliding_contacts": session.fix_value("sliding", 1),
+        **sliding_counts(session, "sliding"),
         "kinetic_translation": session.compute_scalar("ke"),
         "kinetic_rotation": session.lmp.extract_variable("erot"),
         "width": width,

@@ -7,7 +7,7 @@ expression, p(t) = p* [1 + f(t)] (Eq. 1); adding a shape is one function.
 import math
 from dataclasses import dataclass
 
-from ..engine.session import Expression
+from ..engine.tokens import Expression
 from ..errors import ParameterError
 from ..model.params import check_number
 

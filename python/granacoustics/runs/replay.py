@@ -9,9 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..engine.contact import sliding_counts, sliding_reference
 from ..engine.decks import deck_path
-from ..engine.session import Expression, Session
-from ..engine.walls import wall_state
+from ..engine.session import Session
+from ..engine.tokens import Expression
+from ..engine.walls import wall_reference, wall_state
 from ..model.params import check_number
 from ..model.scene import load_scene
 from ..storage.frames import exchange_frames, id_range
@@ -26,8 +28,8 @@ FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at m
 # writes a block while LAMMPS runs the next; one 200-frame block would be written at the end
 BLOCK_BYTES = 8 * 2**20
 # the scalar series, one row per frame (fix record/scalars): in the order Recording reads them
-SCALAR_SOURCES = ("v_kinetic_energy", "f_walls[6]", "f_walls[7]", "f_walls[8]")
-COUNT_SOURCES = ("f_sliding[2]", "f_sliding[1]")  # M_s, contacts
+SCALAR_SOURCES = ("v_kinetic_energy", *(wall_reference("walls", "right", q) for q in ("position", "velocity", "force")))
+COUNT_SOURCES = tuple(sliding_reference("sliding", q) for q in ("sliding_contacts", "contacts"))
 
 
 def nearest_to_centre(positions, walls):
@@ -172,7 +174,8 @@ def replay(
                 )
             )
             if recording is not None:
-                recording.append_sliding(0.0, session.fix_value("sliding", 1), session.fix_value("sliding", 0))
+                counts = sliding_counts(session, "sliding")
+                recording.append_sliding(0.0, counts["sliding_contacts"], counts["contacts"])
             done = 0
             while done < frames:
                 m = min(block, frames - done)

@@ -12,8 +12,10 @@ from pathlib import Path
 
 from mpi4py import MPI
 
+from ..engine.contact import sliding_counts
 from ..engine.decks import deck_path
-from ..engine.session import Expression, Session
+from ..engine.session import Session
+from ..engine.tokens import Expression
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
@@ -146,8 +148,7 @@ def make_state(
                 "strain_yy": source["strain_yy"] + float(added),
                 "time": session.lmp.get_thermo("time"),
                 "step": int(session.lmp.get_thermo("step")),
-                "contacts": session.fix_value("sliding", 0),
-                "sliding_contacts": session.fix_value("sliding", 1),
+                **sliding_counts(session, "sliding"),
                 "walls": {side: walls[side]["position"] for side in walls},
                 # what a replay of this state sets up: the imposed velocity now, the friction
                 "variables": {"top_velocity": velocity, "mu": variables["mu"]},

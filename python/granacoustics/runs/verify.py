@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine.contact import pair_commands
+from ..engine.contact import pair_commands, sliding_counts
 from ..engine.decks import deck_path
 from ..engine.disks import disk_scene, integrate_commands, sample
 from ..engine.session import Session
@@ -164,7 +164,7 @@ def _contact_forces(session, external):
 
 
 def _sliding_contacts(session):
-    return session.fix_value("sliding", 1)
+    return sliding_counts(session, "sliding")["sliding_contacts"]
 
 
 def check_coulomb(mu=0.2, push_ratio=2.0):
