@@ -46,6 +46,8 @@ _EXPORTS = {
     "replay": ".runs",
     "sweep": ".runs",
     "Signal": ".runs",
+    "ReplayOptions": ".runs",
+    "StateOptions": ".runs",
     "contact_network": ".runs",
     "load_plan": ".paper",
     "run_paper": ".paper",

@@ -113,53 +113,38 @@ def _biaxial(args):
     return 0
 
 
-def _replay(args):
+def _signal(args):
     from .runs.probes import Signal
+
+    return Signal(args.signal, args.amplitude, width=args.width)
+
+
+def _replay(args):
+    from .runs.options import ReplayOptions, from_arguments
     from .runs.replay import replay
 
-    signal = Signal(args.signal, args.amplitude, width=args.width)
-    out = replay(
-        args.run_dir,
-        signal,
-        duration=args.duration,
-        out=args.out,
-        checkpoint=args.checkpoint,
-        strain=args.strain,
-        state=args.state,
-        record_interval=args.record_interval,
-        sliding_interval=args.sliding_interval,
-        precision=args.precision,
-        mu=args.mu,
-    )
+    out = replay(args.run_dir, _signal(args), from_arguments(args, ReplayOptions), out=args.out)
     if _first_rank():
         print(out)
     return 0
 
 
 def _state(args):
+    from .runs.options import StateOptions, from_arguments
     from .runs.states import make_state
 
-    state = make_state(
-        args.run_dir,
-        args.name,
-        checkpoint=args.checkpoint,
-        strain=args.strain,
-        gamma=args.gamma,
-        add_strain=args.add_strain,
-        stop_time=args.stop_time,
-        radiate=args.radiate,
-        mu=args.mu,
-        state=args.state,
-    )
+    state = make_state(args.run_dir, args.name, from_arguments(args, StateOptions))
     if _first_rank():
         print(json.dumps(state, indent=1))
     return 0
 
 
 def _sweep(args):
+    from .runs.options import ReplayOptions, from_arguments
     from .runs.sweep import sweep
 
     amplitudes = [float(a) for a in args.amplitudes.split(",") if a]
+    options = from_arguments(args, ReplayOptions)
     paths = sweep(
         args.run_dir,
         amplitudes,
@@ -168,14 +153,7 @@ def _sweep(args):
         workers=args.workers,
         groups=args.groups,
         signal_options={"width": args.width},
-        checkpoint=args.checkpoint,
-        strain=args.strain,
-        state=args.state,
-        duration=args.duration,
-        record_interval=args.record_interval,
-        sliding_interval=args.sliding_interval,
-        precision=args.precision,
-        mu=args.mu,
+        options=options,
     )
     if _first_rank():
         print("\n".join(str(p) for p in paths))
@@ -192,19 +170,14 @@ def _paper(args):
 
 
 def _replay_arguments(parser):
-    """What a replay and a sweep of replays both need."""
+    """What a replay and a sweep of replays both need: the run, the signal (its kind and
+    width; the amplitude is the replay's own) and the ReplayOptions."""
+    from .runs.options import ReplayOptions, add_arguments
+
     parser.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
-    which = parser.add_mutually_exclusive_group(required=True)
-    which.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012, or 'packing' (strain 0, at rest)")
-    which.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
-    which.add_argument("--state", help="a state made by `granacoustics state`")
     parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
     parser.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
-    parser.add_argument("--duration", type=float, default=3.0, help="recorded time, in t_a")
-    parser.add_argument("--record-interval", type=float, default=0.005, help="velocities, energy, wall; in t_a")
-    parser.add_argument("--sliding-interval", type=float, default=0.05, help="M_s counts, in t_a")
-    parser.add_argument("--precision", choices=("float64", "float32"), default="float64")
-    parser.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
+    add_arguments(parser, ReplayOptions)
 
 
 def _scene_arguments(parser, grains=True):
@@ -214,6 +187,8 @@ def _scene_arguments(parser, grains=True):
 
 
 def main(argv=None):
+    from .runs.options import StateOptions, add_arguments
+
     parser = argparse.ArgumentParser(prog="granacoustics", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
 
@@ -267,15 +242,7 @@ def main(argv=None):
     state = commands.add_parser("state", help="make a slower, stopped or other-friction state from a checkpoint")
     state.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
     state.add_argument("--name", required=True, help="the state's name in RUN/states.json")
-    start = state.add_mutually_exclusive_group(required=True)
-    start.add_argument("--checkpoint", help="catalog name, e.g. ckpt_00012, or 'packing' (strain 0)")
-    start.add_argument("--strain", type=float, help="the checkpoint nearest this eps_yy")
-    start.add_argument("--state", help="a state made before (e.g. the gamma = 0.001 state, to stop it)")
-    state.add_argument("--gamma", type=float, default=1.0, help="scale every velocity by gamma, in (0, 1]")
-    state.add_argument("--add-strain", type=float, default=0.0, help="strain to add at the scaled rate")
-    state.add_argument("--stop-time", type=float, help="stop the top wall smoothly over this time, in t_a")
-    state.add_argument("--radiate", type=float, default=0.0, help="then let the packing radiate, in t_a")
-    state.add_argument("--mu", type=float, help="override the grains' friction (2: non-sliding)")
+    add_arguments(state, StateOptions)
     state.set_defaults(run=_state)
 
     paper = commands.add_parser("paper", help="the paper end to end: runs, sweeps, figures and tables")

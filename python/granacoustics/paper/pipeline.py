@@ -28,6 +28,7 @@ from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed
 from ..model.params import check_count, check_number
 from ..model.scene import load_scene
 from ..runs.biaxial import biaxial
+from ..runs.options import ReplayOptions, StateOptions
 from ..runs.pool import parallel
 from ..runs.prepare import SUMMARY, prepare
 from ..runs.progress import Progress
@@ -124,7 +125,7 @@ def _deform(scene, packing, directory, mode, strain, quiet):
 
 def _state(run, name, options):
     if not any(entry["name"] == name for entry in Catalog(run, STATES).entries):
-        make_state(run, name, **options)
+        make_state(run, name, StateOptions(**options))
 
 
 def deformed_checkpoint(plan, run):
@@ -374,8 +375,15 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
         for k, (mode, name, run, options) in enumerate(sweeps):
             options = dict(options)
             amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
+            signal_options = options.pop("signal_options", None)
             recordings[mode, name] = sweep(
-                run, amplitudes, out / "sweeps" / mode / name, kind=kind, workers=plan.workers, **options
+                run,
+                amplitudes,
+                out / "sweeps" / mode / name,
+                kind=kind,
+                workers=plan.workers,
+                signal_options=signal_options,
+                options=ReplayOptions(**options),
             )
             progress.update(k + 1)
         progress.close()

@@ -7,6 +7,7 @@ contact law against analytic results (verify) and the walls' reflection
 
 from .biaxial import biaxial
 from .network import contact_network
+from .options import ReplayOptions, StateOptions
 from .prepare import prepare
 from .probes import Signal
 from .replay import replay
@@ -15,6 +16,8 @@ from .sweep import sweep
 from .verify import run_all
 
 __all__ = [
+    "ReplayOptions",
+    "StateOptions",
     "biaxial",
     "contact_network",
     "prepare",

@@ -14,12 +14,13 @@ from ..engine.decks import deck_path
 from ..engine.session import Session
 from ..engine.tokens import Expression
 from ..engine.walls import wall_reference, wall_state
-from ..model.params import check_number
 from ..model.scene import load_scene
 from ..storage.frames import exchange_frames, id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording
 from ..storage.series import read_series
 from .biaxial import SERIES
+from .options import ReplayOptions
+from .options import options_of as _options
 from .probes import Signal, pressure
 from .states import checkpoint_setup
 
@@ -58,39 +59,20 @@ def open_frame_writer(session, recording, first):
     return writer
 
 
-def replay(
-    run,
-    signal=Signal(),
-    duration=3.0,
-    out=None,
-    checkpoint=None,
-    strain=None,
-    state=None,
-    record_interval=0.005,
-    sliding_interval=0.05,
-    precision="float64",
-    mu=None,
-    comm=None,
-):
-    """Replay a checkpoint or a state of a biaxial run with a signal, recording for
-    `duration` t_a.
+def replay(run, signal=Signal(), options=None, out=None, comm=None, **fields):
+    """Replay a checkpoint or a state of a biaxial run with a signal, recording every
+    grain's velocity; returns the recording's path.
 
-    checkpoint: a catalog name, or strain: the checkpoint nearest that eps_yy, or
-    state: a state of states.py; record_interval in t_a (velocities, energy, wall);
-    sliding_interval in t_a, a multiple of it (M_s: a count is a pass over all
-    contacts, as costly as a step at every frame); mu overrides the grains'
-    friction (2: the paper's "non-sliding" packing). comm: an MPI communicator for
-    this replay's LAMMPS (domain decomposition over its ranks; every rank writes its
-    share of the velocities, by grain ID, rank 0 the rest).
-    Returns the recording's path.
+    options: a ReplayOptions (where to start, what to record), or its fields as keywords
+    (checkpoint=..., duration=..., ...). comm: an MPI communicator for this replay's
+    LAMMPS (domain decomposition over its ranks; every rank writes its share of the
+    velocities, by grain ID, rank 0 the rest). out: default RUN/replays/...
     """
     run = Path(run)
-    check_number("duration", duration, low=0.0, low_open=True)
-    check_number("record_interval", record_interval, low=0.0, low_open=True)
-    check_number("sliding_interval", sliding_interval, low=record_interval)
-    if mu is not None:
-        check_number("mu", mu, low=0.0)
-    entry, _, variables = checkpoint_setup(run, checkpoint, strain, state)
+    options = _options(ReplayOptions, options, fields)
+    duration, record_interval, sliding_interval = options.duration, options.record_interval, options.sliding_interval
+    precision, mu = options.precision, options.mu
+    entry, _, variables = checkpoint_setup(run, *options.start)
     scene = load_scene(run / "scene.toml")
     if mu is not None:
         variables["mu"] = mu

@@ -19,9 +19,9 @@ from ..engine.tokens import Expression
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
-from ..model.params import check_number
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
+from .options import StateOptions, options_of
 from .prepare import SUMMARY
 
 _VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
@@ -74,28 +74,22 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     return entry, restart, variables
 
 
-def make_state(
-    run, name, checkpoint=None, strain=None, gamma=1.0, add_strain=0.0, stop_time=None, radiate=0.0, mu=None, state=None
-):
+def make_state(run, name, options=None, **fields):
     """Make a state from a checkpoint (or from another state) and enter it in the
-    run's states.json.
-
-    gamma scales every velocity and the imposed one; add_strain is reached at that
-    rate; stop_time (t_a) stops the top wall smoothly; radiate (t_a) follows, with
-    the walls at rest; mu overrides the grains' friction.
-    """
+    run's states.json. options: a StateOptions, or its fields as keywords."""
     run = Path(run)
-    check_number("gamma", gamma, low=0.0, low_open=True, high=1.0)
-    check_number("add_strain", add_strain, low=0.0, high=1e-2)
-    check_number("radiate", radiate, low=0.0)
-    if stop_time is not None:
-        check_number("stop_time", stop_time, low=0.0, low_open=True)
-    if mu is not None:
-        check_number("mu", mu, low=0.0)
+    options = options_of(StateOptions, options, fields)
+    gamma, add_strain, stop_time, radiate, mu = (
+        options.gamma,
+        options.add_strain,
+        options.stop_time,
+        options.radiate,
+        options.mu,
+    )
     states = Catalog(run, STATES, writer=MPI.COMM_WORLD.Get_rank() == 0)
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
-    source, _, variables = checkpoint_setup(run, checkpoint, strain, state)
+    source, _, variables = checkpoint_setup(run, *options.start)
     scene = load_scene(run / "scene.toml")
     t_a, dt = scene.acoustic_time, variables["dt"]
     if mu is not None:

@@ -13,6 +13,7 @@ from pathlib import Path
 import h5py
 
 from ..errors import ParameterError
+from .options import ReplayOptions, options_of
 from .pool import parallel
 from .probes import Signal
 from .replay import replay
@@ -32,29 +33,30 @@ def complete(path):
         return False
 
 
-def _run_one(run, signal, out, replay_options, comm=None):
-    replay(run, signal, out=out, comm=comm, **replay_options)
+def _run_one(run, signal, out, options, comm=None):
+    replay(run, signal, options, out=out, comm=comm)
     return out
 
 
-def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal_options=None, **replay_options):
+def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal_options=None, options=None, **fields):
     """Run every replay of a sweep not finished yet; returns the recordings' paths.
 
-    replay_options go to replay (checkpoint, strain or state; duration;
-    record_interval; precision; mu). groups: under MPI, how many sub-communicators.
+    options: the ReplayOptions of every replay (where to start, what to record), or its
+    fields as keywords. groups: under MPI, how many sub-communicators.
     """
+    options = options_of(ReplayOptions, options, fields)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = sweep_jobs(kind, amplitudes, out_dir, **(signal_options or {}))
     if groups is not None:
-        _mpi_sweep(run, jobs, groups, replay_options)
+        _mpi_sweep(run, jobs, groups, options)
         return [path for _, path in jobs]
-    todo = [(run, signal, path, replay_options) for signal, path in jobs if not complete(path)]
+    todo = [(run, signal, path, options) for signal, path in jobs if not complete(path)]
     parallel(_run_one, todo, workers)
     return [path for _, path in jobs]
 
 
-def _mpi_sweep(run, jobs, groups, replay_options):
+def _mpi_sweep(run, jobs, groups, options):
     from mpi4py import MPI
 
     world = MPI.COMM_WORLD
@@ -67,7 +69,7 @@ def _mpi_sweep(run, jobs, groups, replay_options):
     try:
         for k, (signal, path) in enumerate(todo):
             if k % groups == color:
-                _run_one(run, signal, path, replay_options, comm)
+                _run_one(run, signal, path, options, comm)
     finally:
         comm.Free()
     world.Barrier()
