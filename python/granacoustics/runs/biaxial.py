@@ -21,7 +21,7 @@ from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
 from ..model.scene import load_scene
-from ..storage.catalog import Catalog, sha256, write_atomically
+from ..storage.catalog import CATALOG, Catalog, sha256, write_atomically
 from ..storage.series import Series, read_attributes
 from .prepare import SUMMARY
 from .progress import Progress
@@ -156,113 +156,150 @@ def check_resumable(scene, saved):
 
 
 def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None):
-    """Run the biaxial test from the packing in `prepared` into `directory`.
-
-    Under mpirun every rank runs this (LAMMPS decomposes the domain); rank 0 writes
-    the files, and every rank takes the same decisions from the same gathered data.
+    """Run the biaxial test from the packing in `prepared` into `directory`; returns its
+    catalog. Under mpirun every rank runs this (LAMMPS decomposes the domain); rank 0
+    writes the files, and every rank takes the same decisions from the same gathered data.
     """
-    mode = mode or scene.biaxial.mode
-    max_strain = max_strain or scene.biaxial.max_strain
-    prepared, directory = Path(prepared), Path(directory)
-    checkpoints = directory / "checkpoints"
-    if directory.exists() and not resume:
-        if (directory / "catalog.json").exists():
-            raise FileExistsError(f"{directory} holds a run: pass resume=True (--resume) or remove it")
+    test = BiaxialTest(scene, prepared, directory, mode, resume, max_strain)
     with Session() as session:
-        writer = session.writer
-        if writer:
-            checkpoints.mkdir(parents=True, exist_ok=True)
-            for stale in checkpoints.glob("*.tmp"):
+        with test.prepare(session, quiet) as series:
+            while not test.done:
+                test.one_block(session, series)
+        session.barrier()  # the files are complete before any rank returns
+    return test.catalog
+
+
+class BiaxialTest:
+    """The steps of a biaxial run: prepare (directories, what a resume starts from, the
+    LAMMPS set-up, the first row), one block (`every` steps and a row; a checkpoint when
+    the strain since the last one reaches checkpoint_strain), done."""
+
+    def __init__(self, scene, prepared, directory, mode=None, resume=False, max_strain=None):
+        self.scene, self.mode = scene, mode or scene.biaxial.mode
+        self.max_strain = max_strain or scene.biaxial.max_strain
+        self.prepared, self.directory = Path(prepared), Path(directory)
+        self.checkpoints = self.directory / "checkpoints"
+        if self.directory.exists() and not resume and (self.directory / CATALOG).exists():
+            raise FileExistsError(f"{self.directory} holds a run: pass resume=True (--resume) or remove it")
+
+    @property
+    def done(self):
+        return abs(self.strain[1]) >= self.max_strain
+
+    @contextlib.contextmanager
+    def prepare(self, session, quiet):
+        """Set the run up in `session`; yields the series (None on the ranks that do not write)."""
+        self.writer = session.writer
+        if self.writer:
+            self.checkpoints.mkdir(parents=True, exist_ok=True)
+            for stale in self.checkpoints.glob("*.tmp"):
                 stale.unlink()  # a checkpoint a crash left half-written
         session.barrier()
-        catalog = Catalog(directory, writer=writer)
-        packing = json.loads((prepared / SUMMARY).read_text())
-        start = catalog.last
-        saved = directory / "scene.toml"
-        if start is None:
-            restart, strain = prepared / packing["restart"], np.zeros(2)
-            if writer:
-                saved.write_text(scene.to_toml())
-        else:
-            extended = check_resumable(scene, saved)
-            if extended and writer:
-                saved.write_text(scene.to_toml())
-            restart = catalog.verify(start)
-            strain = np.array([start["strain_xx"], start["strain_yy"]])
-            run_mode = read_attributes(directory / SERIES)["mode"]
-            if run_mode != mode:
-                raise ParameterError(f"mode = {mode!r}: {directory} is a {run_mode} run")
-        with Series(directory / SERIES, COLUMNS, units=UNITS) if writer else contextlib.nullcontext() as series:
-            if start is None:
-                if series is not None:
-                    series.file.attrs.update(
-                        {
-                            "scene": scene.to_toml(),
-                            "mode": mode,
-                            "lammps_version": session.version,
-                            "packing": str(prepared / packing["restart"]),
-                        }
-                    )
-            elif series is not None:
-                series.truncate_after(start["step"])
-                series.file.attrs["scene"] = scene.to_toml()
+        self.catalog = Catalog(self.directory, writer=self.writer)
+        restart, extended = self._start()
+        with (
+            Series(self.directory / SERIES, COLUMNS, units=UNITS) if self.writer else contextlib.nullcontext() as series
+        ):
+            self._describe(session, series, extended)
             # the packing's walls set the top wall's velocity, rate x initial height, also on
             # resuming; the restart file (packing or checkpoint) holds where the walls are now
-            variables = setup_variables(scene, restart, packing["walls"], mode)
-            if writer and (start is None or extended):
-                # the plain deck's run from the packing (in.biaxial), to this run's maximum strain
-                write_variables(
-                    directory / "biaxial.vars.lmp",
-                    {
-                        **setup_variables(scene, prepared / packing["restart"], packing["walls"], mode),
-                        "max_strain": max_strain,
-                        "checkpoint_strain": scene.biaxial.checkpoint_strain,
-                        "t_a": scene.acoustic_time,
-                        "t_star": scene.units.time,
-                        "p_star": scene.units.p_star,
-                    },
-                )
-            session.include(deck_path("biaxial_setup.lmp"), **variables)
+            self.variables = setup_variables(self.scene, restart, self.packing["walls"], self.mode)
+            session.include(deck_path("biaxial_setup.lmp"), **self.variables)
             session.run(0)
-            reference = session.gather("x", 3)[:, :2]
-            if start is None:
-                row, _, _ = record(session, reference, strain)
+            self.reference = session.gather("x", 3)[:, :2]
+            if self.catalog.last is None:
+                row = record(session, self.reference, self.strain)[0]  # collective: every rank
                 if series is not None:
                     series.append(row)
-            progress = Progress(max_strain, "strain", f"biaxial {mode}", quiet, start=abs(strain[1]), show=writer)
-            while abs(strain[1]) < max_strain:
-                session.run(variables["every"], pre=False)
-                row, x, increment = record(session, reference, strain)
-                if series is not None:
-                    series.append(row)
-                progress.update(
-                    abs(row["strain_yy"]), checkpoints=len(catalog.entries), M_s=int(row["sliding_contacts"])
-                )
-                if abs(increment[1]) >= scene.biaxial.checkpoint_strain:
-                    strain = strain + increment
-                    reference = x
-                    name = f"ckpt_{len(catalog.entries) + 1:05d}"
-                    path = checkpoints / f"{name}.restart"
-                    if series is not None:
-                        series.commit()  # the rows up to the checkpoint are on disk before it
-                    # write_restart is collective; the writer renames the file and hashes it
-                    write_atomically(path, session.write_restart, commit=writer)
-                    state = wall_state(session, "walls")
-                    catalog.add(
-                        {
-                            "name": name,
-                            "file": str(path.relative_to(directory)),
-                            "sha256": sha256(path) if writer else None,
-                            "strain_yy": float(strain[1]),
-                            "strain_xx": float(strain[0]),
-                            "time": row["time"],
-                            "step": int(row["step"]),
-                            "contacts": row["contacts"],
-                            "sliding_contacts": row["sliding_contacts"],
-                            "walls": {side: state[side]["position"] for side in state},
-                        }
-                    )
-                    progress.log(f"{name} at strain {strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")
-            progress.close()
-        session.barrier()  # the files are complete before any rank returns
-    return catalog
+            self.progress = Progress(
+                self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=abs(self.strain[1]), show=self.writer
+            )
+            yield series
+            self.progress.close()
+
+    def _start(self):
+        """(restart file, whether a resume extends the run): the packing, or the last
+        checkpoint of a run made with this scene, in this mode."""
+        self.packing = json.loads((self.prepared / SUMMARY).read_text())
+        start, saved = self.catalog.last, self.directory / "scene.toml"
+        if start is None:
+            self.strain = np.zeros(2)
+            if self.writer:
+                saved.write_text(self.scene.to_toml())
+            return self.prepared / self.packing["restart"], False
+        extended = check_resumable(self.scene, saved)
+        if extended and self.writer:
+            saved.write_text(self.scene.to_toml())
+        run_mode = read_attributes(self.directory / SERIES)["mode"]
+        if run_mode != self.mode:
+            raise ParameterError(f"mode = {self.mode!r}: {self.directory} is a {run_mode} run")
+        self.strain = np.array([start["strain_xx"], start["strain_yy"]])
+        return self.catalog.verify(start), extended
+
+    def _describe(self, session, series, extended):
+        """The series' attributes (its rows after the last checkpoint dropped on a resume)
+        and the plain deck's variables (in.biaxial: the run from the packing)."""
+        start = self.catalog.last
+        if series is not None and start is None:
+            series.file.attrs.update(
+                {
+                    "scene": self.scene.to_toml(),
+                    "mode": self.mode,
+                    "lammps_version": session.version,
+                    "packing": str(self.prepared / self.packing["restart"]),
+                }
+            )
+        elif series is not None:
+            series.truncate_after(start["step"])
+            series.file.attrs["scene"] = self.scene.to_toml()
+        if self.writer and (start is None or extended):
+            write_variables(
+                self.directory / "biaxial.vars.lmp",
+                {
+                    **setup_variables(
+                        self.scene, self.prepared / self.packing["restart"], self.packing["walls"], self.mode
+                    ),
+                    "max_strain": self.max_strain,
+                    "checkpoint_strain": self.scene.biaxial.checkpoint_strain,
+                    "t_a": self.scene.acoustic_time,
+                    "t_star": self.scene.units.time,
+                    "p_star": self.scene.units.p_star,
+                },
+            )
+
+    def one_block(self, session, series):
+        """`every` steps and a row; a checkpoint when its strain is reached."""
+        session.run(self.variables["every"], pre=False)
+        row, x, increment = record(session, self.reference, self.strain)
+        if series is not None:
+            series.append(row)
+        self.progress.update(
+            abs(row["strain_yy"]), checkpoints=len(self.catalog.entries), M_s=int(row["sliding_contacts"])
+        )
+        if abs(increment[1]) >= self.scene.biaxial.checkpoint_strain:
+            self.strain, self.reference = self.strain + increment, x
+            self._checkpoint(session, series, row)
+
+    def _checkpoint(self, session, series, row):
+        name = f"ckpt_{len(self.catalog.entries) + 1:05d}"
+        path = self.checkpoints / f"{name}.restart"
+        if series is not None:
+            series.commit()  # the rows up to the checkpoint are on disk before it
+        # write_restart is collective; the writer renames the file and hashes it
+        write_atomically(path, session.write_restart, commit=self.writer)
+        walls = wall_state(session, "walls")
+        self.catalog.add(
+            {
+                "name": name,
+                "file": str(path.relative_to(self.directory)),
+                "sha256": sha256(path) if self.writer else None,
+                "strain_yy": float(self.strain[1]),
+                "strain_xx": float(self.strain[0]),
+                "time": row["time"],
+                "step": int(row["step"]),
+                "contacts": row["contacts"],
+                "sliding_contacts": row["sliding_contacts"],
+                "walls": {side: walls[side]["position"] for side in walls},
+            }
+        )
+        self.progress.log(f"{name} at strain {self.strain[1]:.6g}, M_s = {int(row['sliding_contacts'])}")

@@ -3,6 +3,7 @@ every grain's velocity. Two replays of one checkpoint are bitwise identical,
 so replay minus the zero-amplitude reference is the signal alone.
 """
 
+import contextlib
 import math
 from dataclasses import asdict
 from pathlib import Path
@@ -68,124 +69,143 @@ def replay(run, signal=Signal(), options=None, out=None, comm=None, **fields):
     LAMMPS (domain decomposition over its ranks; every rank writes its share of the
     velocities, by grain ID, rank 0 the rest). out: default RUN/replays/...
     """
-    run = Path(run)
-    options = _options(ReplayOptions, options, fields)
-    duration, record_interval, sliding_interval = options.duration, options.record_interval, options.sliding_interval
-    precision, mu = options.precision, options.mu
-    entry, _, variables = checkpoint_setup(run, *options.start)
-    scene = load_scene(run / "scene.toml")
-    if mu is not None:
-        variables["mu"] = mu
-    t_a = scene.acoustic_time
-    every = max(1, round(record_interval * t_a / variables["dt"]))
-    frames = math.ceil(duration / record_interval)
-    count_every = every * max(1, round(sliding_interval / record_interval))  # steps between M_s counts
-    variables["every"] = count_every
-    out = Path(out or run / "replays" / f"{entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5")
-    out.parent.mkdir(parents=True, exist_ok=True)
-
-    # a replay counts its own time: step 0, time 0 at the checkpoint
-    wall_pressure = pressure(signal, scene.units.p_star, scene.units.time, t_a, 0, 0.0)
-    block = max(1, min(frames, FRAMES_PER_BLOCK, BLOCK_BYTES // (2 * 8 * len(scene.diameters))))
+    probe = Replay(run, signal, _options(ReplayOptions, options, fields), out)
     with Session(comm=comm) as session:
+        probe.prepare(session)
+        with probe.writers(session) as (recording, frame_writer):
+            while probe.done < probe.frames:
+                probe.one_block(session, recording, frame_writer)
+        probe.conclude(session, recording)
+    return probe.out
+
+
+class Replay:
+    """The steps of a replay: prepare (the checkpoint's set-up, the signal, the records
+    LAMMPS keeps), one block (`block` frames run, exchanged, written), conclude. Frames
+    and their scalars are taken in one call per block: LAMMPS keeps them meanwhile."""
+
+    def __init__(self, run, signal, options, out=None):
+        self.run, self.signal, self.options = Path(run), signal, options
+        self.entry, _, self.variables = checkpoint_setup(self.run, *options.start)
+        self.scene = load_scene(self.run / "scene.toml")
+        if options.mu is not None:
+            self.variables["mu"] = options.mu
+        self.t_a = self.scene.acoustic_time
+        self.every = max(1, round(options.record_interval * self.t_a / self.variables["dt"]))
+        self.frames = math.ceil(options.duration / options.record_interval)
+        # steps between M_s counts: a count is a pass over all contacts
+        self.count_every = self.every * max(1, round(options.sliding_interval / options.record_interval))
+        self.variables["every"] = self.count_every
+        self.block = max(1, min(self.frames, FRAMES_PER_BLOCK, BLOCK_BYTES // (2 * 8 * len(self.scene.diameters))))
+        self.count_rows = math.ceil(self.block * self.every / self.count_every)
+        name = f"{self.entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5"
+        self.out = Path(out or self.run / "replays" / name)
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.done = 0
+
+    def prepare(self, session):
+        # a replay counts its own time: step 0, time 0 at the checkpoint
+        wall_pressure = pressure(self.signal, self.scene.units.p_star, self.scene.units.time, self.t_a, 0, 0.0)
         if isinstance(wall_pressure, Expression):
             session.command("variable", "signal", "equal", wall_pressure)
-            variables["pressure"] = "v_signal"
-        session.include(deck_path("biaxial_setup.lmp"), **variables)
+            self.variables["pressure"] = "v_signal"
+        session.include(deck_path("biaxial_setup.lmp"), **self.variables)
         session.command("reset_timestep", 0, "time", 0.0)
-        positions = session.gather("x", 3)[:, :2]
-        if signal.kind == "radius" and signal.amplitude != 0.0:
-            grain = nearest_to_centre(positions, entry["walls"])
+        self.positions = session.gather("x", 3)[:, :2]
+        if self.signal.kind == "radius" and self.signal.amplitude != 0.0:
+            grain = nearest_to_centre(self.positions, self.entry["walls"])
             diameter, mass = session.gather("radius", 1)[grain, 0] * 2, session.gather("rmass", 1)[grain, 0]
             # only the size changes: the grain keeps its mass
             session.commands(
-                ("set", "atom", grain + 1, "diameter", diameter * (1.0 + signal.amplitude)),
+                ("set", "atom", grain + 1, "diameter", diameter * (1.0 + self.signal.amplitude)),
                 ("set", "atom", grain + 1, "mass", mass),
             )
-        # LAMMPS keeps `block` frames, their scalars and counts; Python takes each in
-        # one call per block (no stop per frame, no file)
-        count_rows = math.ceil(block * every / count_every)
         # no thermo output: its pair virial would be computed at every count
         session.commands(
             ("thermo", 0),
             ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
-            ("fix", "frames", "all", "record/velocities", every, block),
-            ("fix", "scalars", "all", "record/scalars", every, block, *SCALAR_SOURCES),
-            ("fix", "counts", "all", "record/scalars", count_every, count_rows, *COUNT_SOURCES),
+            ("fix", "frames", "all", "record/velocities", self.every, self.block),
+            ("fix", "scalars", "all", "record/scalars", self.every, self.block, *SCALAR_SOURCES),
+            ("fix", "counts", "all", "record/scalars", self.count_every, self.count_rows, *COUNT_SOURCES),
         )
         session.run(0)
-        attributes = {
-            "scene": scene.to_toml(),
-            "signal": asdict(signal),
-            "checkpoint": entry["name"],
-            "strain_yy": entry["strain_yy"],
-            "mode": read_series(run / SERIES)[1]["mode"],
-            "t_a": t_a,
-            "record_interval": record_interval,
-            "duration": duration,
-            "precision": precision,
-            "mu": variables["mu"],
+
+    def attributes(self, session):
+        return {
+            "scene": self.scene.to_toml(),
+            "signal": asdict(self.signal),
+            "checkpoint": self.entry["name"],
+            "strain_yy": self.entry["strain_yy"],
+            "mode": read_series(self.run / SERIES)[1]["mode"],
+            "t_a": self.t_a,
+            "record_interval": self.options.record_interval,
+            "duration": self.options.duration,
+            "precision": self.options.precision,
+            "mu": self.variables["mu"],
             "lammps_version": session.version,
         }
+
+    @contextlib.contextmanager
+    def writers(self, session):
+        """(the recording on rank 0, None elsewhere; this rank's FrameWriter), with frame 0
+        handed to them. Rank 0 writes the scalars in the background while LAMMPS runs the
+        next block; every rank writes its share of the velocities at the same time."""
         diameters = 2.0 * session.gather("radius", 1)[:, 0]
-        # rank 0 writes the scalars, in the background while LAMMPS runs the next block;
-        # every rank writes its share of the velocities (FrameWriter), at the same time
-        recording = (
-            Recording(out, positions, diameters, precision, attributes, frames=frames + 1, background=True)
-            if session.writer
-            else None
-        )
-        n_grains = session.lmp.get_natoms()
-        first, count = id_range(n_grains, session.comm.Get_rank(), session.comm.Get_size())
+        recording = None
+        if session.writer:
+            recording = Recording(
+                self.out,
+                self.positions,
+                diameters,
+                self.options.precision,
+                self.attributes(session),
+                frames=self.frames + 1,
+                background=True,
+            )
+        self.n_grains = session.lmp.get_natoms()
+        first, count = id_range(self.n_grains, session.comm.Get_rank(), session.comm.Get_size())
         frame_writer = open_frame_writer(session, recording, first)
         try:
             walls = wall_state(session, "walls")["right"]
             frame_writer.write(session.gather("v", 3)[None, first : first + count, :2])
             # rank 0: the scalars of the frames last handed to the writers, appended once
             # every rank has written those frames (the rows of `time` say what is in the file)
-            handed = dict(
-                zip(
-                    SCALARS,
-                    (
-                        0.0,
-                        session.lmp.extract_variable("kinetic_energy"),
-                        walls["position"],
-                        walls["velocity"],
-                        walls["force"],
-                    ),
-                )
-            )
+            kinetic = session.lmp.extract_variable("kinetic_energy")
+            self.handed = dict(zip(SCALARS, (0.0, kinetic, walls["position"], walls["velocity"], walls["force"])))
             if recording is not None:
                 counts = sliding_counts(session, "sliding")
                 recording.append_sliding(0.0, counts["sliding_contacts"], counts["contacts"])
-            done = 0
-            while done < frames:
-                m = min(block, frames - done)
-                session.run(m * every, pre=False)
-                frame_writer.wait()
-                # an exchange between all ranks: after it, every rank's earlier frames are in the file
-                frame_writer.write(exchange_frames(session.comm, *session.atom_rows("frames", 2 * m), n_grains, m))
-                done += m
-                if recording is None:
-                    continue
-                steps = every * np.arange(done - m + 1, done + 1)
-                # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
-                kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
-                counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
-                sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % count_rows].T
-                recording.append(None, **handed)
-                handed = dict(
-                    time=steps * variables["dt"],
-                    kinetic_energy=kinetic,
-                    right_wall_position=position,
-                    right_wall_velocity=velocity,
-                    right_wall_force=force,
-                )
-                recording.append_sliding(counted * variables["dt"], sliding, contacts)
+            yield recording, frame_writer
         finally:
             frame_writer.close()
+
+    def one_block(self, session, recording, frame_writer):
+        m = min(self.block, self.frames - self.done)
+        session.run(m * self.every, pre=False)
+        frame_writer.wait()
+        # an exchange between all ranks: after it, every rank's earlier frames are in the file
+        frame_writer.write(exchange_frames(session.comm, *session.atom_rows("frames", 2 * m), self.n_grains, m))
+        self.done += m
+        if recording is None:
+            return
+        every, count_every, dt = self.every, self.count_every, self.variables["dt"]
+        steps = every * np.arange(self.done - m + 1, self.done + 1)
+        # row k holds step (k + 1) N modulo the M rows (fix record/scalars)
+        kinetic, position, velocity, force = session.fix_rows("scalars")[:m].T
+        counted = np.arange((steps[0] - every) // count_every + 1, steps[-1] // count_every + 1) * count_every
+        sliding, contacts = session.fix_rows("counts")[(counted // count_every - 1) % self.count_rows].T
+        recording.append(None, **self.handed)
+        self.handed = dict(
+            time=steps * dt,
+            kinetic_energy=kinetic,
+            right_wall_position=position,
+            right_wall_velocity=velocity,
+            right_wall_force=force,
+        )
+        recording.append_sliding(counted * dt, sliding, contacts)
+
+    def conclude(self, session, recording):
         session.barrier()  # every rank's frames are in the file
         if recording is not None:
-            recording.append(None, **handed)
+            recording.append(None, **self.handed)
             recording.finish()
-    return out
