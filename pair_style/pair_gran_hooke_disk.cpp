@@ -21,8 +21,7 @@
    are brought up to date only when something reads or moves them (the
    first per-disk call of the fix, single()), not at every step: writing
    the other disk's copy at every step costs an L2 miss per contact once
-   the disks outgrow the cache (16384 disks, scratch bare deck: 63 ns per disk-step against
-   39 at 1024).
+   the disks outgrow the cache.
    Newton pair off: a contact with a ghost disk is computed by both ranks,
    each keeping its own disk's copy of the spring; the two copies stay
    equal and opposite because every operation below changes sign exactly

@@ -23,7 +23,7 @@ from granacoustics.runs.states import make_state
 from granacoustics.storage.catalog import CATALOG, STATES, Catalog
 from granacoustics.storage.series import read_series
 
-from conftest import run_on_ranks
+from conftest import run_lmp, run_on_ranks
 
 BIN = Path(sys.executable).parent
 SCENE = {"grains": {"n_grains": 100}, "biaxial": {"strain_rate": 1e-4, "max_strain": 1e-4}}
@@ -38,6 +38,13 @@ def scene():
 def packing(scene, tmp_path_factory):
     directory = tmp_path_factory.mktemp("packing")
     return directory, prepare(scene, directory, quiet=True)
+
+
+def cli_biaxial(packing, out, *more):
+    """`granacoustics biaxial` of the test scene (100 grains at 1e-4), logging lines;
+    later options win over the scene's."""
+    base = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing), "--out", str(out), "--quiet"]
+    return [*base, "--grains", "100", "--strain-rate", "1e-4", *more]
 
 
 def restart_positions(path):
@@ -119,30 +126,8 @@ def test_walls_and_contacts_give_the_same_stress_in_a_static_packing(scene, pack
 
 def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
     out = tmp_path / "deck"
-    run = subprocess.run(
-        [
-            str(BIN / "lmp"),
-            "-in",
-            str(deck_path("in.biaxial")),
-            "-var",
-            "vars",
-            str(compression / "biaxial.vars.lmp"),
-            "-var",
-            "deckdir",
-            str(deck_path("in.biaxial").parent),
-            "-var",
-            "out",
-            str(out),
-            "-log",
-            "none",
-            "-screen",
-            "none",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert run.returncode == 0, run.stdout[-2000:] + run.stderr
+    deck_variables = {"vars": compression / "biaxial.vars.lmp", "deckdir": deck_path("in.biaxial").parent, "out": out}
+    run_lmp(deck_path("in.biaxial"), variables=deck_variables)
     deck = np.loadtxt(out / "series.txt")
     python, _ = read_series(compression / SERIES)
     assert np.array_equal(deck[:, 0], python["step"])
@@ -160,21 +145,7 @@ def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
 
 def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     directory = tmp_path / "run"
-    command = [
-        str(BIN / "granacoustics"),
-        "biaxial",
-        "--packing",
-        str(packing[0]),
-        "--out",
-        str(directory),
-        "--grains",
-        "100",
-        "--strain-rate",
-        "1e-4",
-        "--max-strain",
-        "2e-4",
-        "--quiet",
-    ]
+    command = cli_biaxial(packing[0], directory, "--max-strain", "2e-4")
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and len(Catalog(directory).entries) < 4:
@@ -208,21 +179,7 @@ def test_an_existing_run_is_not_overwritten(scene, packing, compression):
 
 
 def test_quiet_runs_log_plain_lines(packing, tmp_path):
-    command = [
-        str(BIN / "granacoustics"),
-        "biaxial",
-        "--packing",
-        str(packing[0]),
-        "--out",
-        str(tmp_path / "q"),
-        "--grains",
-        "100",
-        "--strain-rate",
-        "1e-4",
-        "--max-strain",
-        "2e-5",
-        "--quiet",
-    ]
+    command = cli_biaxial(packing[0], tmp_path / "q", "--max-strain", "2e-5")
     run = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert "ckpt_00001 at strain" in run.stderr and "\r" not in run.stderr  # lines, not a bar
@@ -241,9 +198,8 @@ def test_a_finished_run_resumed_with_a_larger_maximum_strain_goes_on(scene, pack
     run = tmp_path / "run"
     shutil.copytree(compression, run)
     before = Catalog(run).entries
-    command = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--out", str(run), "--quiet"]
-    grains = ["--grains", "100", "--strain-rate", "1e-4"]
-    extended = subprocess.run([*command, *grains, "--resume", "--max-strain", "1.3e-4"], capture_output=True, text=True)
+    command = cli_biaxial(packing[0], run, "--resume")
+    extended = subprocess.run([*command, "--max-strain", "1.3e-4"], capture_output=True, text=True)
     assert extended.returncode == 0, extended.stderr
     after = Catalog(run).entries
     assert after[: len(before)] == before and len(after) > len(before)
@@ -253,11 +209,9 @@ def test_a_finished_run_resumed_with_a_larger_maximum_strain_goes_on(scene, pack
     assert load_scene(run / "scene.toml").biaxial.max_strain == 1.3e-4
     assert "variable max_strain index 0.00013" in (run / "biaxial.vars.lmp").read_text()
     # a smaller maximum, or any other change of scene, is refused by name
-    smaller = subprocess.run([*command, *grains, "--resume", "--max-strain", "1e-5"], capture_output=True, text=True)
+    smaller = subprocess.run([*command, "--max-strain", "1e-5"], capture_output=True, text=True)
     assert smaller.returncode != 0 and "biaxial.max_strain = 1e-05" in smaller.stderr
-    faster = subprocess.run(
-        [*command, "--grains", "100", "--strain-rate", "2e-4", "--resume"], capture_output=True, text=True
-    )
+    faster = subprocess.run([*command, "--strain-rate", "2e-4"], capture_output=True, text=True)
     assert faster.returncode != 0 and "biaxial.strain_rate = 0.0002 (the run's: 0.0001)" in faster.stderr
 
 

@@ -1,9 +1,5 @@
 """lammps_inputs/in.replay, with lmp alone, gives the Python replay's velocities."""
 
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -12,7 +8,7 @@ from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
 from granacoustics.storage.recording import read_dump_velocities, read_recording
 
-LMP = Path(sys.executable).parent / "lmp"
+from conftest import run_lmp
 
 
 @pytest.fixture
@@ -26,48 +22,18 @@ def run(compression_run):
 def test_the_deck_replays_like_python(run, tmp_path, signal):
     python = read_recording(replay(run, signal, duration=0.3, out=tmp_path / "py.h5", checkpoint="ckpt_00002"))[0]
     out = tmp_path / "deck.txt"
-    result = subprocess.run(
-        [
-            str(LMP),
-            "-in",
-            str(deck_path("in.replay")),
-            "-var",
-            "vars",
-            str(run / "biaxial.vars.lmp"),
-            "-var",
-            "checkpoint",
-            str(run / "checkpoints" / "ckpt_00002.restart"),
-            "-var",
-            "deckdir",
-            str(deck_path("in.replay").parent),
-            "-var",
-            "shape",
-            signal.kind,
-            "-var",
-            "p_a",
-            repr(signal.amplitude),
-            "-var",
-            "width",
-            repr(signal.width),
-            "-var",
-            "delay",
-            repr(signal.delay),
-            "-var",
-            "duration",
-            "0.3",
-            "-var",
-            "out",
-            str(out),
-            "-log",
-            "none",
-            "-screen",
-            "none",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert result.returncode == 0, result.stdout[-2000:] + result.stderr
+    variables = {
+        "vars": run / "biaxial.vars.lmp",
+        "checkpoint": run / "checkpoints" / "ckpt_00002.restart",
+        "deckdir": deck_path("in.replay").parent,
+        "shape": signal.kind,
+        "p_a": repr(signal.amplitude),
+        "width": repr(signal.width),
+        "delay": repr(signal.delay),
+        "duration": "0.3",
+        "out": out,
+    }
+    run_lmp(deck_path("in.replay"), variables=variables)
     deck = read_dump_velocities(out)
     # the same run: bitwise for the pulse; the wavelet's expression is written
     # differently in the deck (its own variables), which costs rounding

@@ -5,10 +5,10 @@
 - Eq. 5, the Coulomb cap |F_t| <= mu F_n, with F_n including damping.
 
 The scenes use the plugin's `pair_style gran/hooke/disk`: this law for disks
-in the plane, with LAMMPS's conventions, whose pair section of a step costs
-(scratch bare decks) a third (1024 grains) to a half (16384) of that of LAMMPS's own `pair_style
+in the plane, with LAMMPS's conventions, which does what LAMMPS's own `pair_style
 granular` with `hooke`, `tangential linear_history` and `damping velocity`
-(`stock_pair_commands`), with which it agrees to rounding
+(`stock_pair_commands`) does for a 3D model, for less (docs/benchmarks.md), and
+agrees with it to rounding
 (tests/test_pair_disk.py). (LAMMPS's default `mass_velocity` damping
 and the gran/* styles multiply gamma_n by the pair's effective mass instead.)
 gran/hooke/disk needs newton pair off: `newton off on` keeps newton bond as it

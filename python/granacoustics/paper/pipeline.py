@@ -334,15 +334,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     out = Path(out)
     overrides = _with(overrides or {}, "grains", n_grains=plan.grains)
     scene = load_scene(scene_path, overrides=overrides)
-    out.mkdir(parents=True, exist_ok=True)
-    saved = out / PLAN
-    chosen = json.loads(json.dumps(asdict(plan)))
-    if saved.exists():
-        made = json.loads(saved.read_text())
-        # the number of workers changes how fast, not what: a resumed run may use others
-        if {**made, "workers": plan.workers} != chosen:
-            raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
-    saved.write_text(json.dumps(chosen, indent=1))
+    _keep_plan(out, plan)
     stages = _Stages(out, quiet)
     packing, runs = out / "packing", {mode: out / mode for mode in MODES}
     with stages.stage("prepare"):
@@ -355,73 +347,85 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
             parallel(_state, wave, plan.workers)
         sweeps = sweep_plan(plan, runs)
         if plan.stiffness:
-            stiff = stiff_branch(
-                plan,
-                load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness)),
-                out / "stiff",
-                quiet,
-            )
-            sweeps.append(
-                (
-                    "stiff",
-                    "static",
-                    stiff,
-                    dict(amplitudes=plan.pulse_amplitudes, duration=plan.duration, state=plan.static),
-                )
-            )
+            stiff_scene = load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness))
+            stiff = stiff_branch(plan, stiff_scene, out / "stiff", quiet)
+            pulses = dict(amplitudes=plan.pulse_amplitudes, duration=plan.duration, state=plan.static)
+            sweeps.append(("stiff", "static", stiff, pulses))
     with stages.stage("sweeps"):
-        recordings = {}
-        progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
-        for k, (mode, name, run, options) in enumerate(sweeps):
-            options = dict(options)
-            amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
-            signal_options = options.pop("signal_options", None)
-            recordings[mode, name] = sweep(
-                run,
-                amplitudes,
-                out / "sweeps" / mode / name,
-                kind=kind,
-                workers=plan.workers,
-                signal_options=signal_options,
-                options=ReplayOptions(**options),
-            )
-            progress.update(k + 1)
-        progress.close()
+        recordings = run_sweeps(out, plan, sweeps, quiet)
     with stages.stage("measure"):
-        speeds = {mode: {} for mode, _ in recordings}
-        for (mode, name), paths in recordings.items():
-            if name not in ("centre", "centre_undeformed", "sliding"):
-                speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
-        (out / MEASUREMENTS).write_text(
-            json.dumps(
-                {
-                    mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
-                    for mode, by_name in speeds.items()
-                },
-                indent=1,
-            )
-        )
-        table2, table5 = tables(speeds, plan.table_amplitude)
-        write_tables(out / "tables", table2, table5)
-        amplitudes = (-plan.table_amplitude, plan.table_amplitude)
-        summary = {
-            "grains": plan.grains,
-            "pulse_speeds": {
-                mode: {name: {f"{a:+.0e}": values[a][0] for a in amplitudes} for name, values in by_name.items()}
-                for mode, by_name in speeds.items()
-            },
-            "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
-            "table5": {k: list(map(float, v)) for k, v in table5.items()},
-            # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal
-            # stress in compression, where it is vertical)
-            "centre_front": {
-                f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
-                for (mode, name), paths in recordings.items()
-                if name.startswith("centre")
-                for cx, cy in [centre_speeds(paths)]
-            },
-        }
-        (out / "summary.json").write_text(json.dumps(summary, indent=1))
+        summary = measure(out, plan, recordings)
     with stages.stage("draw"):
         write_figures(out)
+    return summary
+
+
+def _keep_plan(out, plan):
+    """Write the plan into `out`, or refuse one that differs from the plan `out` was made with."""
+    out.mkdir(parents=True, exist_ok=True)
+    saved = out / PLAN
+    chosen = json.loads(json.dumps(asdict(plan)))
+    if saved.exists():
+        made = json.loads(saved.read_text())
+        # the number of workers changes how fast, not what: a resumed run may use others
+        if {**made, "workers": plan.workers} != chosen:
+            raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
+    saved.write_text(json.dumps(chosen, indent=1))
+
+
+def run_sweeps(out, plan, sweeps, quiet):
+    """{(mode, name): recording paths} of every sweep of sweep_plan, each resumed."""
+    recordings = {}
+    progress = Progress(len(sweeps), "sweeps", "paper sweeps", quiet)
+    for k, (mode, name, run, options) in enumerate(sweeps):
+        options = dict(options)
+        amplitudes, kind = options.pop("amplitudes"), options.pop("kind", "delta")
+        signal_options = options.pop("signal_options", None)
+        recordings[mode, name] = sweep(
+            run,
+            amplitudes,
+            out / "sweeps" / mode / name,
+            kind=kind,
+            workers=plan.workers,
+            signal_options=signal_options,
+            options=ReplayOptions(**options),
+        )
+        progress.update(k + 1)
+    progress.close()
+    return recordings
+
+
+def measure(out, plan, recordings):
+    """The pulse speed of every recording (measurements.json), Tables 2 and 5 (tables/),
+    and the summary (summary.json), which it returns."""
+    speeds = {mode: {} for mode, _ in recordings}
+    for (mode, name), paths in recordings.items():
+        if name not in ("centre", "centre_undeformed", "sliding"):
+            speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
+    measured = {
+        mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
+        for mode, by_name in speeds.items()
+    }
+    (out / MEASUREMENTS).write_text(json.dumps(measured, indent=1))
+    table2, table5 = tables(speeds, plan.table_amplitude)
+    write_tables(out / "tables", table2, table5)
+    amplitudes = (-plan.table_amplitude, plan.table_amplitude)
+    summary = {
+        "grains": plan.grains,
+        "pulse_speeds": {
+            mode: {name: {f"{a:+.0e}": values[a][0] for a in amplitudes} for name, values in by_name.items()}
+            for mode, by_name in speeds.items()
+        },
+        "table2": {mode: {k: list(map(float, v)) for k, v in t.items()} for mode, t in table2.items()},
+        "table5": {k: list(map(float, v)) for k, v in table5.items()},
+        # Fig. 2: the front from the centre, c_y / c_x (> 1: faster along the first principal
+        # stress in compression, where it is vertical)
+        "centre_front": {
+            f"{mode} {name}": {"c_x": cx[0], "c_y": cy[0], "c_y/c_x": cy[0] / cx[0]}
+            for (mode, name), paths in recordings.items()
+            if name.startswith("centre")
+            for cx, cy in [centre_speeds(paths)]
+        },
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

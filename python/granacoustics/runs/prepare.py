@@ -105,70 +105,84 @@ def prepare(scene, directory, quiet=False):
     """Make the packing of `scene` in `directory`; returns the summary dict."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    diameters, masses = scene.diameters, scene.masses
-    frictionless = contact_law(replace(scene.contact, mu=0.0), masses, scene.units)
-    positions, (width, height) = gas_positions(diameters, scene.prepare.gas_fraction, scene.grains.seed)
-    rng = np.random.default_rng(scene.grains.seed + 1)
-    velocities = 0.1 * math.sqrt(scene.units.p_star / scene.units.rho_star) * rng.normal(size=positions.shape)
-    margin = 0.1 * max(width, height)
-    box = ((-margin, width + margin), (-margin, height + margin))
+    frictionless = contact_law(replace(scene.contact, mu=0.0), scene.masses, scene.units)
     data = directory / "gas.data"
-    walls = scene_walls(scene, {"left": 0.0, "bottom": 0.0, "right": width, "top": height}, "pressure")
-    check_steps = max(1, round(scene.prepare.check_interval / frictionless.timestep))
-    max_checks = math.ceil(scene.prepare.max_time / scene.prepare.check_interval)
-    threshold = kinetic_threshold(scene, math.sqrt(np.sum(np.pi * diameters**2 / 4) / 0.84))
-    g = scene.prepare.gravity
-
     with Session() as session:
         # under mpirun every rank runs this; rank 0 writes the files
-        writer = session.writer
-        if writer:
-            write_data(data, box, positions, diameters, velocities=velocities)
-        session.barrier()
+        walls = _gas(scene, data, session)
         session.commands(
-            *disk_commands(data, frictionless, 0.3 * float(diameters.mean()), periodic=(False, False)),
+            *disk_commands(data, frictionless, 0.3 * float(scene.diameters.mean()), periodic=(False, False)),
             *integrate_commands(),
             wall_fix_command("walls", "all", walls),
-            ("fix", "calm", "all", "viscous", scene.prepare.damping * float(masses.mean())),
+            ("fix", "calm", "all", "viscous", scene.prepare.damping * float(scene.masses.mean())),
             # the gas shrinks towards the fixed walls: under mpirun, keep the grains per rank even
             ("fix", "balance", "all", "balance", 1000, 1.05, "shift", "xy", 10, 1.02),
         )
-        if g > 0.0:
-            session.command("fix", "gravity", "all", "gravity", g, "vector", -1.0, -1.0, 0.0)
-        progress = Progress(max_checks * scene.prepare.check_interval, "t*", "prepare", quiet, show=writer)
-        checks = 0
-
-        def settle(stage):
-            nonlocal checks
-            session.run(0)
-            while True:
-                session.run(check_steps, pre=False)
-                checks += 1
-                energy = kinetic_energy(session, masses, diameters, scene.wall_mass)
-                progress.update(checks * scene.prepare.check_interval, E_kin=f"{energy:.2e}")
-                if energy < threshold:
-                    progress.note(f"{stage}: at rest, E_kin = {energy:.3g} < {threshold:.3g}")
-                    return
-                if checks >= max_checks:
-                    raise ParameterError(
-                        f"prepare.max_time = {scene.prepare.max_time!r}: the packing is not at rest after it "
-                        f"(E_kin = {energy:.3g}, threshold {threshold:.3g}); raise it or prepare.damping"
-                    )
-
+        settle = Settling(scene, session, frictionless.timestep, quiet)
+        if scene.prepare.gravity > 0.0:
+            session.command("fix", "gravity", "all", "gravity", scene.prepare.gravity, "vector", -1.0, -1.0, 0.0)
         settle("compressed under gravity")
-        if g > 0.0:
+        if scene.prepare.gravity > 0.0:
             session.command("unfix", "gravity")
             settle("gravity removed")
         session.command("unfix", "calm")
         session.run(0)
-        progress.close()
-        write_atomically(directory / PACKING, session.write_restart, commit=writer)
-        result = summary(session, diameters)
-        result.update(restart=PACKING, sha256=None, settle_time=checks * scene.prepare.check_interval)
-        if writer:
+        settle.progress.close()
+        write_atomically(directory / PACKING, session.write_restart, commit=session.writer)
+        result = summary(session, scene.diameters)
+        result.update(restart=PACKING, sha256=None, settle_time=settle.checks * scene.prepare.check_interval)
+        if session.writer:
             data.unlink()
             result["sha256"] = sha256(directory / PACKING)
             write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
             (directory / "scene.toml").write_text(scene.to_toml())
         session.barrier()  # the files are complete before any rank returns
     return result
+
+
+def _gas(scene, data, session):
+    """The granular gas in a data file (written by rank 0), in a box with room around
+    the walls; returns the walls that compress it."""
+    diameters = scene.diameters
+    positions, (width, height) = gas_positions(diameters, scene.prepare.gas_fraction, scene.grains.seed)
+    rng = np.random.default_rng(scene.grains.seed + 1)
+    velocities = 0.1 * math.sqrt(scene.units.p_star / scene.units.rho_star) * rng.normal(size=positions.shape)
+    margin = 0.1 * max(width, height)
+    if session.writer:
+        box = ((-margin, width + margin), (-margin, height + margin))
+        write_data(data, box, positions, diameters, velocities=velocities)
+    session.barrier()
+    return scene_walls(scene, {"left": 0.0, "bottom": 0.0, "right": width, "top": height}, "pressure")
+
+
+class Settling:
+    """Runs the packing until it is at rest (its kinetic energy, walls included, below
+    kinetic_threshold), checked every prepare.check_interval, for prepare.max_time at most
+    over all stages."""
+
+    def __init__(self, scene, session, timestep, quiet):
+        self.scene, self.session = scene, session
+        self.check_steps = max(1, round(scene.prepare.check_interval / timestep))
+        self.max_checks = math.ceil(scene.prepare.max_time / scene.prepare.check_interval)
+        self.threshold = kinetic_threshold(scene, math.sqrt(np.sum(np.pi * scene.diameters**2 / 4) / 0.84))
+        self.checks = 0
+        self.progress = Progress(
+            self.max_checks * scene.prepare.check_interval, "t*", "prepare", quiet, show=session.writer
+        )
+
+    def __call__(self, stage):
+        scene, session = self.scene, self.session
+        session.run(0)
+        while True:
+            session.run(self.check_steps, pre=False)
+            self.checks += 1
+            energy = kinetic_energy(session, scene.masses, scene.diameters, scene.wall_mass)
+            self.progress.update(self.checks * scene.prepare.check_interval, E_kin=f"{energy:.2e}")
+            if energy < self.threshold:
+                self.progress.note(f"{stage}: at rest, E_kin = {energy:.3g} < {self.threshold:.3g}")
+                return
+            if self.checks >= self.max_checks:
+                raise ParameterError(
+                    f"prepare.max_time = {scene.prepare.max_time!r}: the packing is not at rest after it "
+                    f"(E_kin = {energy:.3g}, threshold {self.threshold:.3g}); raise it or prepare.damping"
+                )

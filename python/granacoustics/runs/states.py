@@ -76,54 +76,24 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
 
 def make_state(run, name, options=None, **fields):
     """Make a state from a checkpoint (or from another state) and enter it in the
-    run's states.json. options: a StateOptions, or its fields as keywords."""
+    run's states.json; returns its entry. options: a StateOptions, or its fields as
+    keywords."""
     run = Path(run)
     options = options_of(StateOptions, options, fields)
-    gamma, add_strain, stop_time, radiate, mu = (
-        options.gamma,
-        options.add_strain,
-        options.stop_time,
-        options.radiate,
-        options.mu,
-    )
     states = Catalog(run, STATES, writer=MPI.COMM_WORLD.Get_rank() == 0)
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, *options.start)
-    scene = load_scene(run / "scene.toml")
-    t_a, dt = scene.acoustic_time, variables["dt"]
-    if mu is not None:
-        variables["mu"] = mu
-    velocity = gamma * variables["top_velocity"]
-    # the fix follows a variable of its own name: a ramp is a new definition of it
-    variables["top_velocity"] = "v_top_wall_velocity"
-    added = 0.0
+    t_a, dt = load_scene(run / "scene.toml").acoustic_time, variables["dt"]
+    if options.mu is not None:
+        variables["mu"] = options.mu
     with Session() as session:
-        session.command("variable", "top_wall_velocity", "equal", velocity)
-        session.include(deck_path("biaxial_setup.lmp"), **variables)
-        if gamma != 1.0:
-            session.scatter("v", gamma * session.gather("v", 3))
-            session.scatter("omega", gamma * session.gather("omega", 3))
-            session.command("fix_modify", "walls", "scale_velocity", gamma)
-        session.run(0)
-        reference = session.gather("x", 3)[:, :2]
-        while abs(added) < add_strain:
-            session.run(variables["every"], pre=False)
-            added = strain_increment(reference, session.gather("x", 3)[:, :2])[1]
-        if stop_time is not None:
-            ramp = stop_time * t_a
-            start = session.lmp.get_thermo("time")
-            session.command(
-                "variable",
-                "top_wall_velocity",
-                "equal",
-                Expression(f"{velocity!r}*(1+cos(PI*(time-{start!r})/{ramp!r}))/2*((time-{start!r})<{ramp!r})"),
-            )
-            session.run(math.ceil(ramp / dt), pre=False)
-            velocity = 0.0
-            session.command("variable", "top_wall_velocity", "equal", velocity)
-        if radiate > 0.0:
-            session.run(math.ceil(radiate * t_a / dt), pre=False)
+        velocity = _slow_down(session, variables, options.gamma)
+        added = _add_strain(session, options.add_strain, variables["every"])
+        if options.stop_time is not None:
+            velocity = _stop(session, velocity, options.stop_time * t_a, dt)
+        if options.radiate > 0.0:
+            session.run(math.ceil(options.radiate * t_a / dt), pre=False)
         path = run / "states" / f"{name}.restart"
         path.parent.mkdir(exist_ok=True)
         # write_restart is collective (under mpirun): rank 0 renames, hashes and enters it
@@ -135,11 +105,11 @@ def make_state(run, name, options=None, **fields):
                 "file": str(path.relative_to(run)),
                 "sha256": sha256(path) if session.writer else None,
                 "source": source["name"],
-                "gamma": gamma,
-                "add_strain": float(added),
-                "stop_time": stop_time,
-                "radiate": radiate,
-                "strain_yy": source["strain_yy"] + float(added),
+                "gamma": options.gamma,
+                "add_strain": added,
+                "stop_time": options.stop_time,
+                "radiate": options.radiate,
+                "strain_yy": source["strain_yy"] + added,
                 "time": session.lmp.get_thermo("time"),
                 "step": int(session.lmp.get_thermo("step")),
                 **sliding_counts(session, "sliding"),
@@ -150,3 +120,41 @@ def make_state(run, name, options=None, **fields):
         )
         session.barrier()  # the state is entered before any rank returns
     return states.last
+
+
+def _slow_down(session, variables, gamma):
+    """The checkpoint's set-up with every velocity and the imposed one scaled by gamma;
+    returns the imposed velocity."""
+    velocity = gamma * variables["top_velocity"]
+    # the fix follows a variable of its own name: a ramp is a new definition of it
+    session.command("variable", "top_wall_velocity", "equal", velocity)
+    session.include(deck_path("biaxial_setup.lmp"), **{**variables, "top_velocity": "v_top_wall_velocity"})
+    if gamma != 1.0:
+        session.scatter("v", gamma * session.gather("v", 3))
+        session.scatter("omega", gamma * session.gather("omega", 3))
+        session.command("fix_modify", "walls", "scale_velocity", gamma)
+    session.run(0)
+    return velocity
+
+
+def _add_strain(session, strain, every):
+    """Run in blocks of `every` steps until the strain since the start reaches `strain`."""
+    reference, added = session.gather("x", 3)[:, :2], 0.0
+    while abs(added) < strain:
+        session.run(every, pre=False)
+        added = strain_increment(reference, session.gather("x", 3)[:, :2])[1]
+    return float(added)
+
+
+def _stop(session, velocity, ramp, dt):
+    """Stop the top wall smoothly, v (1 + cos(pi t / ramp)) / 2 over `ramp`; returns 0."""
+    start = session.lmp.get_thermo("time")
+    session.command(
+        "variable",
+        "top_wall_velocity",
+        "equal",
+        Expression(f"{velocity!r}*(1+cos(PI*(time-{start!r})/{ramp!r}))/2*((time-{start!r})<{ramp!r})"),
+    )
+    session.run(math.ceil(ramp / dt), pre=False)
+    session.command("variable", "top_wall_velocity", "equal", 0.0)
+    return 0.0

@@ -421,7 +421,7 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
     errors of contacts opening and closing, and scatters from one realisation
     to the next (seeds 1-7: 2e-8 .. 5.2e-6 with pair gran/hooke/disk, 7e-8 ..
     1.2e-6 with LAMMPS's pair granular), while a dashpot as weak as
-    restitution 0.9999 drifts by 3.6e-3 (scratch runs of this check).
+    restitution 0.9999 drifts by 3.6e-3 (this check with other seeds and restitutions).
 
     The packing: a triangular lattice of disks with diameters spread by 5 %,
     relaxed with damping to a compressed static state, then set vibrating with

@@ -5,8 +5,7 @@ share in frame order, so that each rank writes its own share of a recording."""
 import numpy as np
 
 # atoms per pass of frames_in_id_order: about half a megabyte of their rows, so that
-# a pass's reads stay in cache while its writes go to `frames` places (at 16384 grains
-# and 32 frames: 3.9 ms for all, 7.8 ms in one pass, 19 ms as two scatters, scratch numbers)
+# a pass's reads stay in cache while its writes go to `frames` places
 PASS_BYTES = 1 << 19
 
 

@@ -4,8 +4,8 @@ every record interval, with M_s, E and the right wall; written as they go.
 The file says whether it is complete (attribute `complete`), so a replay that
 was killed leaves a readable file that says it is not. The frames written are
 as many as the rows of `time`: a recording that knows how many frames it will
-hold lays the velocities out contiguously (half the writing time of chunks in
-a scratch measurement), and the rows after the last written one are not data.
+hold lays the velocities out contiguously (cheaper to write than chunks), and
+the rows after the last written one are not data.
 Such a recording's velocities can be written by every MPI rank at once, each
 its own grains (FrameWriter), straight into the dataset's bytes.
 """
@@ -139,8 +139,8 @@ class FrameWriter:
     """One rank's share of a laid-out recording's velocities: grains `first` + 1 ..
     `first` + count by ID, written frame after frame straight into the dataset's bytes
     (Recording.velocity_place) by a thread of its own. Every rank of a replay writes its
-    share at once: one rank writing them all held the others up while it wrote (writing
-    a new file's pages costs CPU, 330-520 MB/s on the machine this was measured on)."""
+    share at once: one rank writing them all holds the others up while it writes (writing
+    a new file's pages costs CPU; docs/benchmarks.md)."""
 
     def __init__(self, path, place, first):
         self.offset, (self.frames_total, self.n, _), dtype = place

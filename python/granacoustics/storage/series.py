@@ -20,7 +20,7 @@ class Series:
                 self.file.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(1024,), dtype="f8")
                 if units and name in units:
                     self.file[name].attrs["units"] = units[name]
-        # handles kept: a lookup by name costs more than the write (10 ms a row for 17 columns)
+        # handles kept: a lookup by name costs more than the write
         self.datasets = {name: self.file[name] for name in self.columns}
         self.rows = []
         self.file.flush()
@@ -32,7 +32,8 @@ class Series:
         self.rows.append(row)
 
     def commit(self):
-        """Write the rows appended since the last commit (3.6 ms a row written one by one)."""
+        """Write the rows appended since the last commit, one write per column (a row at a
+        time costs a write per value)."""
         if not self.rows:
             return
         n = len(self.datasets[self.columns[0]])
