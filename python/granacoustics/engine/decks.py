@@ -29,20 +29,18 @@ def deck_commands(name, **values):
     """The commands of a deck as token tuples for Session.commands, with each ${name}
     replaced by its value (checked as a token by the Session). Only plain decks:
     comments, continuation lines (&) and ${name} references, no other LAMMPS syntax."""
+
+    def value(match):
+        if match.group(1) not in values:
+            raise KeyError(f"deck {name} needs the variable {match.group(1)}")
+        return token(values[match.group(1)])
+
     commands, pending = [], ""
     for line in deck_path(name).read_text().splitlines():
         line = pending + line.split("#", 1)[0].strip()
         pending = ""
         if line.endswith("&"):
             pending = line[:-1] + " "
-            continue
-        if not line:
-            continue
-
-        def value(match):
-            if match.group(1) not in values:
-                raise KeyError(f"deck {name} needs the variable {match.group(1)}")
-            return token(values[match.group(1)])
-
-        commands.append(tuple(re.sub(r"\$\{(\w+)\}", value, line).split()))
+        elif line:
+            commands.append(tuple(re.sub(r"\$\{(\w+)\}", value, line).split()))
     return tuple(commands)
