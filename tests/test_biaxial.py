@@ -215,6 +215,20 @@ def test_a_finished_run_resumed_with_a_larger_maximum_strain_goes_on(scene, pack
     assert faster.returncode != 0 and "biaxial.strain_rate = 0.0002 (the run's: 0.0001)" in faster.stderr
 
 
+def test_biaxial_takes_the_packings_own_scene_and_refuses_a_contradicting_one(packing, tmp_path):
+    # no --scene, no --grains: the 100-grain packing's scene (not the default 1024 grains)
+    base = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing[0]), "--quiet"]
+    own = subprocess.run(
+        [*base, "--out", str(tmp_path / "own"), "--max-strain", "2e-5"], capture_output=True, text=True
+    )
+    assert own.returncode == 0, own.stderr
+    made_with = load_scene(tmp_path / "own" / "scene.toml")
+    assert made_with.grains.n_grains == 100 and made_with.biaxial.strain_rate == 1e-4
+    other = subprocess.run([*base, "--out", str(tmp_path / "other"), "--grains", "64"], capture_output=True, text=True)
+    assert other.returncode == 2 and "grains.n_grains = 64 (the packing's: 100)" in other.stderr
+    assert other.stderr.count("\n") == 1 and not (tmp_path / "other").exists()
+
+
 FAST = {"grains": {"n_grains": 256}, "biaxial": {"strain_rate": 1e-2, "max_strain": 2e-3, "checkpoint_strain": 1e-4}}
 SLOW_STATE = {"name": "slow", "checkpoint": "ckpt_00010", "gamma": 0.5, "add_strain": 5e-4, "stop_time": 1.0}
 

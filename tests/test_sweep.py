@@ -5,6 +5,7 @@ import importlib
 import numpy as np
 import pytest
 
+from granacoustics.errors import ParameterError
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
 from granacoustics.runs.sweep import sweep
@@ -28,7 +29,7 @@ def alone(run, amplitude, tmp_path):
 
 def test_a_parallel_sweep_gives_the_replays_run_alone_and_resumes(run, tmp_path):
     paths = sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
-    assert len(paths) == 3 and "+0.000000e+00" in paths[0].name  # the reference is added
+    assert len(paths) == 3 and paths[0].name == "delta_+0.0.h5"  # the reference is added
     for path, amplitude in zip(paths, (0.0, -1e-6, 1e-6)):
         assert np.array_equal(read_recording(path)[0]["velocity"], alone(run, amplitude, tmp_path)["velocity"])
     # an interrupted sweep: one recording lost, one left incomplete; only those run again
@@ -67,9 +68,31 @@ def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
 def test_a_replay_that_fails_in_a_parallel_sweep_fails_the_sweep(run, tmp_path):
     # whichever process takes it (this one or a spawned one), the error names the recording
     (tmp_path / "sweep").mkdir()
-    blocked = tmp_path / "sweep" / "delta_+1.000000e-06.h5"
+    blocked = tmp_path / "sweep" / "delta_+1e-06.h5"
     blocked.mkdir()  # a directory where the recording should go
-    with pytest.raises(Exception, match="delta_\\+1.000000e-06.h5"):
+    with pytest.raises(Exception, match="delta_\\+1e-06.h5"):
         sweep(run, [1e-6, -1e-6], tmp_path / "sweep", workers=2, checkpoint="ckpt_00002", duration=0.3)
     # the other replays were done
-    assert (tmp_path / "sweep" / "delta_-1.000000e-06.h5").is_file()
+    assert (tmp_path / "sweep" / "delta_-1e-06.h5").is_file()
+
+
+def test_a_complete_recording_is_replaced_only_when_asked(run, tmp_path):
+    out = tmp_path / "once.h5"
+    replay(run, Signal(), duration=0.1, out=out, checkpoint="ckpt_00002")
+    stamp = out.stat().st_mtime_ns
+    with pytest.raises(ParameterError, match="holds a complete recording; give another --out, or --overwrite"):
+        replay(run, Signal(), duration=0.2, out=out, checkpoint="ckpt_00002")
+    assert out.stat().st_mtime_ns == stamp
+    replay(run, Signal(), duration=0.2, out=out, checkpoint="ckpt_00002", overwrite=True)
+    assert len(read_recording(out)[0]["time"]) == 41
+
+
+def test_a_sweep_resumes_only_the_same_request_and_names_every_amplitude(run, tmp_path):
+    paths = sweep(run, [1e-6, 1.0000001e-6], tmp_path / "s", checkpoint="ckpt_00002", duration=0.1)
+    assert len(set(paths)) == 3  # the two amplitudes are two recordings, with the reference
+    with pytest.raises(ParameterError, match="a complete recording of another request"):
+        sweep(run, [1e-6], tmp_path / "s", checkpoint="ckpt_00002", duration=0.2)
+    with pytest.raises(ParameterError, match="a complete recording of another request"):
+        sweep(run, [1e-6], tmp_path / "s", checkpoint="ckpt_00001", duration=0.1)
+    again = sweep(run, [1e-6], tmp_path / "s", checkpoint="ckpt_00002", duration=0.2, overwrite=True)
+    assert len(read_recording(again[1])[0]["time"]) == 41

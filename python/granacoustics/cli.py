@@ -101,9 +101,15 @@ def _prepare(args):
 
 
 def _biaxial(args):
+    from .model.scene import load_scene
     from .runs.biaxial import biaxial
 
-    scene = _scene(args)
+    # without --scene: the scene the run was made with when resuming it, else the packing's
+    base = args.scene
+    if base is None:
+        made = [args.out / "scene.toml"] if args.resume and args.out is not None else []
+        base = next((path for path in [*made, args.packing / "scene.toml"] if path.is_file()), None)
+    scene = load_scene(base, _overrides(args))
     mode = args.mode or scene.biaxial.mode
     out = args.out or (args.packing / f"biaxial_{mode}")
     catalog = biaxial(scene, args.packing, out, mode=mode, resume=args.resume, quiet=args.quiet)
@@ -123,7 +129,9 @@ def _replay(args):
     from .runs.options import ReplayOptions, from_arguments
     from .runs.replay import replay
 
-    out = replay(args.run_dir, _signal(args), from_arguments(args, ReplayOptions), out=args.out)
+    out = replay(
+        args.run_dir, _signal(args), from_arguments(args, ReplayOptions), out=args.out, overwrite=args.overwrite
+    )
     if _first_rank():
         print(out)
     return 0
@@ -154,6 +162,7 @@ def _sweep(args):
         groups=args.groups,
         signal_options={"width": args.width},
         options=options,
+        overwrite=args.overwrite,
     )
     if _first_rank():
         print("\n".join(str(p) for p in paths))
@@ -178,6 +187,7 @@ def _replay_arguments(parser):
     parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
     parser.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
     add_arguments(parser, ReplayOptions)
+    parser.add_argument("--overwrite", action="store_true", help="replace a complete recording of another request")
 
 
 def _scene_arguments(parser, grains=True):

@@ -138,6 +138,20 @@ def record(session, reference, strain):
     return row, x, increment
 
 
+# what made a packing: a biaxial test of it must have the same (its friction, timestep,
+# rolling resistance, walls' absorption and the test itself may differ)
+PACKING_KEYS = ("grains.", "units.", "prepare.", "contact.kn_over_p", "contact.restitution", "walls.mass_fraction")
+
+
+def check_packing_scene(scene, prepared):
+    """Refuse a scene that contradicts the one the packing in `prepared` was made with."""
+    made_with = load_scene(Path(prepared) / "scene.toml")
+    differences = {key: values for key, values in scene.differences(made_with).items() if key.startswith(PACKING_KEYS)}
+    if differences:
+        listed = ", ".join(f"{key} = {new!r} (the packing's: {old!r})" for key, (new, old) in differences.items())
+        raise ParameterError(f"{prepared}: the packing was made with another scene: {listed}")
+
+
 def check_resumable(scene, saved):
     """Whether resuming a run with `scene` extends it (a larger biaxial.max_strain); any
     other difference from the scene it was made with (`saved`, its scene.toml) is refused."""
@@ -179,6 +193,7 @@ class BiaxialTest:
         self.max_strain = max_strain or scene.biaxial.max_strain
         self.prepared, self.directory = Path(prepared), Path(directory)
         self.checkpoints = self.directory / "checkpoints"
+        check_packing_scene(scene, self.prepared)
         if self.directory.exists() and not resume and (self.directory / CATALOG).exists():
             raise FileExistsError(f"{self.directory} holds a run: pass resume=True (--resume) or remove it")
 

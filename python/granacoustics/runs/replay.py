@@ -4,6 +4,8 @@ so replay minus the zero-amplitude reference is the signal alone.
 """
 
 import contextlib
+import hashlib
+import json
 import math
 from dataclasses import asdict
 from pathlib import Path
@@ -15,9 +17,10 @@ from ..engine.decks import deck_path
 from ..engine.session import Session
 from ..engine.tokens import Expression
 from ..engine.walls import wall_reference, wall_state
+from ..errors import ParameterError
 from ..model.scene import load_scene
 from ..storage.frames import exchange_frames, id_range
-from ..storage.recording import SCALARS, FrameWriter, Recording
+from ..storage.recording import SCALARS, FrameWriter, Recording, completed_request
 from ..storage.series import read_series
 from .biaxial import SERIES
 from .options import ReplayOptions
@@ -60,16 +63,24 @@ def open_frame_writer(session, recording, first):
     return writer
 
 
-def replay(run, signal=Signal(), options=None, out=None, comm=None, **fields):
+def request(signal, options):
+    """What a recording is of, as its attribute `request` holds it: the signal and the
+    options, as JSON; two replays of one request give the same recording."""
+    return json.dumps({"signal": asdict(signal), "options": asdict(options)}, sort_keys=True)
+
+
+def replay(run, signal=Signal(), options=None, out=None, comm=None, overwrite=False, **fields):
     """Replay a checkpoint or a state of a biaxial run with a signal, recording every
     grain's velocity; returns the recording's path.
 
     options: a ReplayOptions (where to start, what to record), or its fields as keywords
     (checkpoint=..., duration=..., ...). comm: an MPI communicator for this replay's
     LAMMPS (domain decomposition over its ranks; every rank writes its share of the
-    velocities, by grain ID, rank 0 the rest). out: default RUN/replays/...
+    velocities, by grain ID, rank 0 the rest). out: default RUN/replays/NAME, a name of
+    the checkpoint, the signal and a digest of the request; a complete recording there is
+    replaced only with `overwrite`.
     """
-    probe = Replay(run, signal, _options(ReplayOptions, options, fields), out)
+    probe = Replay(run, signal, _options(ReplayOptions, options, fields), out, overwrite)
     with Session(comm=comm) as session:
         probe.prepare(session)
         with probe.writers(session) as (recording, frame_writer):
@@ -84,7 +95,7 @@ class Replay:
     LAMMPS keeps), one block (`block` frames run, exchanged, written), conclude. Frames
     and their scalars are taken in one call per block: LAMMPS keeps them meanwhile."""
 
-    def __init__(self, run, signal, options, out=None):
+    def __init__(self, run, signal, options, out=None, overwrite=False):
         self.run, self.signal, self.options = Path(run), signal, options
         self.entry, _, self.variables = checkpoint_setup(self.run, *options.start)
         self.scene = load_scene(self.run / "scene.toml")
@@ -98,8 +109,14 @@ class Replay:
         self.variables["every"] = self.count_every
         self.block = max(1, min(self.frames, FRAMES_PER_BLOCK, BLOCK_BYTES // (2 * 8 * len(self.scene.diameters))))
         self.count_rows = math.ceil(self.block * self.every / self.count_every)
-        name = f"{self.entry['name']}_{signal.kind}_{signal.amplitude:+.3e}.h5"
+        self.request = request(signal, options)
+        digest = hashlib.sha256(self.request.encode()).hexdigest()[:10]
+        name = f"{self.entry['name']}_{signal.kind}_{signal.amplitude:+}_{digest}.h5"
         self.out = Path(out or self.run / "replays" / name)
+        if not overwrite and completed_request(self.out) is not None:
+            raise ParameterError(
+                f"out = {self.out}: holds a complete recording; give another --out, or --overwrite to replace it"
+            )
         self.out.parent.mkdir(parents=True, exist_ok=True)
         self.done = 0
 
@@ -143,6 +160,7 @@ class Replay:
             "precision": self.options.precision,
             "mu": self.variables["mu"],
             "lammps_version": session.version,
+            "request": self.request,
         }
 
     @contextlib.contextmanager

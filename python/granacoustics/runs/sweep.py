@@ -10,60 +10,83 @@ interrupted sweep continues with the ones it has not finished.
 
 from pathlib import Path
 
-import h5py
-
 from ..errors import ParameterError
+from ..storage.recording import completed_request
 from .options import ReplayOptions, options_of
 from .pool import parallel
 from .probes import Signal
-from .replay import replay
+from .replay import replay, request
 
 
 def sweep_jobs(kind, amplitudes, out_dir, **options):
     """(signal, recording path) of each replay; the zero-amplitude reference always first."""
     values = [0.0] + sorted({float(a) for a in amplitudes if a != 0.0})
-    return [(Signal(kind, a, **options), Path(out_dir) / f"{kind}_{a:+.6e}.h5") for a in values]
+    # every digit of the amplitude: 1e-6 and 1.0000001e-6 are two recordings
+    return [(Signal(kind, a, **options), Path(out_dir) / f"{kind}_{a:+}.h5") for a in values]
 
 
-def complete(path):
-    try:
-        with h5py.File(path, "r") as f:
-            return bool(f.attrs.get("complete", False))
-    except (OSError, KeyError):
-        return False
+def to_do(jobs, options, overwrite):
+    """The jobs whose recording is not complete. A complete one of another request is
+    replaced with `overwrite`, else refused: the directory holds another sweep's data."""
+    todo = []
+    for signal, path in jobs:
+        made = completed_request(path)
+        if made is None or (overwrite and made != request(signal, options)):
+            todo.append((signal, path))
+        elif made != request(signal, options):
+            raise ParameterError(
+                f"{path}: a complete recording of another request (signal or replay options) is there; "
+                "use another --out, or --overwrite to replace it"
+            )
+    return todo
 
 
 def _run_one(run, signal, out, options, comm=None):
-    replay(run, signal, options, out=out, comm=comm)
+    # the sweep decided what to run: a file still there is one to replace
+    replay(run, signal, options, out=out, comm=comm, overwrite=True)
     return out
 
 
-def sweep(run, amplitudes, out_dir, kind="delta", workers=1, groups=None, signal_options=None, options=None, **fields):
+def sweep(
+    run,
+    amplitudes,
+    out_dir,
+    kind="delta",
+    workers=1,
+    groups=None,
+    signal_options=None,
+    options=None,
+    overwrite=False,
+    **fields,
+):
     """Run every replay of a sweep not finished yet; returns the recordings' paths.
 
     options: the ReplayOptions of every replay (where to start, what to record), or its
-    fields as keywords. groups: under MPI, how many sub-communicators.
+    fields as keywords. groups: under MPI, how many sub-communicators. A recording that
+    is complete for the same request is kept; one of another request is refused, or
+    replaced with `overwrite`.
     """
     options = options_of(ReplayOptions, options, fields)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = sweep_jobs(kind, amplitudes, out_dir, **(signal_options or {}))
     if groups is not None:
-        _mpi_sweep(run, jobs, groups, options)
+        _mpi_sweep(run, jobs, groups, options, overwrite)
         return [path for _, path in jobs]
-    todo = [(run, signal, path, options) for signal, path in jobs if not complete(path)]
-    parallel(_run_one, todo, workers)
+    parallel(_run_one, [(run, signal, path, options) for signal, path in to_do(jobs, options, overwrite)], workers)
     return [path for _, path in jobs]
 
 
-def _mpi_sweep(run, jobs, groups, options):
+def _mpi_sweep(run, jobs, groups, options, overwrite):
     from mpi4py import MPI
 
     world = MPI.COMM_WORLD
     if not 1 <= groups <= world.Get_size():
         raise ParameterError(f"groups = {groups!r}: must be in [1, {world.Get_size()}] (the MPI ranks)")
     # rank 0 decides what is left to do, so that all ranks share out the same list
-    todo = world.bcast([(s, p) for s, p in jobs if not complete(p)] if world.Get_rank() == 0 else None, root=0)
+    todo = world.bcast(_decided(jobs, options, overwrite) if world.Get_rank() == 0 else None, root=0)
+    if isinstance(todo, ParameterError):
+        raise todo  # on every rank
     color = world.Get_rank() % groups
     comm = world.Split(color, world.Get_rank())
     try:
@@ -73,3 +96,11 @@ def _mpi_sweep(run, jobs, groups, options):
     finally:
         comm.Free()
     world.Barrier()
+
+
+def _decided(jobs, options, overwrite):
+    """to_do, or the refusal itself, for rank 0 to hand to every rank."""
+    try:
+        return to_do(jobs, options, overwrite)
+    except ParameterError as refusal:
+        return refusal

@@ -185,6 +185,16 @@ class FrameWriter:
             os.close(self.file)
 
 
+def completed_request(path):
+    """What a complete recording was made for (its attribute `request`, JSON text; "" if it
+    has none); None for a missing, unreadable or incomplete file."""
+    try:
+        with h5py.File(path, "r") as f:
+            return str(f.attrs.get("request", "")) if f.attrs.get("complete", False) else None
+    except (OSError, KeyError):
+        return None
+
+
 def read_recording(path):
     """Datasets and attributes of a recording; velocity as float64."""
     with h5py.File(path, "r") as f:
