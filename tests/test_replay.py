@@ -211,7 +211,7 @@ def test_bad_signals_and_options_are_refused(run):
         Signal("square")
     with pytest.raises(ParameterError, match="duration = -1"):
         replay(run, Signal(), duration=-1.0, checkpoint="ckpt_00001")
-    with pytest.raises(KeyError, match="no checkpoint named 'ckpt_99999'"):
+    with pytest.raises(ParameterError, match="no checkpoint named 'ckpt_99999'"):
         replay(run, Signal(), checkpoint="ckpt_99999")
 
 

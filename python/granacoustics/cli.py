@@ -4,6 +4,7 @@ import argparse
 import json
 import sys
 import time
+import traceback
 from pathlib import Path
 
 from .errors import ParameterError
@@ -119,6 +120,24 @@ def _biaxial(args):
     return 0
 
 
+# what a user can get wrong: a parameter, a file or a directory
+USER_ERRORS = (
+    ParameterError,
+    FileNotFoundError,
+    FileExistsError,
+    PermissionError,
+    IsADirectoryError,
+    NotADirectoryError,
+)
+
+
+def _amplitudes(text):
+    try:
+        return [float(a) for a in text.split(",") if a]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be numbers separated by commas, e.g. 1e-6,-1e-6") from None
+
+
 def _signal(args):
     from .runs.probes import Signal
 
@@ -151,7 +170,7 @@ def _sweep(args):
     from .runs.options import ReplayOptions, from_arguments
     from .runs.sweep import sweep
 
-    amplitudes = [float(a) for a in args.amplitudes.split(",") if a]
+    amplitudes = args.amplitudes
     options = from_arguments(args, ReplayOptions)
     paths = sweep(
         args.run_dir,
@@ -243,7 +262,9 @@ def main(argv=None):
 
     sweep = commands.add_parser("sweep", help="replays of one checkpoint at several amplitudes, in parallel")
     _replay_arguments(sweep)
-    sweep.add_argument("--amplitudes", required=True, help="comma-separated p_a values; 0 is always added")
+    sweep.add_argument(
+        "--amplitudes", required=True, type=_amplitudes, help="comma-separated p_a values; 0 is always added"
+    )
     sweep.add_argument("--out", type=Path, required=True, help="directory of the recordings")
     sweep.add_argument("--workers", type=int, default=1, help="processes on this machine (without MPI)")
     sweep.add_argument("--groups", type=int, help="under mpirun: MPI groups, each running its share")
@@ -267,8 +288,26 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except ParameterError as err:
-        parser.exit(2, f"granacoustics {args.command}: error: {err}\n")
+    except USER_ERRORS as err:
+        # a user's mistake: one line, no traceback (anything else is a bug, and shows one)
+        line = f"granacoustics {args.command}: error: {' '.join(str(err).split())}\n"
+        _end_every_rank(2, line)
+        parser.exit(2, line)
+    except BaseException:
+        _end_every_rank(1, traceback.format_exc())
+        raise
+
+
+def _end_every_rank(status, text):
+    """Under mpiexec, a rank that fails alone leaves the others waiting in LAMMPS: it
+    prints what failed and ends every rank of the job, as LAMMPS's own errors do."""
+    from mpi4py import MPI
+
+    if MPI.COMM_WORLD.Get_size() == 1:
+        return
+    sys.stderr.write(text)
+    sys.stderr.flush()
+    MPI.COMM_WORLD.Abort(status)
 
 
 if __name__ == "__main__":

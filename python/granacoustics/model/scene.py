@@ -247,8 +247,13 @@ def load_scene(path=None, overrides=None):
     """The scene of a TOML file (defaults without one), with {section: {key: value}} overrides."""
     data = {}
     if path is not None:
-        with open(path, "rb") as f:
-            data = tomllib.load(f)
+        try:
+            with open(path, "rb") as f:
+                data = tomllib.load(f)
+        except FileNotFoundError:
+            raise ParameterError(f"scene = {path}: no such file") from None
+        except tomllib.TOMLDecodeError as err:
+            raise ParameterError(f"scene = {path}: not valid TOML: {err}") from None
     for section, values in (overrides or {}).items():
         data.setdefault(section, {}).update(values)
     return scene_from_dict(data)

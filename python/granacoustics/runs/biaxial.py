@@ -145,6 +145,8 @@ PACKING_KEYS = ("grains.", "units.", "prepare.", "contact.kn_over_p", "contact.r
 
 def check_packing_scene(scene, prepared):
     """Refuse a scene that contradicts the one the packing in `prepared` was made with."""
+    if not (Path(prepared) / SUMMARY).is_file():
+        raise ParameterError(f"packing = {prepared}: not a packing directory (make one with granacoustics prepare)")
     made_with = load_scene(Path(prepared) / "scene.toml")
     differences = {key: values for key, values in scene.differences(made_with).items() if key.startswith(PACKING_KEYS)}
     if differences:

@@ -113,6 +113,8 @@ class Replay:
         digest = hashlib.sha256(self.request.encode()).hexdigest()[:10]
         name = f"{self.entry['name']}_{signal.kind}_{signal.amplitude:+}_{digest}.h5"
         self.out = Path(out or self.run / "replays" / name)
+        if self.out.is_dir():
+            raise ParameterError(f"out = {self.out}: is a directory; give the recording's file name")
         if not overwrite and completed_request(self.out) is not None:
             raise ParameterError(
                 f"out = {self.out}: holds a complete recording; give another --out, or --overwrite to replace it"

@@ -47,6 +47,8 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     checkpoint: a catalog name, or INITIAL ("packing") for the run's packing itself.
     """
     run = Path(run)
+    if not (run / "biaxial.vars.lmp").is_file():
+        raise ParameterError(f"run = {run}: not a biaxial run directory (it has no biaxial.vars.lmp)")
     variables = read_variables(run / "biaxial.vars.lmp")
     if state is not None:
         catalog = Catalog(run, STATES)

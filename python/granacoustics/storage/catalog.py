@@ -11,6 +11,8 @@ import os
 from contextlib import contextmanager
 from pathlib import Path
 
+from ..errors import ParameterError
+
 CATALOG = "catalog.json"
 
 
@@ -82,16 +84,18 @@ class Catalog:
             for entry in self.entries:
                 if entry["name"] == name:
                     return entry
-            raise KeyError(f"no checkpoint named {name!r} in {self.path}")
+            names = [e["name"] for e in self.entries]
+            listed = f"{names[0]} .. {names[-1]}" if len(names) > 3 else ", ".join(names) or "none"
+            raise ParameterError(f"no checkpoint named {name!r} in {self.path} (it has {listed})")
         if not self.entries:
-            raise KeyError(f"no checkpoints in {self.path}")
+            raise ParameterError(f"no checkpoints in {self.path}")
         if strain is None:
-            raise KeyError("a checkpoint is chosen by name or by strain")
+            raise ParameterError("a checkpoint is chosen by name or by strain")
         return min(self.entries, key=lambda e: abs(e["strain_yy"] - strain))
 
     def verify(self, entry):
         """Raise if the entry's file is missing or not the file that was catalogued."""
         path = self.path.parent / entry["file"]
         if not path.exists() or sha256(path) != entry["sha256"]:
-            raise ValueError(f"checkpoint {path} is missing or changed since it was catalogued")
+            raise ParameterError(f"checkpoint {path} is missing or changed since it was catalogued")
         return path
