@@ -275,3 +275,17 @@ def test_prepare_and_biaxial_under_mpirun_on_two_ranks(packing, tmp_path):
     assert np.array_equal(a["step"], b["step"])
     for column in ("strain_yy", "stress_xx_walls", "stress_yy_contacts", "kinetic_translation"):
         assert np.abs(a[column] - b[column]).max() <= 1e-8 * np.abs(a[column]).max()
+
+
+def test_a_run_that_cannot_reach_its_strain_stops_with_a_clear_error(scene, packing, tmp_path, monkeypatch):
+    runs_biaxial = sys.modules["granacoustics.runs.biaxial"]  # the module: runs.biaxial is the function
+    real = runs_biaxial.strain_increment
+    # a packing that does not deform as driven: no strain at all
+    monkeypatch.setattr(runs_biaxial, "strain_increment", lambda reference, x: 0.0 * real(reference, x))
+    fast = load_scene(overrides={**SCENE, "biaxial": {"strain_rate": 1e-2, "max_strain": 2e-5}})
+    with pytest.raises(ParameterError, match="the packing does not deform as driven"):
+        biaxial(fast, packing[0], tmp_path / "stuck", quiet=True)
+    # one gone unstable
+    monkeypatch.setattr(runs_biaxial, "strain_increment", lambda reference, x: np.full(2, np.nan))
+    with pytest.raises(ParameterError, match="went unstable at step"):
+        biaxial(fast, packing[0], tmp_path / "unstable", quiet=True)

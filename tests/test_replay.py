@@ -13,6 +13,7 @@ import pytest
 from granacoustics.errors import ParameterError
 from granacoustics.runs.probes import Signal, wavelet
 from granacoustics.runs.replay import replay
+from granacoustics.runs.states import read_variables
 from granacoustics.storage.catalog import Catalog
 from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
 
@@ -259,3 +260,15 @@ def test_the_wavelet_lammps_evaluates_is_eq_14():
             session.command("reset_timestep", 0, "time", t)
             expected = 1.0 + p_a * wavelet((t - centre) / width)
             assert session.lmp.extract_variable("p") == pytest.approx(expected, rel=1e-14)
+
+
+def test_frames_are_taken_at_whole_steps_and_the_recording_says_which(run, tmp_path):
+    dt = read_variables(run / "biaxial.vars.lmp")["dt"]
+    with pytest.raises(ParameterError, match="record_interval = 0.0001 t_a: below the timestep"):
+        replay(run, Signal(), duration=0.1, out=tmp_path / "fine.h5", checkpoint="ckpt_00002", record_interval=1e-4)
+    out = replay(run, Signal(), duration=0.1, out=tmp_path / "r.h5", checkpoint="ckpt_00002", record_interval=0.0051)
+    data, attributes = read_recording(out)
+    used, step = attributes["record_interval"], dt / attributes["t_a"]
+    assert attributes["record_interval_requested"] == 0.0051
+    assert abs(used - 0.0051) <= step / 2 and round(used / step) * step == pytest.approx(used, rel=1e-12)
+    assert np.allclose(np.diff(data["time"]) / attributes["t_a"], used, rtol=1e-9)

@@ -9,6 +9,7 @@ atomically and enters it in the run's catalog.
 
 import contextlib
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -138,6 +139,10 @@ def record(session, reference, strain):
     return row, x, increment
 
 
+# a run whose strain has not reached its target after this many times the steps the strain
+# rate needs is stopped
+STEPS_ALLOWED = 5
+
 # what made a packing: a biaxial test of it must have the same (its friction, timestep,
 # rolling resistance, walls' absorption and the test itself may differ)
 PACKING_KEYS = ("grains.", "units.", "prepare.", "contact.kn_over_p", "contact.restitution", "walls.mass_fraction")
@@ -231,6 +236,7 @@ class BiaxialTest:
             self.progress = Progress(
                 self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=abs(self.strain[1]), show=self.writer
             )
+            self.first_step, self.start_strain = session.lmp.get_thermo("step"), abs(self.strain[1])
             yield series
             self.progress.close()
 
@@ -288,6 +294,7 @@ class BiaxialTest:
         """`every` steps and a row; a checkpoint when its strain is reached."""
         session.run(self.variables["every"], pre=False)
         row, x, increment = record(session, self.reference, self.strain)
+        self._check_progress(row)
         if series is not None:
             series.append(row)
         self.progress.update(
@@ -296,6 +303,23 @@ class BiaxialTest:
         if abs(increment[1]) >= self.scene.biaxial.checkpoint_strain:
             self.strain, self.reference = self.strain + increment, x
             self._checkpoint(session, series, row)
+
+    def _check_progress(self, row):
+        """Stop a run that cannot reach its strain: one gone unstable (a strain that is not
+        a number), or one whose strain lags the driven wall's by far (STEPS_ALLOWED times
+        the steps the strain rate needs: the regression strain may lag early on, not so)."""
+        if not math.isfinite(row["strain_yy"]) or not math.isfinite(row["stress_yy_walls"]):
+            raise ParameterError(
+                f"the packing went unstable at step {int(row['step'])} (strain {row['strain_yy']!r}): lower "
+                "contact.timestep_fraction"
+            )
+        steps = row["step"] - self.first_step
+        needed = (self.max_strain - self.start_strain) / (self.scene.biaxial.strain_rate * self.scene.law.timestep)
+        if steps > STEPS_ALLOWED * needed + 10 * self.variables["every"]:
+            raise ParameterError(
+                f"biaxial.max_strain = {self.max_strain!r}: the strain is {row['strain_yy']:.3g} after {steps:.0f} "
+                f"steps, {STEPS_ALLOWED} times what the strain rate needs; the packing does not deform as driven"
+            )
 
     def _checkpoint(self, session, series, row):
         name = f"ckpt_{len(self.catalog.entries) + 1:05d}"

@@ -177,6 +177,10 @@ class Settling:
             session.run(self.check_steps, pre=False)
             self.checks += 1
             energy = kinetic_energy(session, scene.masses, scene.diameters, scene.wall_mass)
+            if not math.isfinite(energy):
+                raise ParameterError(
+                    f"{stage}: the packing went unstable (E_kin = {energy!r}); lower contact.timestep_fraction"
+                )
             self.progress.update(self.checks * scene.prepare.check_interval, E_kin=f"{energy:.2e}")
             if energy < self.threshold:
                 self.progress.note(f"{stage}: at rest, E_kin = {energy:.3g} < {self.threshold:.3g}")

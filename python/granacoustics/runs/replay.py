@@ -102,7 +102,14 @@ class Replay:
         if options.mu is not None:
             self.variables["mu"] = options.mu
         self.t_a = self.scene.acoustic_time
-        self.every = max(1, round(options.record_interval * self.t_a / self.variables["dt"]))
+        dt = self.variables["dt"]
+        if options.record_interval * self.t_a < dt * (1.0 - 1e-9):
+            raise ParameterError(
+                f"record_interval = {options.record_interval!r} t_a: below the timestep; must be >= "
+                f"{dt / self.t_a:.6g} t_a (frames are taken at whole steps)"
+            )
+        # whole steps: the intervals used, which the recording stores, are these
+        self.every = round(options.record_interval * self.t_a / dt)
         self.frames = math.ceil(options.duration / options.record_interval)
         # steps between M_s counts: a count is a pass over all contacts
         self.count_every = self.every * max(1, round(options.sliding_interval / options.record_interval))
@@ -157,7 +164,9 @@ class Replay:
             "strain_yy": self.entry["strain_yy"],
             "mode": read_series(self.run / SERIES)[1]["mode"],
             "t_a": self.t_a,
-            "record_interval": self.options.record_interval,
+            "record_interval": self.every * self.variables["dt"] / self.t_a,
+            "record_interval_requested": self.options.record_interval,
+            "sliding_interval": self.count_every * self.variables["dt"] / self.t_a,
             "duration": self.options.duration,
             "precision": self.options.precision,
             "mu": self.variables["mu"],

@@ -21,6 +21,7 @@ from ..errors import ParameterError
 from ..measure.strain import strain_increment
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
+from .biaxial import STEPS_ALLOWED
 from .options import StateOptions, options_of
 from .prepare import SUMMARY
 
@@ -91,7 +92,8 @@ def make_state(run, name, options=None, **fields):
         variables["mu"] = options.mu
     with Session() as session:
         velocity = _slow_down(session, variables, options.gamma)
-        added = _add_strain(session, options.add_strain, variables["every"])
+        rate = options.gamma * load_scene(run / "scene.toml").biaxial.strain_rate
+        added = _add_strain(session, options.add_strain, variables["every"], options.add_strain / (rate * dt))
         if options.stop_time is not None:
             velocity = _stop(session, velocity, options.stop_time * t_a, dt)
         if options.radiate > 0.0:
@@ -139,12 +141,22 @@ def _slow_down(session, variables, gamma):
     return velocity
 
 
-def _add_strain(session, strain, every):
-    """Run in blocks of `every` steps until the strain since the start reaches `strain`."""
-    reference, added = session.gather("x", 3)[:, :2], 0.0
+def _add_strain(session, strain, every, needed_steps):
+    """Run in blocks of `every` steps until the strain since the start reaches `strain`;
+    a strain that is not a number, or not there after STEPS_ALLOWED times the steps the
+    strain rate needs, stops it."""
+    reference, added, steps = session.gather("x", 3)[:, :2], 0.0, 0
     while abs(added) < strain:
         session.run(every, pre=False)
+        steps += every
         added = strain_increment(reference, session.gather("x", 3)[:, :2])[1]
+        if not math.isfinite(added):
+            raise ParameterError(f"add_strain: the packing went unstable after {steps} steps (strain {added!r})")
+        if steps > STEPS_ALLOWED * needed_steps + 10 * every:
+            raise ParameterError(
+                f"add_strain = {strain!r}: {abs(added):.3g} after {steps} steps, {STEPS_ALLOWED} times what the "
+                "strain rate needs; the packing does not deform as driven"
+            )
     return float(added)
 
 
