@@ -1,6 +1,7 @@
 """Reading biaxial runs for the figure scripts: `--run LABEL=DIR` arguments."""
 
 import argparse
+import sys
 from pathlib import Path
 
 from granacoustics.runs.biaxial import SERIES
@@ -25,6 +26,13 @@ def load_runs(arguments):
     for argument in arguments:
         label, _, directory = argument.partition("=")
         if not directory:
-            raise SystemExit(f"--run {argument!r}: expected LABEL=DIR")
+            _refuse(f"--run {argument!r}: expected LABEL=DIR")
+        if not (Path(directory) / SERIES).is_file():
+            _refuse(f"--run {argument!r}: {directory} holds no {SERIES} (make the run with granacoustics biaxial)")
         runs[label] = read_series(Path(directory) / SERIES)[0]
     return runs
+
+
+def _refuse(message):
+    sys.stderr.write(f"{Path(sys.argv[0]).name}: error: {message}\n")
+    raise SystemExit(2)

@@ -151,3 +151,24 @@ def test_the_report_sets_our_tables_beside_the_papers(paper, tmp_path):
     total = summary["table2"]["compression"]["total"][0]
     assert f"| total | {total:+.3f} (-0.527) |" in text  # ours, then the paper's
     assert len(list((tmp_path / "figures").glob("*.png"))) == len(FIGURES)
+
+
+def test_figures_refuse_incomplete_or_missing_recordings(tmp_path):
+    from granacoustics.paper import figures
+    from granacoustics.storage.recording import Recording
+
+    killed = Recording(tmp_path / "killed.h5", np.zeros((3, 2)), np.ones(3))
+    killed.file.close()  # as if its replay was killed
+    with pytest.raises(ParameterError, match="incomplete .*granacoustics paper --out DIR"):
+        figures._recording(tmp_path / "killed.h5")
+    with pytest.raises(ParameterError, match="no recordings; make them with granacoustics paper"):
+        figures.sweep_files(tmp_path, "compression", "static")
+    script = Path(__file__).parent.parent / "analysis" / "fig08_pulse_arrival.py"
+    done = subprocess.run(
+        [sys.executable, str(script), "--dir", str(tmp_path), "--out", str(tmp_path / "f.png")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines()[-1].startswith("fig08_pulse_arrival.py: error: ")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..measure.arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
 from ..measure.fabric import contact_angles, orientation_histogram, sliding_mask
 from ..measure.random_walk import fence_walk
@@ -36,12 +37,22 @@ def _scene(out):
 def sweep_files(out, mode, name):
     """{p_a: recording} of one sweep; p_a = 0 is the reference."""
     files = sorted((Path(out) / "sweeps" / mode / name).glob("*.h5"))
+    if not files:
+        raise ParameterError(f"{Path(out) / 'sweeps' / mode / name}: no recordings; make them with granacoustics paper")
     return {float(path.stem.split("_", 1)[1]): path for path in files}
 
 
 @lru_cache(maxsize=64)
 def _recording(path):
-    return read_recording(path)
+    """A complete recording of the pipeline's, or a ParameterError naming what is missing."""
+    if not Path(path).is_file():
+        raise ParameterError(f"{path}: no such recording; make it with granacoustics paper --out DIR")
+    data, attributes = read_recording(path)
+    if not attributes.get("complete", False):
+        raise ParameterError(
+            f"{path} is incomplete (its replay was interrupted); finish it with granacoustics paper --out DIR"
+        )
+    return data, attributes
 
 
 def _perturbation(out, mode, name, amplitude):
