@@ -20,7 +20,7 @@ from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import SERIES, biaxial, record, record_steps, setup_variables
 from granacoustics.runs.prepare import PACKING, prepare
 from granacoustics.runs.states import make_state
-from granacoustics.storage.catalog import CATALOG, STATES, Catalog
+from granacoustics.storage.catalog import CATALOG, STATES, Catalog, writer_lock
 from granacoustics.storage.series import read_series
 
 from conftest import run_lmp, run_on_ranks
@@ -289,3 +289,12 @@ def test_a_run_that_cannot_reach_its_strain_stops_with_a_clear_error(scene, pack
     monkeypatch.setattr(runs_biaxial, "strain_increment", lambda reference, x: np.full(2, np.nan))
     with pytest.raises(ParameterError, match="went unstable at step"):
         biaxial(fast, packing[0], tmp_path / "unstable", quiet=True)
+
+
+def test_a_second_writer_of_a_run_is_refused_by_name(scene, packing, compression, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(compression, run)
+    with writer_lock(run, "a test"):
+        with pytest.raises(ParameterError, match="a test .pid [0-9]+. is writing this run"):
+            biaxial(scene, packing[0], run, resume=True, quiet=True)
+    biaxial(scene, packing[0], run, resume=True, quiet=True)  # free again: the finished run resumes

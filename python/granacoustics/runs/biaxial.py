@@ -22,7 +22,7 @@ from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
 from ..model.scene import load_scene
-from ..storage.catalog import CATALOG, Catalog, sha256, write_atomically
+from ..storage.catalog import CATALOG, Catalog, sha256, write_atomically, writer_lock
 from ..storage.series import Series, read_attributes
 from .prepare import SUMMARY
 from .progress import Progress
@@ -210,35 +210,49 @@ class BiaxialTest:
 
     @contextlib.contextmanager
     def prepare(self, session, quiet):
-        """Set the run up in `session`; yields the series (None on the ranks that do not write)."""
+        """Set the run up in `session`; yields the series (None on the ranks that do not
+        write). The writing rank holds the run's writer lock meanwhile."""
         self.writer = session.writer
-        if self.writer:
-            self.checkpoints.mkdir(parents=True, exist_ok=True)
-            for stale in self.checkpoints.glob("*.tmp"):
-                stale.unlink()  # a checkpoint a crash left half-written
-        session.barrier()
-        self.catalog = Catalog(self.directory, writer=self.writer)
-        restart, extended = self._start()
-        with (
-            Series(self.directory / SERIES, COLUMNS, units=UNITS) if self.writer else contextlib.nullcontext() as series
-        ):
-            self._describe(session, series, extended)
-            # the packing's walls set the top wall's velocity, rate x initial height, also on
-            # resuming; the restart file (packing or checkpoint) holds where the walls are now
-            self.variables = setup_variables(self.scene, restart, self.packing["walls"], self.mode)
-            session.include(deck_path("biaxial_setup.lmp"), **self.variables)
-            session.run(0)
-            self.reference = session.gather("x", 3)[:, :2]
-            if self.catalog.last is None:
-                row = record(session, self.reference, self.strain)[0]  # collective: every rank
-                if series is not None:
-                    series.append(row)
-            self.progress = Progress(
-                self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=abs(self.strain[1]), show=self.writer
+        with contextlib.ExitStack() as held:
+            refusal = None
+            if self.writer:
+                self.checkpoints.mkdir(parents=True, exist_ok=True)
+                try:
+                    held.enter_context(writer_lock(self.directory, f"granacoustics biaxial {self.mode}"))
+                except ParameterError as err:
+                    refusal = str(err)
+                else:
+                    for stale in self.checkpoints.glob("*.tmp"):
+                        stale.unlink()  # a checkpoint a crash left half-written
+            # every rank refuses together
+            refusal = session.comm.bcast(refusal, root=0)
+            if refusal is not None:
+                raise ParameterError(refusal)
+            self.catalog = Catalog(self.directory, writer=self.writer)
+            restart, extended = self._start()
+            series = held.enter_context(
+                Series(self.directory / SERIES, COLUMNS, units=UNITS) if self.writer else contextlib.nullcontext()
             )
-            self.first_step, self.start_strain = session.lmp.get_thermo("step"), abs(self.strain[1])
+            self._set_up(session, series, restart, extended, quiet)
             yield series
             self.progress.close()
+
+    def _set_up(self, session, series, restart, extended, quiet):
+        self._describe(session, series, extended)
+        # the packing's walls set the top wall's velocity, rate x initial height, also on
+        # resuming; the restart file (packing or checkpoint) holds where the walls are now
+        self.variables = setup_variables(self.scene, restart, self.packing["walls"], self.mode)
+        session.include(deck_path("biaxial_setup.lmp"), **self.variables)
+        session.run(0)
+        self.reference = session.gather("x", 3)[:, :2]
+        if self.catalog.last is None:
+            row = record(session, self.reference, self.strain)[0]  # collective: every rank
+            if series is not None:
+                series.append(row)
+        self.progress = Progress(
+            self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=abs(self.strain[1]), show=self.writer
+        )
+        self.first_step, self.start_strain = session.lmp.get_thermo("step"), abs(self.strain[1])
 
     def _start(self):
         """(restart file, whether a resume extends the run): the packing, or the last

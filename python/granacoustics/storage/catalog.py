@@ -54,6 +54,32 @@ def _locked(path):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+WRITER_LOCK = ".writer.lock"
+
+
+@contextmanager
+def writer_lock(directory, what):
+    """Hold the run directory's writer lock while `what` writes into it: a second process
+    that would write the same run at the same time gets a ParameterError naming the first,
+    instead of a clash inside HDF5 or the catalog. The lock goes with the process."""
+    path = Path(directory) / WRITER_LOCK
+    with open(path, "a+") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            holder = lock.read().strip() or "another process"
+            raise ParameterError(f"{directory}: {holder} is writing this run; wait for it, or stop it") from None
+        lock.seek(0)
+        lock.truncate()
+        lock.write(f"{what} (pid {os.getpid()})")
+        lock.flush()
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 class Catalog:
     """The entries of `directory/catalog.json` (checkpoints, in order of strain), or of
     another catalog file of the run (states.json: states made from checkpoints)."""
