@@ -34,8 +34,7 @@ FixRecordVelocities::FixRecordVelocities(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = nevery;
   FixRecordVelocities::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
-  for (int i = 0; i < atom->nlocal; i++)
-    for (int c = 0; c < 2 * frames; c++) buffer[i][c] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) FixRecordVelocities::set_arrays(i);
 }
 
 /* ---------------------------------------------------------------------- */

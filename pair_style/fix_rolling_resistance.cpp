@@ -38,11 +38,6 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static inline double dot3(const double *a, const double *b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 static inline void cross3(const double *a, const double *b, double *c)
 {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -171,7 +166,7 @@ void FixRollingResistance::apply(bool advance)
       if (!(mask[j] & groupbit)) continue;
       const double dx[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
       const double radsum = radius[i] + radius[j];
-      if (dot3(dx, dx) >= radsum * radsum) continue;
+      if (ContactSlider::dot<3>(dx, dx) >= radsum * radsum) continue;
       if (ntouch == MAXTOUCH)
         error->one(FLERR, "Fix rolling/resistance: atom {} has more than {} contacts", tag[i], MAXTOUCH);
       double *xi = &displacements[3 * ntouch];
@@ -181,14 +176,7 @@ void FixRollingResistance::apply(bool advance)
       touching[ntouch++] = tag[j];
     }
     // a contact that opened forgets its displacement
-    if (advance) {
-      contacts.clear(i, tag[i]);
-      contacts.npartner[i] = ntouch;
-      for (int p = 0; p < ntouch; p++) {
-        contacts.partner[i][p] = touching[p];
-        for (int c = 0; c < 3; c++) contacts.values[i][3 * p + c] = displacements[3 * p + c];
-      }
-    }
+    if (advance) contacts.assign(i, tag[i], ntouch, touching, displacements);
   }
 }
 
@@ -203,11 +191,11 @@ void FixRollingResistance::roll(int i, int j, const double *dx, double *xi, bool
   double **omega = atom->omega;
   const double *radius = atom->radius;
   const double radsum = radius[i] + radius[j];
-  const double r = std::sqrt(dot3(dx, dx));
+  const double r = std::sqrt(ContactSlider::dot<3>(dx, dx));
   const double n[3] = {dx[0] / r, dx[1] / r, dx[2] / r};
   // Eq. 3 as pair granular computes it: v_n > 0 when the disks separate
   const double vr[3] = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-  const double cap = mu * std::fabs(kn * (radsum - r) - gamman * dot3(vr, n));
+  const double cap = mu * std::fabs(kn * (radsum - r) - gamman * ContactSlider::dot<3>(vr, n));
   const double reff = radius[i] * radius[j] / radsum;
   const double relrot[3] = {omega[i][0] - omega[j][0], omega[i][1] - omega[j][1], omega[i][2] - omega[j][2]};
   double vroll[3];

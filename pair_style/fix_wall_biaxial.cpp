@@ -75,8 +75,7 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
   FixWallBiaxial::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++)
-    for (int k = 0; k < NWALL; k++) tangential[i][k] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) FixWallBiaxial::set_arrays(i);
 }
 
 /* ----------------------------------------------------------------------

@@ -362,13 +362,7 @@ void PairGranHookeDisk::carry_springs(const std::vector<int> &count)
       carried[2 * s] = old ? old[0] : 0.0;
       carried[2 * s + 1] = old ? old[1] : 0.0;
     }
-    store.clear(a, atom->tag[a]);
-    store.npartner[a] = count[a];
-    for (int s = 0; s < count[a]; s++) {
-      store.partner[a][s] = wanted[s];
-      store.values[a][2 * s] = carried[2 * s];
-      store.values[a][2 * s + 1] = carried[2 * s + 1];
-    }
+    store.assign(a, atom->tag[a], count[a], wanted, carried);
     for (int s = 0; s < 2 * own[a]; s++) springs[2 * offset[a] + s] = carried[s];
   }
 }

@@ -55,15 +55,18 @@ template <int VALUES, int CAPACITY> class PartnerHistory {
     owner[i] = id;
   }
 
-  void copy(int i, int j)
+  // atom i's partners from now on: n partner IDs and VALUES numbers for each
+  void assign(int i, tagint id, int n, const tagint *partners, const double *partner_values)
   {
-    npartner[j] = npartner[i];
-    owner[j] = owner[i];
-    for (int p = 0; p < npartner[i]; p++) {
-      partner[j][p] = partner[i][p];
-      for (int c = 0; c < VALUES; c++) values[j][VALUES * p + c] = values[i][VALUES * p + c];
+    npartner[i] = n;
+    owner[i] = id;
+    for (int p = 0; p < n; p++) {
+      partner[i][p] = partners[p];
+      for (int c = 0; c < VALUES; c++) values[i][VALUES * p + c] = partner_values[VALUES * p + c];
     }
   }
+
+  void copy(int i, int j) { assign(j, owner[i], npartner[i], partner[i], values[i]); }
 
   // the values of atom i's contact with the atom of ID `id`, or nullptr
   const double *find(int i, tagint id) const
