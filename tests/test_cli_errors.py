@@ -16,6 +16,7 @@ def places(tmp_path_factory, compression_run):
     (here / "bad.toml").write_text("[grains\nn_grains = 64\n")
     (here / "unknown.toml").write_text("[grains]\ngrain_count = 64\n")
     (here / "a_file").write_text("not a directory")
+    (here / "into_proc.h5").symlink_to("/proc/granacoustics_test.h5")
     return here, compression_run
 
 
@@ -33,6 +34,22 @@ CASES = {
     ),
     "gamma out of range": (["state", "--run", "{run}", "--name", "n", "--strain", "0", "--gamma", "2"], "gamma = 2.0"),
     "two starts": (["replay", "--run", "{run}", "--strain", "0", "--checkpoint", "c"], "not allowed with argument"),
+    "strain not a number": (["replay", "--run", "{run}", "--strain", "nan"], "strain = nan"),
+    "duration beyond the disk": (["replay", "--run", "{run}", "--strain", "0", "--duration", "1e300"], "GiB free"),
+    "duration NaN": (["replay", "--run", "{run}", "--strain", "0", "--duration", "nan"], "duration = nan"),
+    "record interval beyond a run": (
+        ["replay", "--run", "{run}", "--strain", "0", "--record-interval", "1e300", "--sliding-interval", "1e300"],
+        "record_interval = 1e+300 t_a",
+    ),
+    "sliding interval beyond a run": (
+        ["replay", "--run", "{run}", "--strain", "0", "--sliding-interval", "1e300"],
+        "sliding_interval = 1e+300 t_a",
+    ),
+    "stop time beyond a run": (
+        ["state", "--run", "{run}", "--name", "n", "--strain", "0", "--stop-time", "1e300"],
+        "stop_time = 1e+300 t_a: more steps than one run takes",
+    ),
+    "radiate infinite": (["state", "--run", "{run}", "--name", "n", "--strain", "0", "--radiate", "inf"], "radiate"),
 }
 
 
@@ -55,10 +72,10 @@ MPI_CASES = {
         ["replay", "--run", "{run}", "--checkpoint", "ckpt_00001", "--out", "{here}"],
         "is a directory",
     ),
-    # rank 0 alone creates the recording (/proc takes no new file): the other rank would
-    # wait for it in LAMMPS
+    # rank 0 alone creates the recording, through a link into /proc (which takes no new
+    # file): the other rank would wait for it in LAMMPS
     "file open": (
-        ["replay", "--run", "{run}", "--checkpoint", "ckpt_00001", "--out", "/proc/granacoustics_test.h5"],
+        ["replay", "--run", "{run}", "--checkpoint", "ckpt_00001", "--out", "{here}/into_proc.h5"],
         "Unable to synchronously create file",
     ),
 }

@@ -34,6 +34,12 @@ def test_the_command_line_has_an_option_for_every_field_and_gives_the_same_defau
         (StateOptions, dict(state="s", add_strain=0.1), "add_strain = 0.1"),
         (StateOptions, dict(state="s", stop_time=0.0), "stop_time = 0.0"),
         (StateOptions, dict(checkpoint="c", strain=0.01), "give exactly one"),
+        (ReplayOptions, dict(strain=float("nan")), "strain = nan"),
+        (ReplayOptions, dict(strain=float("inf")), "strain = inf"),
+        (ReplayOptions, dict(strain="x"), "strain = 'x': must be a number"),
+        (ReplayOptions, dict(checkpoint=3), "checkpoint = 3: must be a name"),
+        (StateOptions, dict(state=""), "state = '': must be a name"),
+        (ReplayOptions, dict(checkpoint="c", duration=float("nan")), "duration = nan"),
     ],
 )
 def test_bad_options_are_refused_by_name(options_class, values, message):

@@ -14,6 +14,8 @@ from ..errors import ParameterError
 from ..model.params import check_number
 
 PRECISIONS = ("float64", "float32")
+# the most steps one LAMMPS run command takes (2^31 - 1)
+MAX_RUN_STEPS = 2**31 - 1
 
 
 def _option(default, help, **extra):
@@ -36,6 +38,12 @@ class Start:
         given = [f.name for f in fields(Start) if getattr(self, f.name) is not None]
         if len(given) != 1:
             raise ParameterError(f"start: give exactly one of checkpoint, strain, state (got {given or 'none'})")
+        if self.strain is not None:
+            check_number("strain", self.strain, low=-1.0, high=1.0)
+        for name in ("checkpoint", "state"):
+            value = getattr(self, name)
+            if value is not None and (not isinstance(value, str) or not value):
+                raise ParameterError(f"{name} = {value!r}: must be a name")
 
     @property
     def start(self):

@@ -7,6 +7,7 @@ import contextlib
 import hashlib
 import json
 import math
+import shutil
 from dataclasses import asdict
 from pathlib import Path
 
@@ -23,7 +24,7 @@ from ..storage.frames import exchange_frames, id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording, completed_request
 from ..storage.series import read_series
 from .biaxial import SERIES
-from .options import ReplayOptions
+from .options import MAX_RUN_STEPS, ReplayOptions
 from .options import options_of as _options
 from .probes import Signal, pressure
 from .states import checkpoint_setup
@@ -116,6 +117,9 @@ class Replay:
         self.variables["every"] = self.count_every
         self.block = max(1, min(self.frames, FRAMES_PER_BLOCK, BLOCK_BYTES // (2 * 8 * len(self.scene.diameters))))
         self.count_rows = math.ceil(self.block * self.every / self.count_every)
+        for name, steps in (("record_interval", self.every * self.block), ("sliding_interval", self.count_every)):
+            if steps > MAX_RUN_STEPS:
+                raise ParameterError(f"{name} = {getattr(options, name)!r} t_a: {steps} steps, more than one run takes")
         self.request = request(signal, options)
         digest = hashlib.sha256(self.request.encode()).hexdigest()[:10]
         name = f"{self.entry['name']}_{signal.kind}_{signal.amplitude:+}_{digest}.h5"
@@ -126,8 +130,20 @@ class Replay:
             raise ParameterError(
                 f"out = {self.out}: holds a complete recording; give another --out, or --overwrite to replace it"
             )
+        self._check_room()
         self.out.parent.mkdir(parents=True, exist_ok=True)
         self.done = 0
+
+    def _check_room(self):
+        """Refuse a recording larger than the free space where it goes, before any run."""
+        needed = (self.frames + 1) * len(self.scene.diameters) * 2 * (4 if self.options.precision == "float32" else 8)
+        place = next(p for p in (self.out.parent, *self.out.parent.parents) if p.exists())
+        free = shutil.disk_usage(place).free
+        if needed > free:
+            raise ParameterError(
+                f"duration = {self.options.duration!r} t_a: the recording needs {needed / 2**30:.3g} GiB, "
+                f"{place} has {free / 2**30:.3g} GiB free"
+            )
 
     def prepare(self, session):
         # a replay counts its own time: step 0, time 0 at the checkpoint

@@ -22,7 +22,7 @@ from ..measure.strain import strain_increment
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
 from .biaxial import STEPS_ALLOWED
-from .options import StateOptions, options_of
+from .options import MAX_RUN_STEPS, StateOptions, options_of
 from .prepare import SUMMARY
 
 _VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
@@ -88,6 +88,12 @@ def make_state(run, name, options=None, **fields):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, *options.start)
     t_a, dt = load_scene(run / "scene.toml").acoustic_time, variables["dt"]
+    for option in ("stop_time", "radiate"):
+        value = getattr(options, option)
+        if value is not None and math.ceil(value * t_a / dt) > MAX_RUN_STEPS:
+            raise ParameterError(
+                f"{option} = {value!r} t_a: more steps than one run takes; at most {MAX_RUN_STEPS * dt / t_a:.6g} t_a"
+            )
     if options.mu is not None:
         variables["mu"] = options.mu
     with Session() as session:

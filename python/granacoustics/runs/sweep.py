@@ -30,10 +30,10 @@ def to_do(jobs, options, overwrite):
     replaced with `overwrite`, else refused: the directory holds another sweep's data."""
     todo = []
     for signal, path in jobs:
-        made = completed_request(path)
-        if made is None or (overwrite and made != request(signal, options)):
+        made, wanted = completed_request(path), request(signal, options)
+        if made is None or (overwrite and made != wanted):
             todo.append((signal, path))
-        elif made != request(signal, options):
+        elif made != wanted:
             raise ParameterError(
                 f"{path}: a complete recording of another request (signal or replay options) is there; "
                 "use another --out, or --overwrite to replace it"
