@@ -68,37 +68,15 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         recorded, counted, bare, parallel, serial = [], [], [], [], []
+
+        def pulse(name, **intervals):
+            """Seconds of one replay with a delta pulse into tmp/name."""
+            return timed(lambda: replay(args.run, Signal("delta", 1e-6), out=tmp / name, **options, **intervals))
+
         for k in range(args.repeats if args.measure != "sweep" else 0):
-            recorded.append(
-                timed(
-                    lambda k=k: replay(
-                        args.run, Signal("delta", 1e-6), out=tmp / f"r{k}.h5", sliding_interval=args.duration, **options
-                    )
-                )
-            )
-            counted.append(
-                timed(
-                    lambda k=k: replay(
-                        args.run,
-                        Signal("delta", 1e-6),
-                        out=tmp / f"c{k}.h5",
-                        sliding_interval=args.sliding_interval,
-                        **options,
-                    )
-                )
-            )
-            bare.append(
-                timed(
-                    lambda k=k: replay(
-                        args.run,
-                        Signal("delta", 1e-6),
-                        out=tmp / f"b{k}.h5",
-                        record_interval=args.duration,
-                        sliding_interval=args.duration,
-                        **options,
-                    )
-                )
-            )
+            recorded.append(pulse(f"r{k}.h5", sliding_interval=args.duration))
+            counted.append(pulse(f"c{k}.h5", sliding_interval=args.sliding_interval))
+            bare.append(pulse(f"b{k}.h5", record_interval=args.duration, sliding_interval=args.duration))
         amplitudes = [1e-9, -1e-9, 1e-7, -1e-7, 1e-5, -1e-5, 1e-3]  # with the reference: 8 replays
         for k in range(args.repeats if args.measure != "recording" else 0):
             parallel.append(timed(lambda k=k: sweep(args.run, amplitudes, tmp / f"p{k}", workers=2, **options)))
