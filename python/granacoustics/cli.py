@@ -286,28 +286,50 @@ def main(argv=None):
     paper.set_defaults(run=_paper)
 
     args = parser.parse_args(argv)
+    failures = _Failures()
     try:
         return args.run(args)
     except USER_ERRORS as err:
         # a user's mistake: one line, no traceback (anything else is a bug, and shows one)
         line = f"granacoustics {args.command}: error: {' '.join(str(err).split())}\n"
-        _end_every_rank(2, line)
+        failures.end(2, line)
         parser.exit(2, line)
     except BaseException:
-        _end_every_rank(1, traceback.format_exc())
+        failures.end(1, traceback.format_exc())
         raise
 
 
-def _end_every_rank(status, text):
-    """Under mpiexec, a rank that fails alone leaves the others waiting in LAMMPS: it
-    prints what failed and ends every rank of the job, as LAMMPS's own errors do."""
-    from mpi4py import MPI
+class _Failures:
+    """Under mpiexec, a rank that fails alone would leave the others waiting in LAMMPS.
+    A failing rank waits briefly, on a communicator of its own, for the others: if they
+    all failed too (bad input, found alike everywhere), rank 0 reports and all exit; if
+    not, it reports and ends every rank of the job, as LAMMPS's own errors do."""
 
-    if MPI.COMM_WORLD.Get_size() == 1:
-        return
-    sys.stderr.write(text)
-    sys.stderr.flush()
-    MPI.COMM_WORLD.Abort(status)
+    WAIT = 2.0  # seconds for the other ranks to fail alike
+
+    def __init__(self):
+        from mpi4py import MPI
+
+        self.world = MPI.COMM_WORLD
+        # collective: every rank of the job runs main()
+        self.comm = self.world.Dup() if self.world.Get_size() > 1 else None
+
+    def end(self, status, text):
+        """Return on rank 0 (which reports) when every rank failed, or on one rank alone;
+        exit quietly on the other ranks when every rank failed; else report and abort."""
+        if self.comm is None:
+            return
+        together = self.comm.Ibarrier()
+        deadline = time.monotonic() + self.WAIT
+        while not together.Test():
+            if time.monotonic() > deadline:
+                sys.stderr.write(text)
+                sys.stderr.flush()
+                time.sleep(0.2)  # mpiexec forwards output asynchronously: let the line out first
+                self.world.Abort(status)
+            time.sleep(0.01)
+        if self.world.Get_rank() != 0:
+            raise SystemExit(status)
 
 
 if __name__ == "__main__":
