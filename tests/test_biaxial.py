@@ -126,7 +126,7 @@ def test_walls_and_contacts_give_the_same_stress_in_a_static_packing(scene, pack
 
 def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
     out = tmp_path / "deck"
-    deck_variables = {"vars": compression / "biaxial.vars.lmp", "deckdir": deck_path("in.biaxial").parent, "out": out}
+    deck_variables = {"run": compression, "deckdir": deck_path("in.biaxial").parent, "out": out}
     run_lmp(deck_path("in.biaxial"), variables=deck_variables)
     deck = np.loadtxt(out / "series.txt")
     python, _ = read_series(compression / SERIES)
@@ -174,7 +174,7 @@ def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
 
 
 def test_an_existing_run_is_not_overwritten(scene, packing, compression):
-    with pytest.raises(FileExistsError, match="--resume"):
+    with pytest.raises(ParameterError, match="holds a run; --resume"):
         biaxial(scene, packing[0], compression, quiet=True)
 
 

@@ -7,6 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from granacoustics.errors import ParameterError
+from granacoustics.model.memory import PROCESS_BYTES, available_memory, check_grain_memory, per_grain_bytes
+
 CLI = str(Path(sys.executable).parent / "granacoustics")
 
 
@@ -17,6 +20,8 @@ def places(tmp_path_factory, compression_run):
     (here / "unknown.toml").write_text("[grains]\ngrain_count = 64\n")
     (here / "a_file").write_text("not a directory")
     (here / "into_proc.h5").symlink_to("/proc/granacoustics_test.h5")
+    (here / "damaged").mkdir()
+    (here / "damaged" / "catalog.json").write_text("{")
     return here, compression_run
 
 
@@ -50,6 +55,11 @@ CASES = {
         "stop_time = 1e+300 t_a: more steps than one run takes",
     ),
     "radiate infinite": (["state", "--run", "{run}", "--name", "n", "--strain", "0", "--radiate", "inf"], "radiate"),
+    "a scene beyond memory": (["scene", "--print", "--grains", "100000000000"], "(its scene alone)"),
+    "a damaged catalog": (["catalog", "--run", "{here}/damaged"], "not a readable catalog"),
+    "a path LAMMPS cannot take": (["prepare", "--grains", "16", "--out", "{here}/a b"], "out = '"),
+    "a state name that is a path": (["state", "--run", "{run}", "--name", "../n", "--strain", "0"], "name = '../n'"),
+    "a state name LAMMPS cannot take": (["state", "--run", "{run}", "--name", "$n", "--strain", "0"], "name = '$n'"),
 }
 
 
@@ -91,3 +101,24 @@ def test_a_mistake_under_mpiexec_ends_every_rank(places, case):
     assert done.returncode != 0
     assert f"granacoustics {words[0]}: error: " in done.stderr and expected in done.stderr, done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_a_run_beyond_memory_is_refused_with_the_largest_that_fits(places):
+    here, _ = places
+    # a scene that fits, a LAMMPS run of it that does not (about 2.3 KiB a grain)
+    grains = available_memory() // 1000
+    command = [CLI, "prepare", "--grains", str(grains), "--out", str(here / "big")]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+    assert f"grains.n_grains = {grains}: needs" in done.stderr and "1 of 1 ranks of LAMMPS" in done.stderr
+    assert not (here / "big").exists()
+
+
+@pytest.mark.parametrize("lammps", [True, False])
+def test_the_grain_ceiling_is_the_largest_count_that_fits(lammps):
+    available = 2**30
+    fixed = PROCESS_BYTES if lammps else 0
+    ceiling = int((available - fixed) / per_grain_bytes(lammps=lammps))
+    check_grain_memory(ceiling, lammps=lammps, available=available)
+    with pytest.raises(ParameterError, match=f"at most {ceiling} grains"):
+        check_grain_memory(ceiling + 1, lammps=lammps, available=available)

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
+from granacoustics.runs.biaxial import read_variables
 from granacoustics.runs.probes import Signal, wavelet
 from granacoustics.runs.replay import replay
-from granacoustics.runs.states import read_variables
 from granacoustics.storage.catalog import Catalog
 from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
 

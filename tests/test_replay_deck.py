@@ -23,7 +23,7 @@ def test_the_deck_replays_like_python(run, tmp_path, signal):
     python = read_recording(replay(run, signal, duration=0.3, out=tmp_path / "py.h5", checkpoint="ckpt_00002"))[0]
     out = tmp_path / "deck.txt"
     variables = {
-        "vars": run / "biaxial.vars.lmp",
+        "run": run,
         "checkpoint": run / "checkpoints" / "ckpt_00002.restart",
         "deckdir": deck_path("in.replay").parent,
         "shape": signal.kind,

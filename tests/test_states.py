@@ -5,9 +5,10 @@ import pytest
 
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
+from granacoustics.runs.biaxial import read_variables
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
-from granacoustics.runs.states import make_state, read_variables
+from granacoustics.runs.states import make_state
 from granacoustics.storage.catalog import STATES, Catalog
 from granacoustics.storage.recording import perturbed_velocity, read_recording
 

@@ -3,7 +3,9 @@
 Every check compares a LAMMPS run with an analytic result:
 the binary collision, Coulomb sliding, the slip-rule difference from the
 paper, disk inertia, wave speeds in a chain and a triangular lattice, and
-energy conservation.
+energy conservation. Each parameter of `granacoustics verify` reaches only its own
+checks (restitution the collision, mu the sliding ones, Kt/Kn the lattice), so the
+grid over the accepted ranges is their union: the edges and values between.
 """
 
 import json
@@ -23,13 +25,15 @@ def assert_passed(checks):
     assert checks and not failed, "\n" + verify.format_table(failed)
 
 
-@pytest.mark.parametrize("restitution", [0.05, 0.5, 0.92, 1.0])
+@pytest.mark.parametrize("restitution", [1e-6, 0.01, 0.05, 0.3, 0.92, 1.0])
 def test_binary_collision(restitution):
     assert_passed(verify.check_collision(restitution))
 
 
-def test_coulomb_sliding_and_sticking():
-    assert_passed(verify.check_coulomb())
+@pytest.mark.parametrize("mu", [1e-6, 0.01, 0.2, 0.7, 1.0, 5.0, 10.0])
+def test_sliding_checks_hold_over_the_range_of_mu(mu):
+    # the skid, the push and the sliding scale with mu: none may leave its window
+    assert_passed([*verify.check_coulomb(mu), *verify.check_slip_rule(mu), *verify.check_disk_inertia(mu)])
 
 
 def test_slip_rule_difference_from_the_paper_is_measured():
@@ -37,10 +41,6 @@ def test_slip_rule_difference_from_the_paper_is_measured():
     assert check.passed, verify.format_table([check])
     # the paper's rule would give 0: the difference is real, not rounding
     assert check.measured > 0.5
-
-
-def test_disks_have_disk_inertia():
-    assert_passed(verify.check_disk_inertia())
 
 
 def test_the_inertia_check_tells_a_sphere_from_a_disk():
@@ -54,8 +54,9 @@ def test_chain_pulse_speed():
     assert_passed(verify.check_chain())
 
 
-@pytest.mark.parametrize("kt_over_kn", [0.0, 0.5, 1.0])
+@pytest.mark.parametrize("kt_over_kn", [0.0, 0.5, 1.0, 100.0])
 def test_triangular_lattice_speeds(kt_over_kn):
+    # at Kt = 0 normal springs alone hold the lattice against shear: c_T = a sqrt(3 kn / 8 m)
     assert_passed(verify.check_lattice(kt_over_kn))
 
 
@@ -82,15 +83,18 @@ def test_verify_command_prints_json_within_two_minutes():
 @pytest.mark.parametrize(
     "arguments, message",
     [
-        (["--restitution", "0"], r"restitution = 0.0: must be in (0, 1]"),
+        (["--restitution", "0"], r"restitution = 0.0: must be in [1e-06, 1]"),
+        (["--restitution", "5e-7"], r"restitution = 5e-07: must be in [1e-06, 1]"),
+        (["--restitution", "1.01"], r"restitution = 1.01: must be in [1e-06, 1]"),
         (["--kt-over-kn", "-1"], r"kt_over_kn = -1.0: must be in [0, inf)"),
-        (["--mu", "0"], r"mu = 0.0: must be in (0, inf)"),
+        (["--mu", "0"], r"mu = 0.0: must be in [1e-06, 10]"),
+        (["--mu", "10.5"], r"mu = 10.5: must be in [1e-06, 10]"),
     ],
 )
 def test_verify_command_refuses_bad_input(arguments, message):
     run = subprocess.run([GRANACOUSTICS, "verify", *arguments], capture_output=True, text=True, timeout=60)
     assert run.returncode == 2
-    assert message in run.stderr
+    assert run.stderr.splitlines() == [f"granacoustics verify: error: {message}"]
 
 
 def test_info_command():

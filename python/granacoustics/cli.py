@@ -108,16 +108,35 @@ def _biaxial(args):
     # without --scene: the scene the run was made with when resuming it, else the packing's
     base = args.scene
     if base is None:
-        made = [args.out / "scene.toml"] if args.resume and args.out is not None else []
+        resuming = args.resume or args.resume_from is not None
+        made = [args.out / "scene.toml"] if resuming and args.out is not None else []
         base = next((path for path in [*made, args.packing / "scene.toml"] if path.is_file()), None)
     scene = load_scene(base, _overrides(args))
     mode = args.mode or scene.biaxial.mode
     out = args.out or (args.packing / f"biaxial_{mode}")
-    catalog = biaxial(scene, args.packing, out, mode=mode, resume=args.resume, quiet=args.quiet)
+    catalog = biaxial(
+        scene, args.packing, out, mode=mode, resume=args.resume, quiet=args.quiet, resume_from=args.resume_from
+    )
     last = catalog.last
     if _first_rank():
         print(f"{out}: {len(catalog.entries)} checkpoints, strain {last['strain_yy']:.6g} at step {last['step']}")
     return 0
+
+
+def _catalog(args):
+    from .runs.repair import check_catalog, rebuild_catalog
+
+    if args.rebuild:
+        entries, problem = rebuild_catalog(args.run_dir)
+        if _first_rank():
+            stopped = f"; stopped at {problem}" if problem else ""
+            print(f"{args.run_dir}: catalog rebuilt, {len(entries)} checkpoints{stopped}")
+        return 0 if problem is None else 1
+    checked = check_catalog(args.run_dir)
+    for entry, intact in checked:
+        state = "intact" if intact else "MISSING OR CHANGED"
+        print(f"{entry['name']}  strain {entry['strain_yy']:+.6e}  step {entry['step']:>10}  {state}")
+    return 0 if all(intact for _, intact in checked) else 1
 
 
 # what a user can get wrong: a parameter, a file or a directory
@@ -226,9 +245,9 @@ def main(argv=None):
     info.set_defaults(run=_info)
 
     verify = commands.add_parser("verify", help="check the contact law against analytic results")
-    verify.add_argument("--restitution", type=float, default=0.92, help="binary restitution, in (0, 1]")
+    verify.add_argument("--restitution", type=float, default=0.92, help="binary restitution, in [1e-6, 1]")
     verify.add_argument("--kt-over-kn", type=float, default=0.5, help="Kt/Kn of the lattice check, >= 0")
-    verify.add_argument("--mu", type=float, default=0.2, help="friction ratio of the sliding checks, > 0")
+    verify.add_argument("--mu", type=float, default=0.2, help="friction ratio of the sliding checks, in [1e-6, 10]")
     verify.add_argument("--json", action="store_true", help="print JSON")
     verify.set_defaults(run=_verify)
 
@@ -250,7 +269,9 @@ def main(argv=None):
     biaxial.add_argument("--out", type=Path, help="default: PACKING/biaxial_MODE")
     biaxial.add_argument("--strain-rate", type=float, help="per t* (overrides the scene)")
     biaxial.add_argument("--max-strain", type=float, help="stop at this strain (overrides the scene)")
-    biaxial.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
+    start = biaxial.add_mutually_exclusive_group()
+    start.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
+    start.add_argument("--resume-from", metavar="NAME", help="continue from this checkpoint; later ones are set aside")
     biaxial.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
     biaxial.set_defaults(run=_biaxial)
 
@@ -275,6 +296,11 @@ def main(argv=None):
     state.add_argument("--name", required=True, help="the state's name in RUN/states.json")
     add_arguments(state, StateOptions)
     state.set_defaults(run=_state)
+
+    catalog = commands.add_parser("catalog", help="check a run's checkpoints against its catalog, or rebuild it")
+    catalog.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    catalog.add_argument("--rebuild", action="store_true", help="rebuild catalog.json from the checkpoints and series")
+    catalog.set_defaults(run=_catalog)
 
     paper = commands.add_parser("paper", help="the paper end to end: runs, sweeps, figures and tables")
     paper.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")

@@ -1,6 +1,7 @@
 """The LAMMPS layer: where the plugin is (plugin), the one place that opens
 LAMMPS and checks every token of every command (session), the plain decks
-(decks), and the commands of the contact law, the disks and the walls.
+(decks), the commands of the contact law, the disks and the walls, and a run's
+memory check over its ranks (memory).
 
 Its names are imported when first used: importing lammps imports this
 package's plugin entry point, which must not import lammps again."""
@@ -19,6 +20,7 @@ _EXPORTS = {
     "wall_fix_command": ".walls",
     "wall_index": ".walls",
     "wall_state": ".walls",
+    "check_run_memory": ".memory",
     "lammps_timing": ".profiling",
 }
 __all__ = list(_EXPORTS)

@@ -8,12 +8,36 @@ import numbers
 import re
 from pathlib import Path
 
+from ..errors import ParameterError
+
 # words: style names, IDs, group names, keywords, v_/c_/f_ references, "*"
 _WORD = re.compile(r"^[A-Za-z0-9_.:/*+\-\[\]=,@]+$")
 # paths: the same alphabet, so nothing a LAMMPS input line would expand or cut
 _PATH = re.compile(r"^[A-Za-z0-9_.:/+\-=,@]+$")
 # equal-style expressions: arithmetic, comparisons, functions, v_/c_/f_ references
 _EXPRESSION = re.compile(r"^[A-Za-z0-9_.+\-*/^()<>=!&|,\[\]]+$")
+
+
+# names of files LAMMPS writes in a run directory (a state's): no slash, not hidden
+_NAME = re.compile(r"^[A-Za-z0-9_+\-=,@][A-Za-z0-9_.+\-=,@]*$")
+
+
+def check_lammps_path(parameter, path):
+    """Refuse, naming the parameter, a path LAMMPS would have to read or write that a
+    LAMMPS command cannot hold (before any run, not when LAMMPS first meets it)."""
+    if not _PATH.match(str(path)):
+        raise ParameterError(
+            f"{parameter} = {str(path)!r}: LAMMPS reads or writes there, and a LAMMPS path may only hold letters, "
+            "digits and _ . : / + - = , @"
+        )
+
+
+def check_file_name(parameter, name):
+    """Refuse a name that is to become a file of a run directory, naming the parameter."""
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ParameterError(
+            f"{parameter} = {name!r}: a name may only hold letters, digits and _ . + - = , @ (no leading dot)"
+        )
 
 
 class Expression(str):

@@ -1,7 +1,9 @@
 """The model: the paper's parameters and units (Sec. 2), scenes (a run's whole
 set of parameters, read from TOML and validated before anything runs) and the
-walls as the model sees them. Plain numbers; no LAMMPS."""
+walls as the model sees them, and the memory a grain count needs. Plain numbers;
+no LAMMPS."""
 
+from .memory import check_grain_memory
 from .params import ContactParameters, GrainParameters, check_count, check_number
 from .scene import Scene, load_scene, save_scene, scene_from_dict
 from .units import ContactLaw, PaperUnits, acoustic_speed, acoustic_time, contact_law
@@ -23,4 +25,5 @@ __all__ = [
     "contact_law",
     "SIDES",
     "absorbing_wall",
+    "check_grain_memory",
 ]

@@ -12,6 +12,7 @@ from functools import cached_property
 from pathlib import Path
 
 from ..errors import ParameterError
+from .memory import check_grain_memory
 from .params import ContactParameters, GrainParameters, check_number
 from .units import PaperUnits, acoustic_speed, acoustic_time, contact_law, disk_masses, grain_diameters
 from .walls import ABSORBING_RULES, SIDES, absorbing_wall
@@ -113,6 +114,7 @@ class Scene:
     units: PaperUnits = field(default_factory=PaperUnits)
 
     def __post_init__(self):
+        check_grain_memory(self.grains.n_grains, lammps=False)  # before its arrays are made
         _ = self.law  # the timestep against the stability limit, now
 
     # derived once: a frozen scene does not change (cached_property writes __dict__ directly)

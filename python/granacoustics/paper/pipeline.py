@@ -120,7 +120,7 @@ def load_plan(path=None, **overrides):
 def _deform(scene, packing, directory, mode, strain, quiet):
     catalog = Catalog(directory)
     if catalog.last is None or abs(catalog.last["strain_yy"]) < strain:
-        biaxial(scene, packing, directory, mode, resume=catalog.last is not None, quiet=quiet, max_strain=strain)
+        biaxial(scene, packing, directory, mode, resume=True, quiet=quiet, max_strain=strain)
 
 
 def _state(run, name, options):
@@ -306,6 +306,7 @@ def stiff_branch(plan, scene, out, quiet):
 
 
 TIMINGS = "timings.json"
+SCENE = "scene.toml"  # the pipeline's scene, as given (--scene, with the plan's grains)
 STAGES = ("prepare", "deform", "states", "sweeps", "measure", "draw")
 
 
@@ -334,7 +335,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     out = Path(out)
     overrides = _with(overrides or {}, "grains", n_grains=plan.grains)
     scene = load_scene(scene_path, overrides=overrides)
-    _keep_plan(out, plan)
+    _keep_choices(out, plan, scene)
     stages = _Stages(out, quiet)
     packing, runs = out / "packing", {mode: out / mode for mode in MODES}
     with stages.stage("prepare"):
@@ -360,17 +361,22 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     return summary
 
 
-def _keep_plan(out, plan):
-    """Write the plan into `out`, or refuse one that differs from the plan `out` was made with."""
+def _keep_choices(out, plan, scene):
+    """Write the plan and the scene into `out`, or refuse ones that differ from those `out`
+    was made with (both checked before either is written)."""
     out.mkdir(parents=True, exist_ok=True)
-    saved = out / PLAN
+    saved_plan, saved_scene = out / PLAN, out / SCENE
     chosen = json.loads(json.dumps(asdict(plan)))
-    if saved.exists():
-        made = json.loads(saved.read_text())
+    if saved_plan.exists():
+        made = json.loads(saved_plan.read_text())
         # the number of workers changes how fast, not what: a resumed run may use others
         if {**made, "workers": plan.workers} != chosen:
-            raise ParameterError(f"{saved}: this directory was made with another plan; use another --out")
-    saved.write_text(json.dumps(chosen, indent=1))
+            raise ParameterError(f"{saved_plan}: this directory was made with another plan; use another --out")
+    if saved_scene.exists() and (differences := scene.differences(load_scene(saved_scene))):
+        listed = ", ".join(f"{key} = {new!r} (the directory's: {old!r})" for key, (new, old) in differences.items())
+        raise ParameterError(f"{saved_scene}: this directory was made with another scene: {listed}; use another --out")
+    saved_plan.write_text(json.dumps(chosen, indent=1))
+    saved_scene.write_text(scene.to_toml())
 
 
 def run_sweeps(out, plan, sweeps, quiet):

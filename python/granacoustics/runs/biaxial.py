@@ -10,14 +10,17 @@ atomically and enters it in the run's catalog.
 import contextlib
 import json
 import math
+import os
+import re
 from pathlib import Path
 
 import numpy as np
 
 from ..engine.contact import sliding_counts
 from ..engine.decks import deck_path
+from ..engine.memory import check_run_memory
 from ..engine.session import Session
-from ..engine.tokens import token
+from ..engine.tokens import check_lammps_path, token
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
@@ -100,10 +103,46 @@ def setup_variables(scene, packing, walls, mode):
     return variables
 
 
+VARIABLES = "biaxial.vars.lmp"
+# paths in the variables file are relative to the run directory: the decks get it as -var run
+RUN_PREFIX = "${run}/"
+_VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
+
+
 def write_variables(path, variables):
-    """The variables of a run as a LAMMPS include file (`lmp -in in.biaxial -var vars FILE`)."""
-    lines = [f"variable {name} index {token(value)}" for name, value in variables.items()]
+    """The variables of a run as a LAMMPS include file (`lmp -in in.biaxial -var run RUN`);
+    paths relative to the file's directory, so the run can be moved with what it refers to."""
+    here = Path(path).parent
+    written = {
+        name: RUN_PREFIX + token(Path(os.path.relpath(value, here))) if isinstance(value, Path) else token(value)
+        for name, value in variables.items()
+    }
+    lines = [f"variable {name} index {value}" for name, value in written.items()]
     Path(path).write_text("\n".join(lines) + "\n")
+
+
+def read_variables(path):
+    """The variables file a biaxial run wrote (biaxial.vars.lmp), numbers as floats, paths
+    (written relative to the run, ${run}/...) as paths."""
+    variables = {}
+    for line in Path(path).read_text().splitlines():
+        name, value = _VARIABLE_LINE.match(line).groups()
+        if value.startswith(RUN_PREFIX):
+            variables[name] = Path(path).parent / value[len(RUN_PREFIX) :]
+            continue
+        try:
+            variables[name] = int(value) if re.fullmatch(r"-?\d+", value) else float(value)
+        except ValueError:
+            variables[name] = Path(value)
+    return variables
+
+
+def run_variables(run):
+    """The set-up variables of a biaxial run, with this installation's decks."""
+    run = Path(run)
+    if not (run / VARIABLES).is_file():
+        raise ParameterError(f"run = {run}: not a biaxial run directory (it has no {VARIABLES})")
+    return {**read_variables(run / VARIABLES), "deckdir": deck_path("contact.lmp").parent}
 
 
 def record(session, reference, strain):
@@ -137,6 +176,14 @@ def record(session, reference, strain):
         "height": height,
     }
     return row, x, increment
+
+
+def holds_run(directory):
+    """Whether `directory` holds (part of) a biaxial run."""
+    directory = Path(directory)
+    return any((directory / name).exists() for name in (CATALOG, SERIES, VARIABLES)) or any(
+        (directory / "checkpoints").glob("*.restart")
+    )
 
 
 # a run whose strain has not reached its target after this many times the steps the strain
@@ -176,12 +223,14 @@ def check_resumable(scene, saved):
     return extension is not None
 
 
-def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None):
+def biaxial(scene, prepared, directory, mode=None, resume=False, quiet=False, max_strain=None, resume_from=None):
     """Run the biaxial test from the packing in `prepared` into `directory`; returns its
-    catalog. Under mpirun every rank runs this (LAMMPS decomposes the domain); rank 0
-    writes the files, and every rank takes the same decisions from the same gathered data.
+    catalog. resume: go on from the last checkpoint; resume_from: from the named one (the
+    checkpoints after it are set aside into checkpoints/superseded/). Under mpirun every
+    rank runs this (LAMMPS decomposes the domain); rank 0 writes the files, and every rank
+    takes the same decisions from the same gathered data.
     """
-    test = BiaxialTest(scene, prepared, directory, mode, resume, max_strain)
+    test = BiaxialTest(scene, prepared, directory, mode, resume, max_strain, resume_from)
     with Session() as session:
         with test.prepare(session, quiet) as series:
             while not test.done:
@@ -195,14 +244,19 @@ class BiaxialTest:
     LAMMPS set-up, the first row), one block (`every` steps and a row; a checkpoint when
     the strain since the last one reaches checkpoint_strain), done."""
 
-    def __init__(self, scene, prepared, directory, mode=None, resume=False, max_strain=None):
+    def __init__(self, scene, prepared, directory, mode=None, resume=False, max_strain=None, resume_from=None):
         self.scene, self.mode = scene, mode or scene.biaxial.mode
         self.max_strain = max_strain or scene.biaxial.max_strain
         self.prepared, self.directory = Path(prepared), Path(directory)
         self.checkpoints = self.directory / "checkpoints"
+        self.resuming = resume or resume_from is not None
+        self.resume_from = resume_from
+        check_lammps_path("packing", self.prepared)
+        check_lammps_path("out", self.directory)
+        # the variables file names the packing relative to the run
+        check_lammps_path("out", os.path.relpath(self.prepared, self.directory))
         check_packing_scene(scene, self.prepared)
-        if self.directory.exists() and not resume and (self.directory / CATALOG).exists():
-            raise FileExistsError(f"{self.directory} holds a run: pass resume=True (--resume) or remove it")
+        check_run_memory(scene.grains.n_grains)
 
     @property
     def done(self):
@@ -215,7 +269,9 @@ class BiaxialTest:
         self.writer = session.writer
         with contextlib.ExitStack() as held:
             refusal = None
-            if self.writer:
+            if self.writer and not self.resuming and holds_run(self.directory):
+                refusal = f"out = {self.directory}: holds a run; --resume goes on with it, or give another"
+            elif self.writer:
                 self.checkpoints.mkdir(parents=True, exist_ok=True)
                 try:
                     held.enter_context(writer_lock(self.directory, f"granacoustics biaxial {self.mode}"))
@@ -229,6 +285,7 @@ class BiaxialTest:
             if refusal is not None:
                 raise ParameterError(refusal)
             self.catalog = Catalog(self.directory, writer=self.writer)
+            session.barrier()  # every rank has read the catalog before the writer changes the run
             restart, extended = self._start()
             series = held.enter_context(
                 Series(self.directory / SERIES, COLUMNS, units=UNITS) if self.writer else contextlib.nullcontext()
@@ -256,34 +313,56 @@ class BiaxialTest:
 
     def _start(self):
         """(restart file, whether a resume extends the run): the packing, or the last
-        checkpoint of a run made with this scene, in this mode."""
+        checkpoint (or resume_from) of a run made from this packing with this scene, in
+        this mode; checked before anything in the run changes."""
         self.packing = json.loads((self.prepared / SUMMARY).read_text())
-        start, saved = self.catalog.last, self.directory / "scene.toml"
+        packing_file = self.prepared / self.packing["restart"]
+        if not (self.directory / CATALOG).exists() and any(self.checkpoints.glob("*.restart")):
+            raise ParameterError(
+                f"{self.directory / CATALOG}: missing, and the run has checkpoints; rebuild it from them with "
+                f"`granacoustics catalog --run {self.directory} --rebuild`"
+            )
+        if self.resume_from is not None and self.catalog.last is None:
+            raise ParameterError(f"resume_from = {self.resume_from!r}: {self.directory} has no checkpoints")
+        start = self.catalog.last if self.resume_from is None else self.catalog.find(name=self.resume_from)
+        saved = self.directory / "scene.toml"
         if start is None:
+            if sha256(packing_file) != self.packing["sha256"]:
+                raise ParameterError(f"packing = {self.prepared}: {packing_file} is not the one packing.json describes")
             self.strain = np.zeros(2)
             if self.writer:
                 saved.write_text(self.scene.to_toml())
-            return self.prepared / self.packing["restart"], False
+            return packing_file, False
+        attributes = read_attributes(self.directory / SERIES)
+        if attributes.get("packing_sha256", self.packing["sha256"]) != self.packing["sha256"]:
+            raise ParameterError(f"packing = {self.prepared}: not the packing {self.directory} was made from")
+        if attributes["mode"] != self.mode:
+            raise ParameterError(f"mode = {self.mode!r}: {self.directory} is a {attributes['mode']} run")
         extended = check_resumable(self.scene, saved)
+        restart = self.catalog.verify(start, "resume from it with --resume-from {name} (the later ones are set aside)")
+        if self.resume_from is not None:
+            # the entries after it leave the catalog, their files go to checkpoints/superseded/
+            self.catalog.replace(self.catalog.entries[: self.catalog.entries.index(start) + 1])
+            self.catalog.set_aside_uncatalogued()
         if extended and self.writer:
             saved.write_text(self.scene.to_toml())
-        run_mode = read_attributes(self.directory / SERIES)["mode"]
-        if run_mode != self.mode:
-            raise ParameterError(f"mode = {self.mode!r}: {self.directory} is a {run_mode} run")
         self.strain = np.array([start["strain_xx"], start["strain_yy"]])
-        return self.catalog.verify(start), extended
+        return restart, extended
 
     def _describe(self, session, series, extended):
         """The series' attributes (its rows after the last checkpoint dropped on a resume)
         and the plain deck's variables (in.biaxial: the run from the packing)."""
         start = self.catalog.last
+        packing_file = self.prepared / self.packing["restart"]
         if series is not None and start is None:
+            series.truncate_after(-1)  # rows of an attempt that stopped before its first checkpoint
             series.file.attrs.update(
                 {
                     "scene": self.scene.to_toml(),
                     "mode": self.mode,
                     "lammps_version": session.version,
-                    "packing": str(self.prepared / self.packing["restart"]),
+                    "packing": os.path.relpath(packing_file, self.directory),  # relative: the run can move
+                    "packing_sha256": self.packing["sha256"],
                 }
             )
         elif series is not None:
@@ -291,11 +370,14 @@ class BiaxialTest:
             series.file.attrs["scene"] = self.scene.to_toml()
         if self.writer and (start is None or extended):
             write_variables(
-                self.directory / "biaxial.vars.lmp",
+                self.directory / VARIABLES,
                 {
-                    **setup_variables(
-                        self.scene, self.prepared / self.packing["restart"], self.packing["walls"], self.mode
-                    ),
+                    # the decks are the LAMMPS user's (-var deckdir), not this installation's
+                    **{
+                        k: v
+                        for k, v in setup_variables(self.scene, packing_file, self.packing["walls"], self.mode).items()
+                        if k != "deckdir"
+                    },
                     "max_strain": self.max_strain,
                     "checkpoint_strain": self.scene.biaxial.checkpoint_strain,
                     "t_a": self.scene.acoustic_time,

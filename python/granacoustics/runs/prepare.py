@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from ..engine.disks import disk_commands, integrate_commands, write_data
+from ..engine.memory import check_run_memory
 from ..engine.session import Session
+from ..engine.tokens import check_lammps_path
 from ..engine.walls import SIDES, Wall, wall_fix_command, wall_state
 from ..errors import ParameterError
 from ..model.units import contact_law, disk_kinetic_energy
@@ -102,8 +104,15 @@ def summary(session, diameters):
 
 
 def prepare(scene, directory, quiet=False):
-    """Make the packing of `scene` in `directory`; returns the summary dict."""
+    """Make the packing of `scene` in `directory`; returns the summary dict. A directory
+    that holds a packing already is refused: runs made from it refer to it."""
     directory = Path(directory)
+    check_lammps_path("out", directory)
+    if (directory / SUMMARY).exists():
+        raise ParameterError(
+            f"out = {directory}: holds a packing already, which runs may be made from; prepare into another directory"
+        )
+    check_run_memory(scene.grains.n_grains)
     directory.mkdir(parents=True, exist_ok=True)
     frictionless = contact_law(replace(scene.contact, mu=0.0), scene.masses, scene.units)
     data = directory / "gas.data"

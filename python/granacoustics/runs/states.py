@@ -7,39 +7,27 @@ friction (mu = 2: the "non-sliding" packing).
 
 import json
 import math
-import re
 from pathlib import Path
 
 from mpi4py import MPI
 
 from ..engine.contact import sliding_counts
 from ..engine.decks import deck_path
+from ..engine.memory import check_run_memory
 from ..engine.session import Session
-from ..engine.tokens import Expression
+from ..engine.tokens import Expression, check_file_name, check_lammps_path
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
-from .biaxial import STEPS_ALLOWED
+from ..storage.series import read_attributes
+from .biaxial import SERIES, STEPS_ALLOWED, run_variables
 from .options import MAX_RUN_STEPS, StateOptions, options_of
 from .prepare import SUMMARY
 
-_VARIABLE_LINE = re.compile(r"^variable (\w+) index (\S+)$")
 # the name of a run's packing as a starting point: strain 0, before any deformation (top wall at rest)
 INITIAL = "packing"
-
-
-def read_variables(path):
-    """The variables file a biaxial run wrote (biaxial.vars.lmp), numbers as floats."""
-    variables = {}
-    for line in Path(path).read_text().splitlines():
-        name, value = _VARIABLE_LINE.match(line).groups()
-        try:
-            variables[name] = int(value) if re.fullmatch(r"-?\d+", value) else float(value)
-        except ValueError:
-            variables[name] = Path(value)
-    return variables
 
 
 def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
@@ -48,9 +36,9 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     checkpoint: a catalog name, or INITIAL ("packing") for the run's packing itself.
     """
     run = Path(run)
-    if not (run / "biaxial.vars.lmp").is_file():
-        raise ParameterError(f"run = {run}: not a biaxial run directory (it has no biaxial.vars.lmp)")
-    variables = read_variables(run / "biaxial.vars.lmp")
+    check_lammps_path("run", run)
+    variables = run_variables(run)
+    check_run_memory(load_scene(run / "scene.toml").grains.n_grains)
     if state is not None:
         catalog = Catalog(run, STATES)
         entry = catalog.find(name=state)
@@ -60,7 +48,8 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
         entry = {
             "name": INITIAL,
             "file": str(variables["packing"].resolve()),
-            "sha256": summary["sha256"],
+            # the packing the run was made from, not whatever packing.json says now
+            "sha256": read_attributes(run / SERIES).get("packing_sha256", summary["sha256"]),
             "strain_yy": 0.0,
             "strain_xx": 0.0,
             "walls": summary["walls"],
@@ -82,6 +71,7 @@ def make_state(run, name, options=None, **fields):
     run's states.json; returns its entry. options: a StateOptions, or its fields as
     keywords."""
     run = Path(run)
+    check_file_name("name", name)
     options = options_of(StateOptions, options, fields)
     states = Catalog(run, STATES, writer=MPI.COMM_WORLD.Get_rank() == 0)
     if any(e["name"] == name for e in states.entries):

@@ -7,7 +7,7 @@ same functions are the pytest suite (tests/test_verify.py) and the command
 """
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -146,9 +146,14 @@ def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100
         [m, m],
     )
     load = law.kn * 1e-3 * d  # normal load: overlap 1e-3 d at rest
-    top = _BASE_RADIUS + 0.5 * d - load / law.kn
-    box = ((-_BASE_RADIUS - 2.0, _BASE_RADIUS + 2.0), (-_BASE_RADIUS - 2.0, _BASE_RADIUS + 3.0))
-    scene = disk_scene([(0.0, 0.0), (0.0, top)], [2 * _BASE_RADIUS, d], box, law, periodic=(False, False), binned=False)
+    # the slider travels in proportion to mu; on the base's slope theta (travel / radius) the
+    # load drives it by theta F_n and a push of 2 mu F_n shifts F_n by 2 mu theta F_n: against
+    # the net sliding force mu F_n that is (1 + 2 mu^2) travel / (mu radius), constant in mu
+    # once the radius grows as 1 + 2 mu^2
+    radius = _BASE_RADIUS * (1.0 + 2.0 * mu**2)
+    top = radius + 0.5 * d - load / law.kn
+    box = ((-radius - 2.0, radius + 2.0), (-radius - 2.0, radius + 3.0))
+    scene = disk_scene([(0.0, 0.0), (0.0, top)], [2 * radius, d], box, law, periodic=(False, False), binned=False)
     return scene, law, load, m
 
 
@@ -194,7 +199,8 @@ def check_coulomb(mu=0.2, push_ratio=2.0):
                 _sliding_contacts(s),
             )
 
-        push_time = 0.2
+        # the stuck spring reaches the cap within a sixth of its period: push for one period
+        push_time = 2.0 * math.pi * math.sqrt(m / law.kt)
         pushed = sample(session, int(push_time / law.timestep), 1, read)
         session.command("variable", "push", "equal", 0.0)
         current_push = 0.0
@@ -282,8 +288,13 @@ _PULSE_WIDTH = 6.0  # Gaussian width in spacings: long waves, little dispersion
 def _wave_law(kt_over_kn):
     """Undamped contacts that do not slide, for waves that keep their shape."""
     m = UNIT_MASS
-    contact = ContactParameters(restitution=1.0, kt_over_kn=kt_over_kn, mu=1e3)
-    return contact_law(contact, [m, m]), m
+    contact = ContactParameters(restitution=1.0, kt_over_kn=kt_over_kn, mu=1e3, timestep_fraction=1e-6)
+    # beyond Kt/Kn ~ 85 the rotational mode (omega^2 = 24 Kt/m) makes the default timestep
+    # unstable: dt stays within half the stability limit, where the pulse's long waves
+    # (their frequency also grows as sqrt(Kt)) are as well resolved as at small Kt
+    probe = contact_law(contact, [m, m])
+    fraction = min(ContactParameters.timestep_fraction, 0.5 * probe.stable_timestep / probe.contact_time)
+    return contact_law(replace(contact, timestep_fraction=fraction), [m, m]), m
 
 
 def _pulse_speed(positions, box, law, axis, polarisation, spacing, speed_guess):
@@ -377,10 +388,23 @@ def check_disk_inertia(mu=0.2, disc=True):
     """A spinning disk set down on a (nearly flat) disk skids until it rolls:
     v / (omega0 R) = I / (I + m R^2), 1/3 for a disk (m R^2 / 2) and 2/7 for a
     sphere (LAMMPS's default inertia, disc=False). Strong contact damping lets the
-    tangential spring's oscillation die out; the rolling speed does not depend on it."""
+    tangential spring's oscillation die out; the rolling speed does not depend on it.
+
+    omega0 grows with mu so that the skid, omega0 R m I / ((I + m R^2) mu F_n), lasts
+    three decay times 2 m_t / gamma_t of the stuck contact's oscillation at every mu
+    (m_t = m I / (I + m R^2)), slipping some 45 times the spring's range mu F_n / Kt:
+    all tangential motion scales with mu. The rolling speed is averaged over two
+    decay times (about one period) after eight more have passed. The base's slope
+    speeds the rolling disk up by (F_n / m) t^2 / (3 R_base) of its speed by time t:
+    3e-3 at the end for mu <= 0.2, less above, where the base grows.
+    """
     scene, law, load, m = _sliding_scene(mu, restitution_coefficient=0.3)
     radius = 0.5
-    omega0 = -0.2 / radius  # clockwise: it rolls towards +x
+    ratio = 0.5 if disc else 0.4  # I / (m R^2)
+    rolling = ratio / (1.0 + ratio)
+    decay = 2.0 * m * rolling / law.gamma_t
+    skid = 3.0 * decay
+    omega0 = -mu * load * skid / (rolling * m * radius)  # clockwise: it rolls towards +x
     with scene as session:
         session.commands(
             ("group", "slider", "id", 2),
@@ -389,21 +413,20 @@ def check_disk_inertia(mu=0.2, disc=True):
             ("fix", "load", "slider", "addforce", 0.0, -load, 0.0),
             ("fix", "sliding", "all", "sliding/contacts", 1, "mu", mu),
         )
-        # skidding lasts omega0 R m / (3 mu F_n); watch three times as long
-        skid = abs(omega0) * radius * m / (3 * mu * load)
-        steps = int(3 * skid / law.timestep)
+        steps = int((skid + 10.0 * decay) / law.timestep)
         series = sample(session, steps, 1, lambda s: (s.gather("v", 3)[1, 0], _sliding_contacts(s)))
     v, n_sliding = series.T
+    settled = int((skid + 8.0 * decay) / law.timestep)
     skidding = np.flatnonzero(n_sliding > 0)
-    if len(skidding) == 0 or skidding[-1] > len(v) // 2:
+    if len(skidding) == 0 or skidding[-1] > settled:
         raise RuntimeError("the spinning disk did not skid, or did not settle into rolling")
-    final = v[len(v) // 2 :].mean()
-    shape, ratio = ("disk", 1.0 / 3.0) if disc else ("sphere", 2.0 / 7.0)
+    final = v[settled:].mean()
+    shape = "disk" if disc else "sphere"
     return [
         Check(
-            f"{shape} inertia: rolling speed / (omega0 R) after skidding ({shape}: {ratio:.4g})",
+            f"{shape} inertia: rolling speed / (omega0 R) after skidding ({shape}: {rolling:.4g})",
             final / (abs(omega0) * radius),
-            ratio,
+            rolling,
             1e-2,
         )
     ]
@@ -458,10 +481,22 @@ def check_energy(steps=100_000, columns=20, rows=20, seed=1):
 
 
 def run_all(restitution_coefficient=0.92, kt_over_kn=0.5, mu=0.2):
-    """Every check, in the order `granacoustics verify` prints them."""
-    # validate the user's numbers before anything runs
+    """Every check, in the order `granacoustics verify` prints them.
+
+    The accepted ranges are where every check holds. Restitution in [1e-6, 1]:
+    towards critical damping the steps that resolve e grow as |ln e|^3, and the
+    separating disks move less per step, until at e = 1e-8 it is two roundings
+    of their positions and e is off by 4.6e-3. mu in [1e-6, 10]: the Coulomb cap
+    is read to 1e-9 from a force dominated by F_n, so |F_t| / (mu F_n) carries
+    the rounding of F_n (1e-16 / mu) and the normal part the pair style's
+    turn into the tangent plane leaves in a spring (up to 1e-10 of the cap: 1e-10 mu; 4.5e-9 measured
+    at mu = 50). Kt/Kn in [0, inf): the lattice check's timestep follows its
+    stiffest mode (checked to Kt/Kn = 1e8).
+    """
+    # validate the user's numbers before anything runs, the ranges of verify first
+    check_number("restitution", restitution_coefficient, low=1e-6, high=1.0)
+    check_number("mu", mu, low=1e-6, high=10.0)
     ContactParameters(restitution=restitution_coefficient, kt_over_kn=kt_over_kn, mu=mu)
-    check_number("mu", mu, low=0.0, low_open=True)  # the sliding checks need friction
     return [
         *check_collision(restitution_coefficient),
         *check_coulomb(mu),

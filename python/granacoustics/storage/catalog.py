@@ -80,6 +80,31 @@ def writer_lock(directory, what):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+def _read_entries(path):
+    """The entries of a catalog file ([] if there is none); a file that is not one is refused
+    with what rebuilds it."""
+    if not path.exists():
+        return []
+    try:
+        entries = json.loads(path.read_text())["checkpoints"]
+        if isinstance(entries, list) and all(isinstance(e, dict) and "name" in e for e in entries):
+            return entries
+        problem = "its entries are not named"
+    except (ValueError, KeyError, TypeError) as err:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        problem = f"{type(err).__name__}: {err}"
+    if path.name == CATALOG:
+        remedy = f"rebuild it from the checkpoints with `granacoustics catalog --run {path.parent} --rebuild`"
+    else:
+        remedy = f"its files are in {path.parent / path.stem}/; move it aside and make the states again"
+    raise ParameterError(f"{path}: not a readable catalog ({problem}); {remedy}")
+
+
+def intact(directory, entry):
+    """Whether the file of a catalog entry is there and is the file that was catalogued."""
+    path = Path(directory) / entry["file"]
+    return path.is_file() and sha256(path) == entry["sha256"]
+
+
 class Catalog:
     """The entries of `directory/catalog.json` (checkpoints, in order of strain), or of
     another catalog file of the run (states.json: states made from checkpoints)."""
@@ -87,7 +112,7 @@ class Catalog:
     def __init__(self, directory, filename=CATALOG, writer=True):
         self.path = Path(directory) / filename
         self.writer = writer  # false on MPI ranks that keep the entries but write no file
-        self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
+        self.entries = _read_entries(self.path)
 
     def add(self, entry):
         if not self.writer:
@@ -95,10 +120,36 @@ class Catalog:
             return
         # read again under the lock: states made side by side each add to the same file
         with _locked(self.path):
-            self.entries = json.loads(self.path.read_text())["checkpoints"] if self.path.exists() else []
+            self.entries = _read_entries(self.path)
             self.entries.append(entry)
-            text = json.dumps({"checkpoints": self.entries}, indent=1)
-            write_atomically(self.path, lambda tmp: tmp.write_text(text))
+            self._write()
+
+    def replace(self, entries):
+        """Rewrite the catalog with `entries` (a rebuilt catalog, one cut back to a checkpoint)."""
+        self.entries = list(entries)
+        if self.writer:
+            with _locked(self.path):
+                self._write()
+
+    def set_aside_uncatalogued(self, folder="checkpoints"):
+        """Move the files of `folder` that no entry names into folder/superseded/K/ (K the
+        first free number): new entries of the same names never replace them. Returns
+        where they went, or None."""
+        named = {Path(entry["file"]).name for entry in self.entries}
+        others = [p for p in sorted((self.path.parent / folder).glob("*.restart")) if p.name not in named]
+        if not self.writer or not others:
+            return None
+        k = 1
+        while (place := self.path.parent / folder / "superseded" / str(k)).exists():
+            k += 1
+        place.mkdir(parents=True)
+        for path in others:
+            path.rename(place / path.name)
+        return place
+
+    def _write(self):
+        text = json.dumps({"checkpoints": self.entries}, indent=1)
+        write_atomically(self.path, lambda tmp: tmp.write_text(text))
 
     @property
     def last(self):
@@ -119,9 +170,19 @@ class Catalog:
             raise ParameterError("a checkpoint is chosen by name or by strain")
         return min(self.entries, key=lambda e: abs(e["strain_yy"] - strain))
 
-    def verify(self, entry):
-        """Raise if the entry's file is missing or not the file that was catalogued."""
+    def verify(self, entry, remedy="choose it, or an earlier one"):
+        """The path of the entry's file; raise, naming it and the last intact entry before
+        it (with `remedy`, what to do with that one, `{name}` its name), if the file is
+        missing or is not the file that was catalogued."""
         path = self.path.parent / entry["file"]
-        if not path.exists() or sha256(path) != entry["sha256"]:
-            raise ParameterError(f"checkpoint {path} is missing or changed since it was catalogued")
-        return path
+        if intact(self.path.parent, entry):
+            return path
+        if entry not in self.entries:  # the packing of a run
+            raise ParameterError(f"{entry['name']} ({path}) is missing or changed since the run was made from it")
+        before = self.entries[: self.entries.index(entry)]
+        good = next((e for e in reversed(before) if intact(self.path.parent, e)), None)
+        offer = "no entry before it is intact"
+        if good is not None:
+            offer = f"the last intact one before it is {good['name']} (strain {good['strain_yy']:.6g}): "
+            offer += remedy.format(name=good["name"])
+        raise ParameterError(f"{entry['name']} ({path}) is missing or changed since it was catalogued; {offer}")
