@@ -7,18 +7,40 @@
    wall contact (D = 1, fix wall/biaxial), and the rolling law (D = 3, fix
    rolling/resistance, cap mu |F_n|, as LAMMPS's `rolling sds`).
 
-   The slip rule is LAMMPS's: once the force is capped, the spring is reset
-   to the length that gives the capped force together with the dashpot,
-   h = -(F + gamma v) / k, so the spring keeps the dashpot's share.
+   Once the force is capped, the spring is reset by a slip rule: LAMMPS's
+   gives the capped force with the dashpot, h = -(F + gamma v) / k, so the
+   spring keeps the dashpot's share; the paper's (Sec. 2.4) gives it to the
+   spring alone, h = -F / k. Steady sliding is the same under both; when the
+   sliding stops, LAMMPS's force drops by gamma v, the paper's does not.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_GRANACOUSTICS_CONTACT_SLIDER_H
 #define LMP_GRANACOUSTICS_CONTACT_SLIDER_H
 
 #include <cmath>
+#include <cstring>
 
 namespace LAMMPS_NS {
 namespace ContactSlider {
+
+  enum class SlipRule { LAMMPS, PAPER };
+
+  // the keyword value of a slip rule (`slip lammps|paper`); false if it names none
+  inline bool parse_slip_rule(const char *word, SlipRule &rule)
+  {
+    if (strcmp(word, "lammps") == 0)
+      rule = SlipRule::LAMMPS;
+    else if (strcmp(word, "paper") == 0)
+      rule = SlipRule::PAPER;
+    else
+      return false;
+    return true;
+  }
+
+  inline const char *slip_rule_name(SlipRule rule)
+  {
+    return rule == SlipRule::PAPER ? "paper" : "lammps";
+  }
 
   // LAMMPS's granular models turn a spring into the tangent plane above this
   constexpr double FRAME_EPSILON = 1.0e-10;
@@ -43,17 +65,20 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) h[c] *= scale;
   }
 
-  // the slip rule (LAMMPS's): the spring that, with the dashpot, gives the capped force f
-  template <int D> inline void slip(double *h, const double *f, const double *v, double k, double gamma)
+  // the spring of a contact sliding with the capped force f (LAMMPS's: with the dashpot;
+  // the paper's: alone)
+  template <int D> inline void slip(double *h, const double *f, const double *v, double k, double gamma, SlipRule rule)
   {
-    for (int c = 0; c < D; c++) h[c] = -(f[c] + gamma * v[c]) / k;
+    const double share = rule == SlipRule::LAMMPS ? gamma : 0.0;
+    for (int c = 0; c < D; c++) h[c] = -(f[c] + share * v[c]) / k;
   }
 
   // f = -k h - gamma v capped at `cap` (Eqs. 4-5). A contact without a spring whose
   // dashpot alone exceeds the cap carries no force (a new contact, as in LAMMPS); with
-  // `reset` a capped contact slips (without a spring, k = 0, the dashpot alone acts)
+  // `reset` a capped contact slips by `rule` (without a spring, k = 0, the dashpot alone acts)
   template <int D>
-  inline void force(double *h, const double *v, double k, double gamma, double cap, bool reset, double *f)
+  inline void force(double *h, const double *v, double k, double gamma, double cap, bool reset, SlipRule rule,
+                    double *f)
   {
     for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * v[c];
     const double magnitude = std::sqrt(dot<D>(f, f));
@@ -66,7 +91,7 @@ namespace ContactSlider {
     }
     const double scale = cap / magnitude;
     for (int c = 0; c < D; c++) f[c] *= scale;
-    if (reset && k > 0.0) slip<D>(h, f, v, k, gamma);
+    if (reset && k > 0.0) slip<D>(h, f, v, k, gamma, rule);
   }
 
 }    // namespace ContactSlider

@@ -48,7 +48,8 @@ static inline void cross3(const double *a, const double *b, double *c)
 /* ---------------------------------------------------------------------- */
 
 FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), kn(-1.0), gamman(-1.0), k(-1.0), gamma(-1.0), mu(-1.0), list(nullptr), list_builds(-1)
+    Fix(lmp, narg, arg), kn(-1.0), gamman(-1.0), k(-1.0), gamma(-1.0), mu(-1.0), slip(ContactSlider::SlipRule::LAMMPS),
+    list(nullptr), list_builds(-1)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix rolling/resistance requires atom style sphere");
@@ -56,6 +57,12 @@ FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 3;
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix rolling/resistance {}", arg[iarg]), error);
+    if (strcmp(arg[iarg], "slip") == 0) {
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip))
+        error->all(FLERR, "Fix rolling/resistance slip must be lammps or paper, got {}", arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
     const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (value < 0.0) error->all(FLERR, "Fix rolling/resistance {} must be >= 0, got {}", arg[iarg], value);
     if (strcmp(arg[iarg], "kn") == 0)
@@ -207,7 +214,7 @@ void FixRollingResistance::roll(int i, int j, const double *dx, double *xi, bool
     for (int c = 0; c < 3; c++) xi[c] += update->dt * vroll[c];
   }
   double fr[3];
-  ContactSlider::force<3>(xi, vroll, k, gamma, cap, true, fr);
+  ContactSlider::force<3>(xi, vroll, k, gamma, cap, true, slip, fr);
   double rolling_torque[3];
   cross3(n, fr, rolling_torque);
   for (int c = 0; c < 3; c++) atom->torque[i][c] += reff * rolling_torque[c];

@@ -5,6 +5,7 @@
 #ifndef LMP_FIX_ROLLING_RESISTANCE_H
 #define LMP_FIX_ROLLING_RESISTANCE_H
 
+#include "contact_slider.h"
 #include "fix.h"
 #include "partner_history.h"
 
@@ -40,6 +41,7 @@ class FixRollingResistance : public Fix {
  private:
   double kn, gamman;    // the pair style's normal law, for F_n in the cap
   double k, gamma, mu;
+  ContactSlider::SlipRule slip;
   class NeighList *list;
   bigint list_builds;    // neighbor->ncalls when the list was last built
 

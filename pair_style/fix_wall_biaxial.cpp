@@ -129,6 +129,12 @@ int FixWallBiaxial::parse_wall(int iarg, int narg, char **arg)
     const std::string key = arg[iarg];
     if (iarg + 2 > narg)
       utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], key), error);
+    if (key == "slip") {
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], w.slip))
+        error->all(FLERR, "Fix wall/biaxial {} slip must be lammps or paper, got {}", SIDE_NAMES[k], arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
     const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (value < 0.0) error->all(FLERR, "Fix wall/biaxial {} {} must be >= 0, got {}", SIDE_NAMES[k], key, value);
     if (key == "kn")
@@ -308,7 +314,7 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
         const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
         double spring = tangential[i][k];
         if (advance_springs) spring += slip_rate * dtv;
-        ContactSlider::force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), true,
+        ContactSlider::force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), true, w.slip,
                                 &tangential_force);
         if (advance_springs) tangential[i][k] = spring;
       }

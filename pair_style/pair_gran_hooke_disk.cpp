@@ -9,7 +9,8 @@
    KN GN tangential linear_history KT GT/GN MU damping velocity` to rounding:
    the spring is turned into the current tangent line keeping its length;
    when the cap acts the spring is reset to -(F_t + gammat v_t)/kt, so that
-   it keeps the dashpot's share; a new contact whose dashpot alone exceeds
+   it keeps the dashpot's share (`slip lammps`, the default; `slip paper`
+   resets it to -F_t/kt, the paper's rule); a new contact whose dashpot alone exceeds
    the cap carries no tangential force; at set-up the springs do not
    advance; the torque arm is the distance to the middle of the overlap.
 
@@ -83,7 +84,7 @@ struct Tangential {
 };
 
 inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap, double kt,
-                                   double gammat, double dt, bool advance, bool reset)
+                                   double gammat, double dt, bool advance, bool reset, ContactSlider::SlipRule rule)
 {
   const double n[2] = {nx, ny}, v[2] = {vtx, vty};
   if (advance) {
@@ -92,7 +93,7 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
     h[1] += dt * vty;
   }
   double f[2];
-  ContactSlider::force<2>(h, v, kt, gammat, cap, reset, f);
+  ContactSlider::force<2>(h, v, kt, gammat, cap, reset, rule, f);
   return {f[0], f[1]};
 }
 }    // namespace
@@ -100,9 +101,10 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
 /* ---------------------------------------------------------------------- */
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
-    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0), history(nullptr),
-    history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
-    partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
+    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), slip_rule(ContactSlider::SlipRule::LAMMPS),
+    maxradius(0.0), history(nullptr), history_lost(false), springs(nullptr), pending(false), offset(nullptr),
+    own(nullptr), mirror(nullptr), partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0),
+    new_partners(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -155,9 +157,17 @@ void PairGranHookeDisk::settings(int narg, char **arg)
   double *targets[] = {&kn, &gamman, &kt, &gammat, &mu};
   const char *names[] = {"kn", "gamman", "kt", "gammat", "mu"};
   for (double *target : targets) *target = -1.0;
+  slip_rule = ContactSlider::SlipRule::LAMMPS;
 
   int iarg = 0;
   while (iarg < narg) {
+    if (strcmp(arg[iarg], "slip") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair gran/hooke/disk slip", error);
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip_rule))
+        error->all(FLERR, "Pair gran/hooke/disk slip must be lammps or paper, got {}", arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
     int which = -1;
     for (int k = 0; k < 5; k++)
       if (strcmp(arg[iarg], names[k]) == 0) which = k;
@@ -424,7 +434,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       const Contact c =
           contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2], kn, gamman);
       const Tangential fs =
-          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true);
+          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true, slip_rule);
 
       const double fx = c.fn * c.nx + fs.fx;
       const double fy = c.fn * c.ny + fs.fy;
@@ -471,7 +481,7 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   const double *stored = history->springs.find(i, atom->tag[j]);
   double h[2] = {stored ? stored[0] : 0.0, stored ? stored[1] : 0.0};
   const Tangential fs =
-      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false);
+      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip_rule);
 
   fforce = c.fn / r;
   svector[0] = fs.fx;
@@ -506,22 +516,24 @@ void PairGranHookeDisk::read_restart(FILE *fp)
 
 void PairGranHookeDisk::write_restart_settings(FILE *fp)
 {
-  const double law[5] = {kn, gamman, kt, gammat, mu};
-  fwrite(law, sizeof(double), 5, fp);
+  // the slip rule as a number beside the law's: 0 LAMMPS's, 1 the paper's
+  const double law[6] = {kn, gamman, kt, gammat, mu, slip_rule == ContactSlider::SlipRule::PAPER ? 1.0 : 0.0};
+  fwrite(law, sizeof(double), 6, fp);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void PairGranHookeDisk::read_restart_settings(FILE *fp)
 {
-  double law[5];
-  if (comm->me == 0) utils::sfread(FLERR, law, sizeof(double), 5, fp, nullptr, error);
-  MPI_Bcast(law, 5, MPI_DOUBLE, 0, world);
+  double law[6];
+  if (comm->me == 0) utils::sfread(FLERR, law, sizeof(double), 6, fp, nullptr, error);
+  MPI_Bcast(law, 6, MPI_DOUBLE, 0, world);
   kn = law[0];
   gamman = law[1];
   kt = law[2];
   gammat = law[3];
   mu = law[4];
+  slip_rule = law[5] != 0.0 ? ContactSlider::SlipRule::PAPER : ContactSlider::SlipRule::LAMMPS;
 }
 
 /* ---------------------------------------------------------------------- */

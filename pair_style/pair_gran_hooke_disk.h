@@ -5,6 +5,7 @@
 #ifndef LMP_PAIR_GRAN_HOOKE_DISK_H
 #define LMP_PAIR_GRAN_HOOKE_DISK_H
 
+#include "contact_slider.h"
 #include "pair.h"
 
 #include <vector>
@@ -42,6 +43,7 @@ class PairGranHookeDisk : public Pair {
 
  private:
   double kn, gamman, kt, gammat, mu;
+  ContactSlider::SlipRule slip_rule;
   double maxradius;    // largest disk radius over all ranks, for the cutoff
   class FixDiskHistory *history;
   bool history_lost;    // the user deleted the springs' fix; settings() starts afresh

@@ -64,7 +64,9 @@ def test_the_decks_name_the_fix_outputs_as_python_does():
 
 
 def test_python_issues_the_decks_own_contact_law_and_integrators():
-    law = ContactLaw(2000.0, 0.1, 1000.0, 0.05, 0.2, 1e-4, contact_time=5e-3, stable_timestep=1e-3, reference_mass=1e-3)
+    law = ContactLaw(
+        2000.0, 0.1, 1000.0, 0.05, 0.2, "paper", 1e-4, contact_time=5e-3, stable_timestep=1e-3, reference_mass=1e-3
+    )
     assert pair_commands(law) == (
         ("newton", "off", "on"),
         (
@@ -80,6 +82,8 @@ def test_python_issues_the_decks_own_contact_law_and_integrators():
             "0.05",
             "mu",
             "0.2",
+            "slip",
+            "paper",
         ),
         ("pair_coeff", "*", "*"),
     )

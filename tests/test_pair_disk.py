@@ -19,6 +19,7 @@ import pytest
 
 from granacoustics.engine.session import Session
 from granacoustics.errors import LammpsError
+from granacoustics.runs import verify
 
 LMP = Path(sys.executable).parent / "lmp"
 MU = 0.5
@@ -191,6 +192,7 @@ def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
         ("kn 1000 gamman 5 kt 800 gammat -3 mu 0.5", "gammat must be >= 0"),
         ("kn -1 gamman 5 kt 800 gammat 3 mu 0.5", "kn must be >= 0"),
         ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 xgammat 1", "Unknown pair gran/hooke/disk keyword: xgammat"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip soft", "slip must be lammps or paper, got soft"),
     ],
 )
 def test_refuses_bad_settings_by_name(settings, message):
@@ -226,3 +228,34 @@ def test_refuses_a_setting_it_cannot_honour(change, message):
         session.commands(*TWO_DISKS[:-1], ("pair_style", "gran/hooke/disk", *DISK.split()[2:12]), TWO_DISKS[-1], change)
         with pytest.raises(LammpsError, match=message):
             session.command("run", 0)
+
+
+@pytest.mark.parametrize("rule, drop", [("lammps", 1.0), ("paper", 0.0)])
+def test_a_restart_file_keeps_the_slip_rule(tmp_path, rule, drop):
+    # a contact dragged into sliding, written to a restart file, read back without a new
+    # pair_style command and stopped dead: the drop of |F_t| is its rule's (verify's check)
+    mu = 0.2
+    scene, law, load, m = verify._sliding_scene(mu, slip_rule=rule)
+    speed = 0.3 * mu * load / law.gamma_t
+    with scene as session:
+        session.commands(
+            ("group", "slider", "id", 2),
+            ("fix", "drag", "slider", "move", "linear", speed, 0.0, 0.0),
+            ("run", 100),
+            ("unfix", "drag"),
+            ("write_restart", tmp_path / "sliding.restart"),
+        )
+        f_n = verify._contact_forces(session, np.zeros(2))[0]
+    with Session() as session:
+        session.commands(
+            ("read_restart", tmp_path / "sliding.restart"),
+            ("newton", "off", "on"),
+            ("comm_modify", "vel", "yes"),
+            ("neighbor", 0.3, "nsq"),  # the base is a disk much larger than the slider, as in the scene
+            ("fix", "drag", "slider", "move", "linear", 0.0, 0.0, 0.0),
+            ("run", 1),
+        )
+        f_t = verify._contact_forces(session, np.zeros(2))[1]
+    # LAMMPS's drop is gamma_t v_t, v_t the drag along the tangent, tilted from it by cos(theta)
+    # on the curved base (2e-9): exact for the paper's rule
+    assert (mu * f_n - f_t) / (law.gamma_t * speed) == pytest.approx(drop, abs=1e-8)

@@ -144,6 +144,35 @@ def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
     assert np.max(np.abs(v[stopped])) < 1e-3 * v0
 
 
+@pytest.mark.parametrize("rule, drop", [("lammps", 1.0), ("paper", 0.0)])
+def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop):
+    # a frictionless disk held spinning on a fixed one (nothing integrates: its rolling spring
+    # advances at a constant v_roll until it slides at the cap), then stopped dead: its
+    # rolling torque drops by R_eff gamma v_roll (LAMMPS's rule) or not at all (the paper's)
+    base_radius, radius, load = 100.0, 0.5, LAW.kn * 1e-3
+    law = contact_law(ContactParameters(mu=0.0), [M, M])
+    k, gamma, mu_r = law.kn / 4, 0.5 * law.gamma_n, 0.05
+    r_eff = base_radius * radius / (base_radius + radius)
+    top = base_radius + radius - load / law.kn
+    box = ((-base_radius - 2, base_radius + 2), (-base_radius - 2, base_radius + 3))
+    v_roll = 0.3 * mu_r * load / gamma  # the dashpot alone is 30 % of the cap
+    with disk_scene(
+        [(0.0, 0.0), (0.0, top)],
+        [2 * base_radius, 1.0],
+        box,
+        law,
+        periodic=(False, False),
+        omegas=[0.0, -v_roll / r_eff],
+        binned=False,
+    ) as session:
+        session.commands((*rolling_tokens(k, gamma, mu_r, law), "slip", rule), ("run", 1000))
+        sliding_torque = abs(session.gather("torque", 3)[1, 2])
+        session.commands(("set", "atom", 2, "omega", 0.0, 0.0, 0.0), ("run", 1))
+        stopped_torque = abs(session.gather("torque", 3)[1, 2])
+    assert sliding_torque == pytest.approx(r_eff * mu_r * load, rel=1e-9)  # at the cap
+    assert (sliding_torque - stopped_torque) / (r_eff * gamma * v_roll) == pytest.approx(drop, abs=1e-9)
+
+
 def test_the_rolling_history_survives_a_restart(tmp_path):
     # slow spins: the rolling spring sticks, and holds a torque across the restart
     restart = tmp_path / "rolling.restart"
@@ -184,6 +213,7 @@ def test_the_rolling_history_survives_a_restart(tmp_path):
         (("kn", 1.0, "gamman", 0.0, "k", 1.0, "gamma", 1.0), "requires the keywords kn, gamman, k, gamma and mu"),
         (("kn", 1.0, "gamman", 0.0, "k", -1.0, "gamma", 1.0, "mu", 0.1), "k must be >= 0, got -1"),
         (("kn", 1.0, "twist", 1), "Unknown fix rolling/resistance keyword: twist"),
+        (("kn", 1.0, "slip", "soft"), "slip must be lammps or paper, got soft"),
         (("k", 1.0, "gamma"), "Illegal fix rolling/resistance gamma command: missing argument"),
     ],
 )

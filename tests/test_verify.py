@@ -36,11 +36,12 @@ def test_sliding_checks_hold_over_the_range_of_mu(mu):
     assert_passed([*verify.check_coulomb(mu), *verify.check_slip_rule(mu), *verify.check_disk_inertia(mu)])
 
 
-def test_slip_rule_difference_from_the_paper_is_measured():
-    (check,) = verify.check_slip_rule()
-    assert check.passed, verify.format_table([check])
-    # the paper's rule would give 0: the difference is real, not rounding
-    assert check.measured > 0.5
+def test_each_slip_rule_gives_its_own_drop_at_an_abrupt_stop():
+    lammps, paper = verify.check_slip_rule()
+    assert lammps.passed and paper.passed, verify.format_table([lammps, paper])
+    # LAMMPS's spring keeps the dashpot's share (drop gamma_t v), the paper's gives it to the
+    # spring alone (no drop): the two differ by the whole share, not by rounding
+    assert lammps.measured > 0.5 and abs(paper.measured) < 1e-9
 
 
 def test_the_inertia_check_tells_a_sphere_from_a_disk():

@@ -172,6 +172,29 @@ def test_wall_friction_caps_the_tangential_force_at_mu_f_n():
     assert (v2 - v1) / (t2 - t1) == pytest.approx(mu * load / m, rel=1e-6)
 
 
+@pytest.mark.parametrize("rule, drop", [("lammps", 1.0), ("paper", 0.0)])
+def test_a_wall_contact_that_stops_sliding_keeps_its_slip_rules_force(rule, drop):
+    # a grain pressed on the bottom wall dragged along it, then stopped dead: on the next
+    # step |F_t| = mu F_n less gamma_t v (LAMMPS's rule, the spring kept the dashpot's
+    # share) or less nothing (the paper's, D_t = -F_t / Kt), F_n of the last sliding step
+    mu, load, gammat = 0.2, 2.0, 1.0
+    speed = 0.3 * mu * load / gammat
+    bottom = Wall("bottom", 0.0, KN, mu=mu, kt=KN / 2, gammat=gammat, slip_rule=rule)
+    walls = [Wall("left", -50.0, KN), Wall("right", 50.0, KN), Wall("top", 50.0, KN), bottom]
+    box = ((-51.0, 51.0), (-1.0, 51.0))
+    with disk_scene([(0.0, 0.5 - load / KN)], 1.0, box, LAW, periodic=(False, False)) as session:
+        session.commands(
+            wall_fix_command("walls", "all", walls),
+            ("fix", "drag", "all", "move", "linear", speed, 0.0, 0.0),
+            ("run", 100),
+        )
+        cap = mu * abs(wall_state(session, "walls")["bottom"]["force"])
+        assert abs(session.gather("f", 3)[0, 0]) == pytest.approx(cap, rel=1e-12)  # sliding
+        session.commands(("unfix", "drag"), ("fix", "drag", "all", "move", "linear", 0.0, 0.0, 0.0), ("run", 1))
+        stopped = abs(session.gather("f", 3)[0, 0])
+    assert (cap - stopped) / (gammat * speed) == pytest.approx(drop, abs=1e-9)
+
+
 def springs_by_atom_id(session):
     """The per-atom tangential springs of the walls, in atom ID order (serial run)."""
     ids = session.numpy.extract_atom("id")[: session.lmp.extract_global("nlocal")]
@@ -230,6 +253,7 @@ def test_wall_trajectory_is_the_same_on_two_ranks():
         (("left", 0, "fixed", "kn", -1), "left kn must be >= 0, got -1"),
         (("left", 0, "fixed", "kn", 1, "stiffness", 2), "Unknown fix wall/biaxial left keyword: stiffness"),
         (("left", 0, "fixed", "kn", 1, "mu", 0.2), "left with mu > 0 requires kt > 0"),
+        (("left", 0, "fixed", "kn", 1, "slip", "soft"), "left slip must be lammps or paper, got soft"),
         (("right", 1, "pressure", 1.0, "kn", 1), "right pressure needs the keyword mass"),
         (("right", 1, "pressure", 1.0, "mass", -1, "kn", 1), "right mass must be > 0, got -1"),
         (("top", 1, "velocity"), "Illegal fix wall/biaxial top velocity command: missing argument"),

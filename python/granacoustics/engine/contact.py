@@ -18,8 +18,9 @@ Where LAMMPS differs from the paper: when a contact slides, the paper resets
 the spring to D_t = -F_t / Kt, LAMMPS to xi = -(F_t + gamma_t v_t) / Kt, so
 that the spring keeps the dashpot's share. Steady sliding is the same; when
 the sliding stops abruptly, LAMMPS's tangential force drops to
-mu F_n - gamma_t v_t where the paper's stays at mu F_n.
-`verify.check_slip_rule` measures that drop.
+mu F_n - gamma_t v_t where the paper's stays at mu F_n. The pair style does
+either (`slip lammps|paper`, the scene's contact.slip_rule); pair granular
+only LAMMPS's. `verify.check_slip_rule` measures the drop under both.
 """
 
 from ..model.units import ContactLaw
@@ -29,7 +30,9 @@ from .decks import deck_commands
 def pair_commands(law: ContactLaw):
     """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
     as token tuples for Session.commands."""
-    return deck_commands("contact.lmp", kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu)
+    return deck_commands(
+        "contact.lmp", kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu, slip=law.slip_rule
+    )
 
 
 def stock_pair_commands(law: ContactLaw):

@@ -9,7 +9,7 @@ import re
 from dataclasses import dataclass
 
 from ..errors import ParameterError
-from ..model.params import check_number
+from ..model.params import SLIP_RULES, check_number
 from ..model.walls import SIDES
 
 # the fix's global vector: these values for each wall, walls in SIDES order; "lever"
@@ -38,6 +38,7 @@ class Wall:
     mu: float = 0.0
     kt: float = 0.0
     gammat: float = 0.0
+    slip_rule: str = "lammps"  # of a sliding wall contact (mu > 0), as the grains' (model.params)
 
     def __post_init__(self):
         if self.side not in SIDES:
@@ -50,6 +51,8 @@ class Wall:
             check_number(f"{self.side} {name}", getattr(self, name), low=0.0)
         if self.mu > 0.0:
             check_number(f"{self.side} kt (with mu > 0)", self.kt, low=0.0, low_open=True)
+        if self.slip_rule not in SLIP_RULES:
+            raise ParameterError(f"{self.side} slip_rule = {self.slip_rule!r}: must be one of {', '.join(SLIP_RULES)}")
         if isinstance(self.value, str):
             if not _VARIABLE.match(self.value):
                 raise ParameterError(f"{self.side} value = {self.value!r}: must be a number or 'v_name'")
@@ -66,7 +69,7 @@ class Wall:
         }[self.motion]
         contact = ("kn", self.kn, "gamman", self.gamman)
         if self.mu > 0.0:
-            contact += ("mu", self.mu, "kt", self.kt, "gammat", self.gammat)
+            contact += ("mu", self.mu, "kt", self.kt, "gammat", self.gammat, "slip", self.slip_rule)
         return (self.side, self.position, *motion, *contact)
 
 

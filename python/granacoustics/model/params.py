@@ -35,6 +35,9 @@ def check_count(name, value, low=1):
     return value
 
 
+SLIP_RULES = ("lammps", "paper")
+
+
 @dataclass(frozen=True)
 class ContactParameters:
     """The grain contact law of Eqs. 3-5, dimensionless (paper Sec. 2.4)."""
@@ -45,6 +48,9 @@ class ContactParameters:
     gammat_over_gamman: float = 0.5  # gamma_t / gamma_n
     mu: float = 0.2  # friction ratio, Eq. 5
     timestep_fraction: float = 1.0 / 50.0  # dt / t_c of the stiffest (lightest) contact
+    # what a sliding contact's spring becomes: "lammps", D_t = -(F_t + gamma_t v_t) / Kt (it
+    # keeps the dashpot's share), or "paper", D_t = -F_t / Kt (Sec. 2.4)
+    slip_rule: str = "lammps"
 
     def __post_init__(self):
         check_number("kn_over_p", self.kn_over_p, low=0.0, low_open=True)
@@ -54,6 +60,8 @@ class ContactParameters:
         check_number("mu", self.mu, low=0.0)
         # the upper bound depends on the grains: units.contact_law checks it
         check_number("timestep_fraction", self.timestep_fraction, low=0.0, low_open=True)
+        if self.slip_rule not in SLIP_RULES:
+            raise ParameterError(f"slip_rule = {self.slip_rule!r}: must be one of {', '.join(SLIP_RULES)}")
 
 
 @dataclass(frozen=True)

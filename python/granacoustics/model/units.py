@@ -144,6 +144,7 @@ class ContactLaw:
     kt: float
     gamma_t: float
     mu: float
+    slip_rule: str  # "lammps" or "paper" (ContactParameters.slip_rule)
     timestep: float
     contact_time: float  # t_c of the lightest pair, which the timestep is a fraction of
     stable_timestep: float  # stability limit of the stiffest mode of a dense packing
@@ -201,6 +202,7 @@ def contact_law(contact: ContactParameters, masses, units=PaperUnits()):
         kt=kt,
         gamma_t=gamma_t,
         mu=contact.mu,
+        slip_rule=contact.slip_rule,
         timestep=contact.timestep_fraction * t_c,
         contact_time=t_c,
         stable_timestep=stable,

@@ -86,6 +86,7 @@ def setup_variables(scene, packing, walls, mode):
         kt=law.kt,
         gammat=law.gamma_t,
         mu=law.mu,
+        slip=law.slip_rule,
         pressure=scene.units.p_star,
         wall_mass=scene.wall_mass,
         top_velocity=sign * scene.biaxial.strain_rate * height,

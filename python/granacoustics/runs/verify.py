@@ -139,10 +139,12 @@ def check_collision(restitution_coefficient=0.92, kn_over_p=2000.0, steps_per_co
 _BASE_RADIUS = 100.0
 
 
-def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100):
+def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100, slip_rule="lammps"):
     d, m = 1.0, UNIT_MASS
     law = contact_law(
-        ContactParameters(restitution=restitution_coefficient, mu=mu, timestep_fraction=timestep_fraction),
+        ContactParameters(
+            restitution=restitution_coefficient, mu=mu, timestep_fraction=timestep_fraction, slip_rule=slip_rule
+        ),
         [m, m],
     )
     load = law.kn * 1e-3 * d  # normal load: overlap 1e-3 d at rest
@@ -247,15 +249,20 @@ def check_coulomb(mu=0.2, push_ratio=2.0):
 
 
 def check_slip_rule(mu=0.2):
-    """Where LAMMPS's slip rule departs from the paper's (see contact.py).
+    """The two slip rules at an abrupt stop (see contact.py).
 
     The slider is dragged at constant speed v so that the contact slides, then
-    stopped dead. On the next step LAMMPS's |F_t| is mu F_n - gamma_t v, the
-    paper's rule (D_t = -F_t / Kt) would keep mu F_n: the measured drop, in
-    units of gamma_t v, is 1 for LAMMPS's rule and would be 0 for the paper's.
+    stopped dead. On the next step LAMMPS's |F_t| is mu F_n - gamma_t v (its
+    spring kept the dashpot's share), the paper's (D_t = -F_t / Kt) stays at
+    mu F_n, F_n of the last sliding step: the drop, in units of gamma_t v, is 1
+    for LAMMPS's rule and 0 for the paper's.
     """
-    scene, law, load, m = _sliding_scene(mu)
-    speed = 0.3 * mu * load / law.gamma_t  # the drop is 30 % of the cap
+    return [_abrupt_stop(mu, "lammps", 1.0, 1e-3, "relative"), _abrupt_stop(mu, "paper", 0.0, 1e-9, "absolute")]
+
+
+def _abrupt_stop(mu, rule, expected, tolerance, mode):
+    scene, law, load, m = _sliding_scene(mu, slip_rule=rule)
+    speed = 0.3 * mu * load / law.gamma_t  # LAMMPS's drop is 30 % of the cap
     with scene as session:
         session.commands(
             ("group", "slider", "id", 2),
@@ -268,14 +275,14 @@ def check_slip_rule(mu=0.2):
         ((f_n, f_t, n_sliding),) = sample(session, 1, 1, read)
     if not np.all(drag[10:, 2] == 1):
         raise RuntimeError("the dragged contact did not slide")
-    return [
-        Check(
-            "slip rule: drop of |F_t| at an abrupt stop / (gamma_t v) (paper's rule: 0)",
-            (mu * f_n - f_t) / (law.gamma_t * speed),
-            1.0,
-            1e-3,
-        ),
-    ]
+    return Check(
+        f"slip rule {rule}: drop of |F_t| at an abrupt stop / (gamma_t v) ({rule}'s: {expected:g})",
+        # against the cap the spring was last set to (the stop changes F_n's damping part)
+        (mu * drag[-1, 0] - f_t) / (law.gamma_t * speed),
+        expected,
+        tolerance,
+        mode,
+    )
 
 
 # ---------------------------------------------------------------- wave speeds
