@@ -12,6 +12,10 @@
    spring keeps the dashpot's share; the paper's (Sec. 2.4) gives it to the
    spring alone, h = -F / k. Steady sliding is the same under both; when the
    sliding stops, LAMMPS's force drops by gamma v, the paper's does not.
+
+   The paper's slip-activation law (Sec. 5.2, Eq. 13) replaces the cap by a
+   relaxation over a time tau: dh/dt = v - Theta(|h| - hc) (|h| - hc) h/|h| / tau,
+   hc = cap / k, F = -k h - gamma dh/dt.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_GRANACOUSTICS_CONTACT_SLIDER_H
@@ -23,23 +27,35 @@
 namespace LAMMPS_NS {
 namespace ContactSlider {
 
-  enum class SlipRule { LAMMPS, PAPER };
+  enum class SlipRule { LAMMPS, PAPER, ACTIVATION };
 
-  // the keyword value of a slip rule (`slip lammps|paper`); false if it names none
+  // a slip rule and, for ACTIVATION, its time tau (Eq. 13)
+  struct SlipLaw {
+    SlipRule rule = SlipRule::LAMMPS;
+    double time = 0.0;
+  };
+
+  // the value of keyword `slip` (lammps, paper or activation); false if it names none
   inline bool parse_slip_rule(const char *word, SlipRule &rule)
   {
     if (strcmp(word, "lammps") == 0)
       rule = SlipRule::LAMMPS;
     else if (strcmp(word, "paper") == 0)
       rule = SlipRule::PAPER;
+    else if (strcmp(word, "activation") == 0)
+      rule = SlipRule::ACTIVATION;
     else
       return false;
     return true;
   }
 
-  inline const char *slip_rule_name(SlipRule rule)
+  // what is wrong with a slip law and a spring stiffness k, or nullptr
+  inline const char *slip_law_problem(const SlipLaw &law, double k)
   {
-    return rule == SlipRule::PAPER ? "paper" : "lammps";
+    if (law.rule == SlipRule::ACTIVATION && !(law.time > 0.0 && k > 0.0))
+      return "slip activation requires slip_time > 0 and a spring (stiffness > 0)";
+    if (law.rule != SlipRule::ACTIVATION && law.time != 0.0) return "slip_time acts only with slip activation";
+    return nullptr;
   }
 
   // LAMMPS's granular models turn a spring into the tangent plane above this
@@ -92,6 +108,69 @@ namespace ContactSlider {
     const double scale = cap / magnitude;
     for (int c = 0; c < D; c++) f[c] *= scale;
     if (reset && k > 0.0) slip<D>(h, f, v, k, gamma, rule);
+  }
+
+  // Eq. 13's rate of h at h itself (where the springs do not advance: set-up, single())
+  template <int D> inline void activation_rate(const double *h, const double *v, double hc, double tau, double *rate)
+  {
+    const double length = std::sqrt(dot<D>(h, h));
+    const double relaxing = length > hc ? (length - hc) / (length * tau) : 0.0;
+    for (int c = 0; c < D; c++) rate[c] = v[c] - relaxing * h[c];
+  }
+
+  // one step dt of Eq. 13 from h driven by v (constant over the step); rate: the step's
+  // mean dh/dt, what the dashpot sees. The length beyond hc, e, follows de/dt = r - e/tau
+  // (r the drive along h) exactly, from when it reaches hc and until it falls back to it,
+  // so any tau/dt is stable: tau << dt gives |h| = hc while sliding (the paper's rule),
+  // tau >> dt the resolved relaxation, and steady sliding e = r tau
+  template <int D>
+  inline void activation_step(double *h, const double *v, double hc, double tau, double dt, double *rate)
+  {
+    double start[D];
+    for (int c = 0; c < D; c++) {
+      start[c] = h[c];
+      h[c] += v[c] * dt;
+    }
+    const double before = std::sqrt(dot<D>(start, start)), after = std::sqrt(dot<D>(h, h));
+    if ((after > hc || before > hc) && after > 0.0) {
+      const double drive = (after - before) / dt;
+      double sliding = dt, excess = before - hc;
+      if (excess < 0.0) {
+        // it reaches hc within the step
+        sliding = dt * (after - hc) / (after - before);
+        excess = 0.0;
+      }
+      const double decay = std::exp(-sliding / tau);
+      double relaxed = excess * decay + drive * tau * (1.0 - decay);
+      if (relaxed < 0.0) {
+        // unloaded (drive < 0): back at hc after stuck_at, stuck from then on
+        const double stuck_at = tau * std::log((excess - drive * tau) / (-drive * tau));
+        relaxed = drive * (sliding - stuck_at);
+      }
+      const double scale = (hc + relaxed) / after;
+      for (int c = 0; c < D; c++) h[c] *= scale;
+    }
+    for (int c = 0; c < D; c++) rate[c] = (h[c] - start[c]) / dt;
+  }
+
+  // the force of a contact from its spring h under `law`, advancing h over dt when
+  // `advance` (after any turn into the tangent plane); a capping rule slips when `reset`
+  template <int D>
+  inline void spring_force(double *h, const double *v, double k, double gamma, double cap, double dt, bool advance,
+                           bool reset, const SlipLaw &law, double *f)
+  {
+    if (law.rule == SlipRule::ACTIVATION) {
+      double rate[D];
+      if (advance)
+        activation_step<D>(h, v, cap / k, law.time, dt, rate);
+      else
+        activation_rate<D>(h, v, cap / k, law.time, rate);
+      for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * rate[c];
+      return;
+    }
+    if (advance)
+      for (int c = 0; c < D; c++) h[c] += v[c] * dt;
+    force<D>(h, v, k, gamma, cap, reset, law.rule, f);
   }
 
 }    // namespace ContactSlider

@@ -48,8 +48,7 @@ static inline void cross3(const double *a, const double *b, double *c)
 /* ---------------------------------------------------------------------- */
 
 FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), kn(-1.0), gamman(-1.0), k(-1.0), gamma(-1.0), mu(-1.0), slip(ContactSlider::SlipRule::LAMMPS),
-    list(nullptr), list_builds(-1)
+    Fix(lmp, narg, arg), kn(-1.0), gamman(-1.0), k(-1.0), gamma(-1.0), mu(-1.0), list(nullptr), list_builds(-1)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix rolling/resistance requires atom style sphere");
@@ -58,8 +57,8 @@ FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix rolling/resistance {}", arg[iarg]), error);
     if (strcmp(arg[iarg], "slip") == 0) {
-      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip))
-        error->all(FLERR, "Fix rolling/resistance slip must be lammps or paper, got {}", arg[iarg + 1]);
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip.rule))
+        error->all(FLERR, "Fix rolling/resistance slip must be lammps, paper or activation, got {}", arg[iarg + 1]);
       iarg += 2;
       continue;
     }
@@ -75,12 +74,16 @@ FixRollingResistance::FixRollingResistance(LAMMPS *lmp, int narg, char **arg) :
       gamma = value;
     else if (strcmp(arg[iarg], "mu") == 0)
       mu = value;
+    else if (strcmp(arg[iarg], "slip_time") == 0)
+      slip.time = value;
     else
       error->all(FLERR, "Unknown fix rolling/resistance keyword: {}", arg[iarg]);
     iarg += 2;
   }
   if (kn < 0.0 || gamman < 0.0 || k < 0.0 || gamma < 0.0 || mu < 0.0)
     error->all(FLERR, "Fix rolling/resistance requires the keywords kn, gamman, k, gamma and mu");
+  if (const char *problem = ContactSlider::slip_law_problem(slip, k))
+    error->all(FLERR, "Fix rolling/resistance: {}", problem);
 
   restart_peratom = 1;
   maxexchange = contacts.MAXRECORD;
@@ -209,12 +212,9 @@ void FixRollingResistance::roll(int i, int j, const double *dx, double *xi, bool
   cross3(relrot, n, vroll);
   for (double &c : vroll) c *= reff;
 
-  if (advance) {
-    ContactSlider::turn_into_plane<3>(xi, n, k, cap);
-    for (int c = 0; c < 3; c++) xi[c] += update->dt * vroll[c];
-  }
+  if (advance) ContactSlider::turn_into_plane<3>(xi, n, k, cap);
   double fr[3];
-  ContactSlider::force<3>(xi, vroll, k, gamma, cap, true, slip, fr);
+  ContactSlider::spring_force<3>(xi, vroll, k, gamma, cap, update->dt, advance, true, slip, fr);
   double rolling_torque[3];
   cross3(n, fr, rolling_torque);
   for (int c = 0; c < 3; c++) atom->torque[i][c] += reff * rolling_torque[c];

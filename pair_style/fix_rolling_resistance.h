@@ -41,7 +41,7 @@ class FixRollingResistance : public Fix {
  private:
   double kn, gamman;    // the pair style's normal law, for F_n in the cap
   double k, gamma, mu;
-  ContactSlider::SlipRule slip;
+  ContactSlider::SlipLaw slip;
   class NeighList *list;
   bigint list_builds;    // neighbor->ncalls when the list was last built
 

@@ -41,7 +41,7 @@ static constexpr int SVECTOR_TANGENTIAL_MAGNITUDE = 3;
 /* ---------------------------------------------------------------------- */
 
 FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false), pair(nullptr)
+    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false), pair(nullptr), slip_ratio(-1)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix sliding/contacts", error);
   if (!atom->radius_flag) error->all(FLERR, "Fix sliding/contacts requires atom attribute radius");
@@ -94,6 +94,11 @@ void FixSlidingContacts::init()
                "Fix sliding/contacts requires one granular pair style with single() (gran/hooke/disk, "
                "granular), alone or as the only granular sub-style of pair hybrid; found {}",
                force->pair_style);
+  // a pair style that says how far into sliding a contact is (gran/hooke/disk: under Eq. 13
+  // a contact slides beyond the cap) is asked; pair granular's contacts slide at the cap
+  int dim = 0;
+  const int *index = static_cast<int *>(pair->extract("single_slip_ratio", dim));
+  slip_ratio = index != nullptr && *index < pair->single_extra ? *index : -1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -188,8 +193,10 @@ void FixSlidingContacts::count()
       const double normal = std::fabs(fpair * std::sqrt(rsq));
       const double tangential = pair->svector[SVECTOR_TANGENTIAL_MAGNITUDE];
       local_counts[0] += 1.0;
-      // Eq. 5 at equality; with mu = 0 there is no friction and nothing slides
-      if (mu > 0.0 && tangential >= mu * normal * (1.0 - tolerance)) local_counts[1] += 1.0;
+      // Eq. 5 at equality (under Eq. 13: |D_t| at or beyond D_c); with mu = 0 nothing slides
+      const bool sliding = slip_ratio >= 0 ? pair->svector[slip_ratio] >= 1.0 - tolerance
+                                           : tangential >= mu * normal * (1.0 - tolerance);
+      if (mu > 0.0 && sliding) local_counts[1] += 1.0;
     }
   }
 

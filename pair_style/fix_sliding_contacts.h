@@ -33,6 +33,7 @@ class FixSlidingContacts : public Fix {
   double counts[2];    // contacts, sliding contacts at the last counted step
   bool counted;        // counts holds a count (made, or restored with the same mu)
   class Pair *pair;    // the granular pair style (a sub-style of pair hybrid, or the pair style)
+  int slip_ratio;      // index of single()'s extra value that says how far a contact slides, or -1
 
   void count();
 };

@@ -130,8 +130,9 @@ int FixWallBiaxial::parse_wall(int iarg, int narg, char **arg)
     if (iarg + 2 > narg)
       utils::missing_cmd_args(FLERR, fmt::format("fix wall/biaxial {} {}", SIDE_NAMES[k], key), error);
     if (key == "slip") {
-      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], w.slip))
-        error->all(FLERR, "Fix wall/biaxial {} slip must be lammps or paper, got {}", SIDE_NAMES[k], arg[iarg + 1]);
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], w.slip.rule))
+        error->all(FLERR, "Fix wall/biaxial {} slip must be lammps, paper or activation, got {}", SIDE_NAMES[k],
+                   arg[iarg + 1]);
       iarg += 2;
       continue;
     }
@@ -147,12 +148,16 @@ int FixWallBiaxial::parse_wall(int iarg, int narg, char **arg)
       w.kt = value;
     else if (key == "gammat")
       w.gammat = value;
+    else if (key == "slip_time")
+      w.slip.time = value;
     else
       error->all(FLERR, "Unknown fix wall/biaxial {} keyword: {}", SIDE_NAMES[k], key);
     iarg += 2;
   }
   if (w.kn <= 0.0) error->all(FLERR, "Fix wall/biaxial {} requires kn > 0", SIDE_NAMES[k]);
   if (w.mu > 0.0 && w.kt <= 0.0) error->all(FLERR, "Fix wall/biaxial {} with mu > 0 requires kt > 0", SIDE_NAMES[k]);
+  if (const char *problem = ContactSlider::slip_law_problem(w.slip, w.mu > 0.0 ? w.kt : 1.0))
+    error->all(FLERR, "Fix wall/biaxial {}: {}", SIDE_NAMES[k], problem);
   return iarg;
 }
 
@@ -313,9 +318,8 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
         // velocity of the grain's contact point along t: v.t - r omega_z
         const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
         double spring = tangential[i][k];
-        if (advance_springs) spring += slip_rate * dtv;
-        ContactSlider::force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), true, w.slip,
-                                &tangential_force);
+        ContactSlider::spring_force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), dtv,
+                                       advance_springs, true, w.slip, &tangential_force);
         if (advance_springs) tangential[i][k] = spring;
       }
       f[i][a] += w.inward * normal_force;

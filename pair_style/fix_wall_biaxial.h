@@ -15,7 +15,8 @@ namespace LAMMPS_NS {
 // fix ID group wall/biaxial  side coord motion [contact keywords]  (x4, one per side)
 //   side     = left | right | bottom | top
 //   motion   = fixed | velocity V | pressure P mass M   (V, P: number or v_name, equal-style)
-//   contact  = kn K  gamman G  mu MU  kt KT  gammat GT  slip lammps|paper   (kn required)
+//   contact  = kn K  gamman G  mu MU  kt KT  gammat GT  slip lammps|paper|activation  slip_time T
+//              (kn required)
 // Global vector, 5 values per wall in the order left, right, bottom, top:
 //   [5k+1] position, [5k+2] velocity, [5k+3] force of the grains on the wall
 //   (along its axis), [5k+4] number of grains touching it, [5k+5] the sum over
@@ -67,7 +68,7 @@ class FixWallBiaxial : public Fix {
     std::string variable;    // equal-style variable name, or empty
     int ivariable = -1;
     double kn = -1.0, gamman = 0.0, mu = 0.0, kt = 0.0, gammat = 0.0;
-    ContactSlider::SlipRule slip = ContactSlider::SlipRule::LAMMPS;
+    ContactSlider::SlipLaw slip;
     double grain_force = 0.0;    // force of the grains on the wall, along the axis
     double total_force = 0.0;    // grains + pressure, what moves a pressure wall
     double contacts = 0.0;

@@ -10,7 +10,8 @@
    the spring is turned into the current tangent line keeping its length;
    when the cap acts the spring is reset to -(F_t + gammat v_t)/kt, so that
    it keeps the dashpot's share (`slip lammps`, the default; `slip paper`
-   resets it to -F_t/kt, the paper's rule); a new contact whose dashpot alone exceeds
+   resets it to -F_t/kt, the paper's rule; `slip activation` with `slip_time
+   TAU` relaxes it instead, Eq. 13); a new contact whose dashpot alone exceeds
    the cap carries no tangential force; at set-up the springs do not
    advance; the torque arm is the distance to the middle of the overlap.
 
@@ -51,8 +52,12 @@
 using namespace LAMMPS_NS;
 
 static const char HISTORY_ID[] = "GRANACOUSTICS_DISK_HISTORY";
-// single(): the tangential force (x, y, z) and its magnitude, as pair granular's first four
-static constexpr int SINGLE_EXTRA = 4;
+// single(): the tangential force (x, y, z) and its magnitude, as pair granular's first four,
+// then how far the contact is into sliding (1 at the cap; |D_t| / D_c under Eq. 13)
+static constexpr int SINGLE_EXTRA = 5;
+static int SLIP_RATIO_INDEX = 4;
+// restart files: kn gamman kt gammat mu, the slip rule (its SlipRule value) and its time
+static constexpr int RESTART_VALUES = 7;
 
 namespace {
 // one touching contact in the frame of disk i: the normal n (from j to i), the overlap,
@@ -77,23 +82,20 @@ inline Contact contact(double dx, double dy, double r, double radi, double radj,
   return c;
 }
 
-// the tangential force of one contact from its spring h (Eqs. 4-5); advances and
+// the tangential force of one contact from its spring h (Eqs. 4-5, or 13); advances and
 // turns the spring when `advance`, and lets it slip at the cap when `reset`
 struct Tangential {
   double fx, fy;
 };
 
 inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap, double kt,
-                                   double gammat, double dt, bool advance, bool reset, ContactSlider::SlipRule rule)
+                                   double gammat, double dt, bool advance, bool reset,
+                                   const ContactSlider::SlipLaw &slip)
 {
   const double n[2] = {nx, ny}, v[2] = {vtx, vty};
-  if (advance) {
-    ContactSlider::turn_into_plane<2>(h, n, kt, cap);
-    h[0] += dt * vtx;
-    h[1] += dt * vty;
-  }
+  if (advance) ContactSlider::turn_into_plane<2>(h, n, kt, cap);
   double f[2];
-  ContactSlider::force<2>(h, v, kt, gammat, cap, reset, rule, f);
+  ContactSlider::spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip, f);
   return {f[0], f[1]};
 }
 }    // namespace
@@ -101,10 +103,9 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
 /* ---------------------------------------------------------------------- */
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
-    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), slip_rule(ContactSlider::SlipRule::LAMMPS),
-    maxradius(0.0), history(nullptr), history_lost(false), springs(nullptr), pending(false), offset(nullptr),
-    own(nullptr), mirror(nullptr), partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0),
-    new_partners(nullptr)
+    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0), history(nullptr),
+    history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
+    partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -157,14 +158,21 @@ void PairGranHookeDisk::settings(int narg, char **arg)
   double *targets[] = {&kn, &gamman, &kt, &gammat, &mu};
   const char *names[] = {"kn", "gamman", "kt", "gammat", "mu"};
   for (double *target : targets) *target = -1.0;
-  slip_rule = ContactSlider::SlipRule::LAMMPS;
+  slip = ContactSlider::SlipLaw();
 
   int iarg = 0;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "slip") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair gran/hooke/disk slip", error);
-      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip_rule))
-        error->all(FLERR, "Pair gran/hooke/disk slip must be lammps or paper, got {}", arg[iarg + 1]);
+      if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip.rule))
+        error->all(FLERR, "Pair gran/hooke/disk slip must be lammps, paper or activation, got {}", arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
+    if (strcmp(arg[iarg], "slip_time") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair gran/hooke/disk slip_time", error);
+      slip.time = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (slip.time < 0.0) error->all(FLERR, "Pair gran/hooke/disk slip_time must be >= 0, got {}", slip.time);
       iarg += 2;
       continue;
     }
@@ -180,6 +188,8 @@ void PairGranHookeDisk::settings(int narg, char **arg)
   }
   for (int k = 0; k < 5; k++)
     if (*targets[k] < 0.0) error->all(FLERR, "Pair gran/hooke/disk requires the keyword {}", names[k]);
+  if (const char *problem = ContactSlider::slip_law_problem(slip, kt))
+    error->all(FLERR, "Pair gran/hooke/disk: {} (slip_time {}, kt {})", problem, slip.time, kt);
   // a new pair_style command after an unfix of the springs starts without them
   history_lost = false;
 }
@@ -434,7 +444,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       const Contact c =
           contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2], kn, gamman);
       const Tangential fs =
-          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true, slip_rule);
+          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true, slip);
 
       const double fx = c.fn * c.nx + fs.fx;
       const double fy = c.fn * c.ny + fs.fy;
@@ -481,12 +491,17 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   const double *stored = history->springs.find(i, atom->tag[j]);
   double h[2] = {stored ? stored[0] : 0.0, stored ? stored[1] : 0.0};
   const Tangential fs =
-      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip_rule);
+      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip);
 
   fforce = c.fn / r;
   svector[0] = fs.fx;
   svector[1] = fs.fy;
   svector[3] = std::sqrt(fs.fx * fs.fx + fs.fy * fs.fy);
+  const double cap = mu * std::fabs(c.fn);
+  const double load =
+      slip.rule == ContactSlider::SlipRule::ACTIVATION ? kt * std::sqrt(h[0] * h[0] + h[1] * h[1]) : svector[3];
+  // without a cap (F_n = 0) any tangential load slides, as |F_t| >= mu |F_n| says
+  svector[SLIP_RATIO_INDEX] = cap > 0.0 ? load / cap : 1.0;
   return 0.0;
 }
 
@@ -516,24 +531,50 @@ void PairGranHookeDisk::read_restart(FILE *fp)
 
 void PairGranHookeDisk::write_restart_settings(FILE *fp)
 {
-  // the slip rule as a number beside the law's: 0 LAMMPS's, 1 the paper's
-  const double law[6] = {kn, gamman, kt, gammat, mu, slip_rule == ContactSlider::SlipRule::PAPER ? 1.0 : 0.0};
-  fwrite(law, sizeof(double), 6, fp);
+  // a negative count first (the law's first value, kn, is >= 0): files written before the
+  // slip rule was a keyword hold the five numbers of the law alone
+  const double law[RESTART_VALUES + 1] = {-static_cast<double>(RESTART_VALUES), kn,       gamman, kt, gammat, mu,
+                                          static_cast<double>(slip.rule),       slip.time};
+  fwrite(law, sizeof(double), RESTART_VALUES + 1, fp);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void PairGranHookeDisk::read_restart_settings(FILE *fp)
 {
-  double law[6];
-  if (comm->me == 0) utils::sfread(FLERR, law, sizeof(double), 6, fp, nullptr, error);
-  MPI_Bcast(law, 6, MPI_DOUBLE, 0, world);
+  double law[RESTART_VALUES + 1] = {0.0};
+  int count = 5;    // the law alone, with LAMMPS's slip rule
+  if (comm->me == 0) {
+    utils::sfread(FLERR, law, sizeof(double), 1, fp, nullptr, error);
+    const int skip = law[0] < 0.0 ? 1 : 0;
+    if (skip) count = static_cast<int>(-law[0]);
+    if (count != 5 && count != RESTART_VALUES)
+      error->one(FLERR, "Pair gran/hooke/disk: restart file holds {} values of the law, expected 5 or {}", count,
+                 RESTART_VALUES);
+    utils::sfread(FLERR, law + 1, sizeof(double), count - 1 + skip, fp, nullptr, error);
+    if (skip)
+      for (int k = 0; k < count; k++) law[k] = law[k + 1];
+  }
+  MPI_Bcast(law, RESTART_VALUES, MPI_DOUBLE, 0, world);
   kn = law[0];
   gamman = law[1];
   kt = law[2];
   gammat = law[3];
   mu = law[4];
-  slip_rule = law[5] != 0.0 ? ContactSlider::SlipRule::PAPER : ContactSlider::SlipRule::LAMMPS;
+  slip.rule = static_cast<ContactSlider::SlipRule>(static_cast<int>(law[5]));
+  slip.time = law[6];
+}
+
+/* ----------------------------------------------------------------------
+   single_slip_ratio: the index of single()'s extra value that says how far a
+   contact is into sliding (fix sliding/contacts counts those at 1)
+------------------------------------------------------------------------- */
+
+void *PairGranHookeDisk::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "single_slip_ratio") == 0) return &SLIP_RATIO_INDEX;
+  return nullptr;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -36,6 +36,7 @@ class PairGranHookeDisk : public Pair {
   void read_restart_settings(FILE *) override;
   double single(int, int, int, int, double, double, double, double &) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
   void map_history();       // by fix DISK_HISTORY after each neighbour list build
   void store_history();     // by fix DISK_HISTORY before its per-disk springs are read or moved
@@ -43,8 +44,8 @@ class PairGranHookeDisk : public Pair {
 
  private:
   double kn, gamman, kt, gammat, mu;
-  ContactSlider::SlipRule slip_rule;
-  double maxradius;    // largest disk radius over all ranks, for the cutoff
+  ContactSlider::SlipLaw slip;    // the slip rule, and tau of `slip activation` (Eq. 13)
+  double maxradius;               // largest disk radius over all ranks, for the cutoff
   class FixDiskHistory *history;
   bool history_lost;    // the user deleted the springs' fix; settings() starts afresh
 

@@ -77,7 +77,21 @@ def compression(scene, packing, tmp_path_factory):
     return directory
 
 
-def test_checkpoints_every_strain_step(scene, compression):
+@pytest.fixture(scope="module", params=["stiff top", "soft top"])
+def deformed(request, scene, packing, compression, tmp_path_factory):
+    """(scene, run) of the compression, with the top wall stiff (the default) or, as in the
+    paper (Sec. 2.7: only the right, pressure wall is not softened), soft and absorbing."""
+    if request.param == "stiff top":
+        return scene, compression
+    soft = load_scene(overrides={**SCENE, "biaxial": {**SCENE["biaxial"], "top_absorbing": True}})
+    place = tmp_path_factory.mktemp("soft_top")
+    prepare(soft, place / "packing", quiet=True)  # a packing at rest against the soft top
+    biaxial(soft, place / "packing", place / "run", mode="compression", quiet=True)
+    return soft, place / "run"
+
+
+def test_checkpoints_every_strain_step(deformed):
+    scene, compression = deformed
     catalog = Catalog(compression)
     strains = np.array([e["strain_yy"] for e in catalog.entries])
     assert len(strains) >= 8
@@ -90,7 +104,8 @@ def test_checkpoints_every_strain_step(scene, compression):
         catalog.verify(entry)  # the file is there and has the catalogued hash
 
 
-def test_series_is_consistent_and_stresses_agree(scene, compression):
+def test_series_is_consistent_and_stresses_agree(deformed):
+    scene, compression = deformed
     series, attributes = read_series(compression / SERIES)
     assert "n_grains = 100" in attributes["scene"] and attributes["mode"] == "compression"
     assert np.all(np.diff(series["step"]) == record_steps(scene))

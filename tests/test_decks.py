@@ -84,6 +84,8 @@ def test_python_issues_the_decks_own_contact_law_and_integrators():
             "0.2",
             "slip",
             "paper",
+            "slip_time",
+            "0.0",
         ),
         ("pair_coeff", "*", "*"),
     )

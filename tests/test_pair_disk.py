@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from granacoustics.engine.disks import sample
 from granacoustics.engine.session import Session
 from granacoustics.errors import LammpsError
 from granacoustics.runs import verify
@@ -192,7 +193,11 @@ def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
         ("kn 1000 gamman 5 kt 800 gammat -3 mu 0.5", "gammat must be >= 0"),
         ("kn -1 gamman 5 kt 800 gammat 3 mu 0.5", "kn must be >= 0"),
         ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 xgammat 1", "Unknown pair gran/hooke/disk keyword: xgammat"),
-        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip soft", "slip must be lammps or paper, got soft"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip soft", "slip must be lammps, paper or activation, got soft"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip activation", "slip activation requires slip_time > 0"),
+        ("kn 1000 gamman 5 kt 0 gammat 3 mu 0.5 slip activation slip_time 1", "and a spring"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip paper slip_time 1", "slip_time acts only with slip activation"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip_time -1", "slip_time must be >= 0, got -1"),
     ],
 )
 def test_refuses_bad_settings_by_name(settings, message):
@@ -259,3 +264,33 @@ def test_a_restart_file_keeps_the_slip_rule(tmp_path, rule, drop):
     # LAMMPS's drop is gamma_t v_t, v_t the drag along the tangent, tilted from it by cos(theta)
     # on the curved base (2e-9): exact for the paper's rule
     assert (mu * f_n - f_t) / (law.gamma_t * speed) == pytest.approx(drop, abs=1e-8)
+
+
+def test_a_restart_file_keeps_the_slip_activation_law(tmp_path):
+    # Eq. 13 relaxing a spring after its drag stopped: the steps after a restart file (read
+    # back without a pair_style command) relax it as the steps without one
+    mu = 0.2
+    scene, law, load, m = verify._sliding_scene(mu, slip_rule="activation", slip_steps=20)
+    speed = 0.3 * mu * load / law.gamma_t
+    tangential = lambda s: verify._contact_forces(s, np.zeros(2))[1]  # noqa: E731
+    with scene as session:
+        session.commands(
+            ("group", "slider", "id", 2),
+            ("fix", "drag", "slider", "move", "linear", speed, 0.0, 0.0),
+            ("run", 500),
+            ("unfix", "drag"),
+            ("set", "atom", 2, "vx", 0.0, "vy", 0.0),
+            ("run", 10),
+            ("write_restart", tmp_path / "relaxing.restart"),
+        )
+        uninterrupted = sample(session, 20, 1, tangential)
+    with Session() as session:
+        session.commands(
+            ("read_restart", tmp_path / "relaxing.restart"),
+            ("newton", "off", "on"),
+            ("comm_modify", "vel", "yes"),
+            ("neighbor", 0.3, "nsq"),
+        )
+        restarted = sample(session, 20, 1, tangential)
+    assert uninterrupted[-1] > mu * load * (1 + 1e-6)  # still relaxing: above the cap
+    assert restarted == pytest.approx(uninterrupted, rel=1e-12)

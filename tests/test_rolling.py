@@ -213,7 +213,7 @@ def test_the_rolling_history_survives_a_restart(tmp_path):
         (("kn", 1.0, "gamman", 0.0, "k", 1.0, "gamma", 1.0), "requires the keywords kn, gamman, k, gamma and mu"),
         (("kn", 1.0, "gamman", 0.0, "k", -1.0, "gamma", 1.0, "mu", 0.1), "k must be >= 0, got -1"),
         (("kn", 1.0, "twist", 1), "Unknown fix rolling/resistance keyword: twist"),
-        (("kn", 1.0, "slip", "soft"), "slip must be lammps or paper, got soft"),
+        (("kn", 1.0, "slip", "soft"), "slip must be lammps, paper or activation, got soft"),
         (("k", 1.0, "gamma"), "Illegal fix rolling/resistance gamma command: missing argument"),
     ],
 )

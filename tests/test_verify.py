@@ -44,6 +44,12 @@ def test_each_slip_rule_gives_its_own_drop_at_an_abrupt_stop():
     assert lammps.measured > 0.5 and abs(paper.measured) < 1e-9
 
 
+@pytest.mark.parametrize("slip_steps", [1.0, 20.0, 100.0])
+def test_slip_activation_meets_its_analytic_solutions_at_any_tau_over_dt(slip_steps):
+    checks = verify.check_slip_activation(slip_steps=slip_steps)
+    assert all(c.passed for c in checks), verify.format_table(checks)
+
+
 def test_the_inertia_check_tells_a_sphere_from_a_disk():
     # LAMMPS's default 2/5 m r^2 rolls at 2/7: 14 % from the disk's 1/3
     (sphere,) = verify.check_disk_inertia(disc=False)

@@ -253,7 +253,7 @@ def test_wall_trajectory_is_the_same_on_two_ranks():
         (("left", 0, "fixed", "kn", -1), "left kn must be >= 0, got -1"),
         (("left", 0, "fixed", "kn", 1, "stiffness", 2), "Unknown fix wall/biaxial left keyword: stiffness"),
         (("left", 0, "fixed", "kn", 1, "mu", 0.2), "left with mu > 0 requires kt > 0"),
-        (("left", 0, "fixed", "kn", 1, "slip", "soft"), "left slip must be lammps or paper, got soft"),
+        (("left", 0, "fixed", "kn", 1, "slip", "soft"), "left slip must be lammps, paper or activation, got soft"),
         (("right", 1, "pressure", 1.0, "kn", 1), "right pressure needs the keyword mass"),
         (("right", 1, "pressure", 1.0, "mass", -1, "kn", 1), "right mass must be > 0, got -1"),
         (("top", 1, "velocity"), "Illegal fix wall/biaxial top velocity command: missing argument"),

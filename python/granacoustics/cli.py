@@ -166,12 +166,15 @@ def _signal(args):
 def _replay(args):
     from .runs.options import ReplayOptions, from_arguments
     from .runs.replay import replay
+    from .storage.series import read_attributes
 
     out = replay(
         args.run_dir, _signal(args), from_arguments(args, ReplayOptions), out=args.out, overwrite=args.overwrite
     )
     if _first_rank():
         print(out)
+        if args.strain is not None:
+            print(f"granacoustics replay: {read_attributes(out)['checkpoint_choice']}", file=sys.stderr)
     return 0
 
 

@@ -31,7 +31,14 @@ def pair_commands(law: ContactLaw):
     """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
     as token tuples for Session.commands."""
     return deck_commands(
-        "contact.lmp", kn=law.kn, gamman=law.gamma_n, kt=law.kt, gammat=law.gamma_t, mu=law.mu, slip=law.slip_rule
+        "contact.lmp",
+        kn=law.kn,
+        gamman=law.gamma_n,
+        kt=law.kt,
+        gammat=law.gamma_t,
+        mu=law.mu,
+        slip=law.slip_rule,
+        slip_time=law.slip_time,
     )
 
 

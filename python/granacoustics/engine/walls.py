@@ -39,6 +39,7 @@ class Wall:
     kt: float = 0.0
     gammat: float = 0.0
     slip_rule: str = "lammps"  # of a sliding wall contact (mu > 0), as the grains' (model.params)
+    slip_time: float = 0.0  # tau of slip_rule "activation", time units
 
     def __post_init__(self):
         if self.side not in SIDES:
@@ -70,6 +71,7 @@ class Wall:
         contact = ("kn", self.kn, "gamman", self.gamman)
         if self.mu > 0.0:
             contact += ("mu", self.mu, "kt", self.kt, "gammat", self.gammat, "slip", self.slip_rule)
+            contact += ("slip_time", self.slip_time) if self.slip_rule == "activation" else ()
         return (self.side, self.position, *motion, *contact)
 
 

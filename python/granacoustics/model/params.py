@@ -35,7 +35,7 @@ def check_count(name, value, low=1):
     return value
 
 
-SLIP_RULES = ("lammps", "paper")
+SLIP_RULES = ("lammps", "paper", "activation")
 
 
 @dataclass(frozen=True)
@@ -49,8 +49,10 @@ class ContactParameters:
     mu: float = 0.2  # friction ratio, Eq. 5
     timestep_fraction: float = 1.0 / 50.0  # dt / t_c of the stiffest (lightest) contact
     # what a sliding contact's spring becomes: "lammps", D_t = -(F_t + gamma_t v_t) / Kt (it
-    # keeps the dashpot's share), or "paper", D_t = -F_t / Kt (Sec. 2.4)
+    # keeps the dashpot's share), "paper", D_t = -F_t / Kt (Sec. 2.4), or "activation": no
+    # cap, D_t relaxes towards D_c = mu F_n / Kt over slip_time (Eq. 13)
     slip_rule: str = "lammps"
+    slip_time: float = 0.0  # tau of Eq. 13, in t_a; > 0 with "activation", 0 otherwise
 
     def __post_init__(self):
         check_number("kn_over_p", self.kn_over_p, low=0.0, low_open=True)
@@ -62,6 +64,11 @@ class ContactParameters:
         check_number("timestep_fraction", self.timestep_fraction, low=0.0, low_open=True)
         if self.slip_rule not in SLIP_RULES:
             raise ParameterError(f"slip_rule = {self.slip_rule!r}: must be one of {', '.join(SLIP_RULES)}")
+        if self.slip_rule == "activation":
+            check_number("slip_time", self.slip_time, low=0.0, low_open=True)
+            check_number("kt_over_kn (with slip_rule = activation)", self.kt_over_kn, low=0.0, low_open=True)
+        elif self.slip_time != 0.0:
+            raise ParameterError(f'slip_time = {self.slip_time!r}: acts only with slip_rule = "activation"')
 
 
 @dataclass(frozen=True)

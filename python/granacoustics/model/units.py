@@ -144,11 +144,12 @@ class ContactLaw:
     kt: float
     gamma_t: float
     mu: float
-    slip_rule: str  # "lammps" or "paper" (ContactParameters.slip_rule)
+    slip_rule: str  # "lammps", "paper" or "activation" (ContactParameters.slip_rule)
     timestep: float
     contact_time: float  # t_c of the lightest pair, which the timestep is a fraction of
     stable_timestep: float  # stability limit of the stiffest mode of a dense packing
     reference_mass: float  # effective mass of the pair whose restitution is given
+    slip_time: float = 0.0  # tau of Eq. 13 in time units ("activation")
 
     @property
     def xgammat(self):
@@ -203,6 +204,7 @@ def contact_law(contact: ContactParameters, masses, units=PaperUnits()):
         gamma_t=gamma_t,
         mu=contact.mu,
         slip_rule=contact.slip_rule,
+        slip_time=contact.slip_time * acoustic_time(kn, units),
         timestep=contact.timestep_fraction * t_c,
         contact_time=t_c,
         stable_timestep=stable,

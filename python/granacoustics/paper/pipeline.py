@@ -32,7 +32,7 @@ from ..runs.options import ReplayOptions, StateOptions
 from ..runs.pool import parallel
 from ..runs.prepare import SUMMARY, prepare
 from ..runs.progress import Progress
-from ..runs.states import INITIAL, make_state
+from ..runs.states import INITIAL, make_state, quiet_checkpoint
 from ..runs.sweep import sweep
 from ..storage.catalog import STATES, Catalog
 from ..storage.recording import perturbed_velocity, read_recording
@@ -119,7 +119,8 @@ def load_plan(path=None, **overrides):
 
 def _deform(scene, packing, directory, mode, strain, quiet):
     catalog = Catalog(directory)
-    if catalog.last is None or abs(catalog.last["strain_yy"]) < strain:
+    sign = 1.0 if mode == "compression" else -1.0  # compression > 0
+    if catalog.last is None or sign * catalog.last["strain_yy"] < strain:
         biaxial(scene, packing, directory, mode, resume=True, quiet=quiet, max_strain=strain)
 
 
@@ -131,7 +132,7 @@ def _state(run, name, options):
 def deformed_checkpoint(plan, run):
     """The checkpoint of a run nearest |eps_yy| = plan.strain, in the run's direction."""
     catalog = Catalog(run)
-    return catalog.find(strain=math.copysign(plan.strain, catalog.last["strain_yy"]))["name"]
+    return quiet_checkpoint(run, math.copysign(plan.strain, catalog.last["strain_yy"]))["name"]
 
 
 def state_jobs(plan, runs):
@@ -299,7 +300,7 @@ def stiff_branch(plan, scene, out, quiet):
     if not (packing / SUMMARY).exists():
         prepare(scene, packing, quiet=quiet)
     _deform(scene, packing, run, "compression", plan.strain, quiet)
-    deformed = Catalog(run).find(strain=plan.strain)["name"]
+    deformed = quiet_checkpoint(run, plan.strain)["name"]
     _state(run, plan.slowest, dict(checkpoint=deformed, gamma=min(plan.gammas), add_strain=plan.add_strain))
     _state(run, plan.static, dict(state=plan.slowest, stop_time=max(plan.stop_times), radiate=plan.radiate))
     return run

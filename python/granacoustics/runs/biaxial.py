@@ -87,6 +87,7 @@ def setup_variables(scene, packing, walls, mode):
         gammat=law.gamma_t,
         mu=law.mu,
         slip=law.slip_rule,
+        slip_time=law.slip_time,
         pressure=scene.units.p_star,
         wall_mass=scene.wall_mass,
         top_velocity=sign * scene.biaxial.strain_rate * height,
@@ -192,8 +193,16 @@ def holds_run(directory):
 STEPS_ALLOWED = 5
 
 # what made a packing: a biaxial test of it must have the same (its friction, timestep,
-# rolling resistance, walls' absorption and the test itself may differ)
-PACKING_KEYS = ("grains.", "units.", "prepare.", "contact.kn_over_p", "contact.restitution", "walls.mass_fraction")
+# rolling resistance and the test itself may differ; soft walls hold the packing at other overlaps)
+PACKING_KEYS = (
+    "grains.",
+    "units.",
+    "prepare.",
+    "contact.kn_over_p",
+    "contact.restitution",
+    "walls.",
+    "biaxial.top_absorbing",
+)
 
 
 def check_packing_scene(scene, prepared):
@@ -261,7 +270,12 @@ class BiaxialTest:
 
     @property
     def done(self):
-        return abs(self.strain[1]) >= self.max_strain
+        return self.sign * self.strain[1] >= self.max_strain
+
+    @property
+    def sign(self):
+        """+1 in compression (strain > 0), -1 in extension: a run is done only in its own direction."""
+        return 1.0 if self.mode == "compression" else -1.0
 
     @contextlib.contextmanager
     def prepare(self, session, quiet):
@@ -308,9 +322,9 @@ class BiaxialTest:
             if series is not None:
                 series.append(row)
         self.progress = Progress(
-            self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=abs(self.strain[1]), show=self.writer
+            self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=self.sign * self.strain[1], show=self.writer
         )
-        self.first_step, self.start_strain = session.lmp.get_thermo("step"), abs(self.strain[1])
+        self.first_step, self.start_strain = session.lmp.get_thermo("step"), self.sign * self.strain[1]
 
     def _start(self):
         """(restart file, whether a resume extends the run): the packing, or the last
@@ -395,7 +409,7 @@ class BiaxialTest:
         if series is not None:
             series.append(row)
         self.progress.update(
-            abs(row["strain_yy"]), checkpoints=len(self.catalog.entries), M_s=int(row["sliding_contacts"])
+            self.sign * row["strain_yy"], checkpoints=len(self.catalog.entries), M_s=int(row["sliding_contacts"])
         )
         if abs(increment[1]) >= self.scene.biaxial.checkpoint_strain:
             self.strain, self.reference = self.strain + increment, x

@@ -177,6 +177,7 @@ class Replay:
             "scene": self.scene.to_toml(),
             "signal": asdict(self.signal),
             "checkpoint": self.entry["name"],
+            "checkpoint_choice": self.entry.get("choice", "by name"),
             "strain_yy": self.entry["strain_yy"],
             "mode": read_series(self.run / SERIES)[1]["mode"],
             "t_a": self.t_a,

@@ -9,6 +9,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 from mpi4py import MPI
 
 from ..engine.contact import sliding_counts
@@ -18,16 +19,49 @@ from ..engine.session import Session
 from ..engine.tokens import Expression, check_file_name, check_lammps_path
 from ..engine.walls import wall_state
 from ..errors import ParameterError
+from ..measure.events import PLATEAU, on_plateau, quiet_nearest, running_median
 from ..measure.strain import strain_increment
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
-from ..storage.series import read_attributes
+from ..storage.series import read_attributes, read_series
 from .biaxial import SERIES, STEPS_ALLOWED, run_variables
 from .options import MAX_RUN_STEPS, StateOptions, options_of
 from .prepare import SUMMARY
 
 # the name of a run's packing as a starting point: strain 0, before any deformation (top wall at rest)
 INITIAL = "packing"
+
+
+def quiet_checkpoint(run, strain, band=PLATEAU):
+    """The catalog entry nearest `strain` on a plateau (no event: M_s and the kinetic energy
+    near their running medians, measure.events), with "choice": which it took and why."""
+    catalog = Catalog(run)
+    if not catalog.entries:
+        raise ParameterError(f"no checkpoints in {catalog.path}")
+    series = read_series(Path(run) / SERIES)[0]
+    entries = catalog.entries
+    # each checkpoint's row: the series is written up to a checkpoint before it
+    rows = np.searchsorted(series["step"], [e["step"] for e in entries])
+    rows = np.minimum(rows, len(series["step"]) - 1)
+    kinetic = series["kinetic_translation"][rows] + series["kinetic_rotation"][rows]
+    sliding = np.array([e["sliding_contacts"] for e in entries])
+    plateau = on_plateau(sliding, kinetic, band)
+    chosen, nearest = quiet_nearest([e["strain_yy"] for e in entries], plateau, strain)
+    near = entries[nearest]
+    if chosen is None:
+        chosen = nearest
+        why = "no checkpoint is on a plateau"
+    elif chosen == nearest:
+        why = "the nearest, on a plateau"
+    else:
+        medians = running_median(sliding, band.neighbours), running_median(kinetic, band.neighbours)
+        why = (
+            f"the nearest on a plateau: {near['name']} (strain {near['strain_yy']:.6g}) is in an event (M_s "
+            f"{sliding[nearest]:g}, running median {medians[0][nearest]:g}; kinetic energy "
+            f"{kinetic[nearest] / medians[1][nearest]:.3g} times its running median)"
+        )
+    entry = entries[chosen]
+    return {**entry, "choice": f"strain {strain:g}: took {entry['name']} (strain {entry['strain_yy']:.6g}), {why}"}
 
 
 def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
@@ -59,7 +93,7 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
         if checkpoint is None and strain is None:
             raise ParameterError("checkpoint, strain or state: one is needed to choose where to start")
         catalog = Catalog(run)
-        entry = catalog.find(strain=strain, name=checkpoint)
+        entry = catalog.find(name=checkpoint) if checkpoint is not None else quiet_checkpoint(run, strain)
     restart = catalog.verify(entry)
     variables.update(entry.get("variables", {}))
     variables["packing"] = restart
@@ -105,6 +139,7 @@ def make_state(run, name, options=None, **fields):
                 "file": str(path.relative_to(run)),
                 "sha256": sha256(path) if session.writer else None,
                 "source": source["name"],
+                "source_choice": source.get("choice", "by name"),
                 "gamma": options.gamma,
                 "add_strain": added,
                 "stop_time": options.stop_time,

@@ -19,7 +19,15 @@ from ..engine.session import Session
 from ..measure.signals import front_speed, peak_times
 from ..model.params import ContactParameters, check_number
 from ..model.scene import load_scene
-from ..model.units import contact_law, contact_time, damping_ratio, disk_kinetic_energy, disk_masses, restitution
+from ..model.units import (
+    acoustic_time,
+    contact_law,
+    contact_time,
+    damping_ratio,
+    disk_kinetic_energy,
+    disk_masses,
+    restitution,
+)
 from .states import checkpoint_setup
 
 
@@ -139,14 +147,16 @@ def check_collision(restitution_coefficient=0.92, kn_over_p=2000.0, steps_per_co
 _BASE_RADIUS = 100.0
 
 
-def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100, slip_rule="lammps"):
+def _sliding_scene(mu, restitution_coefficient=0.92, timestep_fraction=1.0 / 100, slip_rule="lammps", slip_steps=0):
+    """A slider on a large base disk, pressed on it; slip_steps: Eq. 13's tau in timesteps."""
     d, m = 1.0, UNIT_MASS
-    law = contact_law(
-        ContactParameters(
-            restitution=restitution_coefficient, mu=mu, timestep_fraction=timestep_fraction, slip_rule=slip_rule
-        ),
-        [m, m],
-    )
+    contact = ContactParameters(restitution=restitution_coefficient, mu=mu, timestep_fraction=timestep_fraction)
+    if slip_rule == "activation":
+        probe = contact_law(contact, [m, m])
+        contact = replace(contact, slip_rule=slip_rule, slip_time=slip_steps * probe.timestep / acoustic_time(probe.kn))
+    else:
+        contact = replace(contact, slip_rule=slip_rule)
+    law = contact_law(contact, [m, m])
     load = law.kn * 1e-3 * d  # normal load: overlap 1e-3 d at rest
     # the slider travels in proportion to mu; on the base's slope theta (travel / radius) the
     # load drives it by theta F_n and a push of 2 mu F_n shifts F_n by 2 mu theta F_n: against
@@ -283,6 +293,79 @@ def _abrupt_stop(mu, rule, expected, tolerance, mode):
         tolerance,
         mode,
     )
+
+
+def check_slip_activation(mu=0.2, slip_steps=20.0):
+    """Eq. 13 against its analytic solutions. A slider dragged at constant v_t under a
+    constant F_n settles at D_t - D_c = v_t tau: a steady |F_t| = mu F_n + Kt v_t tau. When
+    the drag stops, D_t relaxes to D_c as exp(-t/tau), and so does |F_t| - mu F_n (the
+    exact relaxation over a step keeps the ratio of two steps at exp(-dt/tau)). With tau
+    far below dt the law is the paper's slip rule: |F_t| = mu F_n while sliding, and no drop
+    at an abrupt stop (the stop relaxes the excess v_t tau within a step: a drop of
+    gamma_t v_t tau / dt, 1e-9 of gamma_t v_t here)."""
+    resolved = _dragged_and_stopped(mu, slip_steps)
+    limit = _dragged_and_stopped(mu, 1e-9)
+    # the steps whose excess stands well above the rounding of the cap (it is e (Kt a - gamma_t
+    # (1 - a) / dt), a = exp(-dt/tau): below the cap when the relaxation's dashpot outweighs)
+    excess = resolved["excess"][np.abs(resolved["excess"]) > 1e-6 * np.abs(resolved["excess"][0])]
+    decay_rate = np.median(-np.log(excess[1:] / excess[:-1])) / resolved["timestep"]
+    return [
+        Check(
+            f"slip activation (tau = {slip_steps:g} dt): steady |F_t| / (mu F_n + Kt v_t tau)",
+            resolved["steady"],
+            1.0,
+            1e-6,
+        ),
+        Check(
+            f"slip activation (tau = {slip_steps:g} dt): decay rate of |F_t| - mu F_n after the stop, x tau",
+            decay_rate * resolved["tau"],
+            1.0,
+            1e-9,
+        ),
+        Check(
+            "slip activation (tau = 1e-9 dt): sliding |F_t| / (mu F_n) (paper's rule: 1)", limit["sliding"], 1.0, 1e-6
+        ),
+        Check(
+            "slip activation (tau = 1e-9 dt): drop of |F_t| at the stop / (gamma_t v) (paper's rule: 0)",
+            limit["drop"],
+            0.0,
+            1e-6,
+            "absolute",
+        ),
+    ]
+
+
+def _dragged_and_stopped(mu, slip_steps):
+    """The slider carried round the base at a constant distance (constant F_n, constant
+    v_t), then stopped dead: |F_t| and F_n at each step."""
+    scene, law, load, m = _sliding_scene(mu, slip_rule="activation", slip_steps=slip_steps)
+    tau = law.slip_time
+    speed = 0.3 * mu * load / law.gamma_t
+    steps = int(20 * max(slip_steps, 1.0)) + 100
+    with scene as session:
+        x = session.gather("x", 3)
+        lever = x[1, 1] - x[0, 1] - session.gather("radius", 1)[1, 0]  # the contact point's distance to the axis
+        session.commands(
+            ("group", "slider", "id", 2),
+            # a rigid rotation about the base's centre: the contact point moves at `speed`
+            ("fix", "drag", "slider", "move", "rotate", *x[0], 0.0, 0.0, 1.0, 2.0 * math.pi * lever / speed),
+            ("fix", "sliding", "all", "sliding/contacts", 1, "mu", mu),
+        )
+        read = lambda s: (*_contact_forces(s, np.zeros(2)), _sliding_contacts(s))  # noqa: E731
+        drag = sample(session, steps, 1, read)
+        session.commands(("unfix", "drag"), ("set", "atom", 2, "vx", 0.0, "vy", 0.0, "omega", 0.0, 0.0, 0.0))
+        stopped = sample(session, 40, 1, read)
+    if not np.all(drag[steps // 2 :, 2] == 1):
+        raise RuntimeError("the dragged contact did not slide")
+    f_n, f_t = drag[-1, 0], drag[-1, 1]
+    return {
+        "tau": tau,
+        "timestep": law.timestep,
+        "steady": f_t / (mu * f_n + law.kt * speed * tau),
+        "excess": stopped[:, 1] - mu * stopped[:, 0],
+        "sliding": f_t / (mu * f_n),
+        "drop": (mu * f_n - stopped[0, 1]) / (law.gamma_t * speed),
+    }
 
 
 # ---------------------------------------------------------------- wave speeds
@@ -508,6 +591,7 @@ def run_all(restitution_coefficient=0.92, kt_over_kn=0.5, mu=0.2):
         *check_collision(restitution_coefficient),
         *check_coulomb(mu),
         *check_slip_rule(mu),
+        *check_slip_activation(mu),
         *check_disk_inertia(mu),
         *check_chain(),
         *check_lattice(kt_over_kn),

@@ -177,9 +177,10 @@ class Catalog:
         path = self.path.parent / entry["file"]
         if intact(self.path.parent, entry):
             return path
-        if entry not in self.entries:  # the packing of a run
+        names = [e["name"] for e in self.entries]
+        if entry["name"] not in names:  # the packing of a run
             raise ParameterError(f"{entry['name']} ({path}) is missing or changed since the run was made from it")
-        before = self.entries[: self.entries.index(entry)]
+        before = self.entries[: names.index(entry["name"])]
         good = next((e for e in reversed(before) if intact(self.path.parent, e)), None)
         offer = "no entry before it is intact"
         if good is not None:
