@@ -25,6 +25,7 @@
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "memory.h"
 #include "neigh_list.h"
 #include "pair.h"
 #include "update.h"
@@ -35,13 +36,16 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+// the local array's columns: dx dy F_n |F_t| sliding
+static constexpr int LOCAL_COLUMNS = 5;
 // index of |F_t| in the svector of LAMMPS granular pair styles
 static constexpr int SVECTOR_TANGENTIAL_MAGNITUDE = 3;
 
 /* ---------------------------------------------------------------------- */
 
 FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false), pair(nullptr), slip_ratio(-1)
+    Fix(lmp, narg, arg), mu(-1.0), tolerance(1.0e-9), counts{0.0, 0.0}, counted(false), pair(nullptr), slip_ratio(-1),
+    keep_local(false), max_local(0)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix sliding/contacts", error);
   if (!atom->radius_flag) error->all(FLERR, "Fix sliding/contacts requires atom attribute radius");
@@ -62,6 +66,10 @@ FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
       if (tolerance < 0.0 || tolerance >= 1.0)
         error->all(FLERR, "Fix sliding/contacts tolerance must be in [0, 1), got {}", tolerance);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "local") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sliding/contacts local", error);
+      keep_local = utils::logical(FLERR, arg[iarg + 1], false, lmp) == 1;
+      iarg += 2;
     } else {
       error->all(FLERR, "Unknown fix sliding/contacts keyword: {}", arg[iarg]);
     }
@@ -73,6 +81,26 @@ FixSlidingContacts::FixSlidingContacts(LAMMPS *lmp, int narg, char **arg) :
   global_freq = nevery;
   extvector = 0;    // counts, not divided by the atom count when thermo normalizes
   restart_global = 1;
+  if (keep_local) {
+    local_flag = 1;
+    size_local_rows = 0;
+    size_local_cols = LOCAL_COLUMNS;
+    local_freq = nevery;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixSlidingContacts::~FixSlidingContacts()
+{
+  memory->destroy(array_local);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSlidingContacts::memory_usage()
+{
+  return static_cast<double>(max_local) * LOCAL_COLUMNS * sizeof(double);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -163,6 +191,7 @@ void FixSlidingContacts::count()
   const int newton_pair = force->newton_pair;
 
   double local_counts[2] = {0.0, 0.0};
+  size_local_rows = 0;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
@@ -197,6 +226,18 @@ void FixSlidingContacts::count()
       const bool sliding = slip_ratio >= 0 ? pair->svector[slip_ratio] >= 1.0 - tolerance
                                            : tangential >= mu * normal * (1.0 - tolerance);
       if (mu > 0.0 && sliding) local_counts[1] += 1.0;
+      if (keep_local) {
+        if (size_local_rows == max_local) {
+          max_local = MAX(2 * max_local, 1024);
+          memory->grow(array_local, max_local, LOCAL_COLUMNS, "sliding/contacts:array_local");
+        }
+        double *row = array_local[size_local_rows++];
+        row[0] = delx;
+        row[1] = dely;
+        row[2] = normal;
+        row[3] = tangential;
+        row[4] = (mu > 0.0 && sliding) ? 1.0 : 0.0;
+      }
     }
   }
 

@@ -7,6 +7,7 @@ import pytest
 
 from granacoustics.errors import ParameterError
 from granacoustics.measure.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
+from granacoustics.runs.network import contact_network
 from granacoustics.runs.verify import triangular_lattice
 
 
@@ -83,3 +84,13 @@ def test_histograms_reject_bad_input():
         sliding_fraction([0.0], [True], bins=0)
     with pytest.raises(ParameterError, match="sliding"):
         sliding_fraction([0.0, 0.1], [True])
+
+
+def test_the_network_counts_sliding_contacts_as_the_run_does(compression_run):
+    # the network's contacts are read where fix sliding/contacts counts M_s (right after a
+    # step's forces), so its sliding contacts are the run's own M_s of that step
+    network = contact_network(compression_run, checkpoint="ckpt_00003")
+    assert network["sliding"].sum() == network["sliding_contacts"] > 0
+    # read where they are counted, the forces say the same: each sliding contact at its cap
+    assert np.array_equal(sliding_mask(network["normal_force"], network["tangential_force"], 0.2), network["sliding"])
+    assert len(network["dx"]) > network["n_grains"]  # a packing: more contacts than grains

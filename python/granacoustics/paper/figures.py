@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..measure.arrivals import centre_arrival_times, grey_levels, pulse_arrival_times
-from ..measure.fabric import contact_angles, orientation_histogram, sliding_mask
+from ..measure.fabric import contact_angles, orientation_histogram
 from ..measure.random_walk import fence_walk
 from ..measure.speeds import strip_arrivals, strips_across
 from ..model.scene import load_scene
@@ -213,7 +213,6 @@ def fig11_extension(out):
 def fig12(out, bins=18):
     plan = _plan(out)
     run = Path(out) / "compression"
-    scene = load_scene(run / "scene.toml")
     panels = {}
     deformed = read_recording(sweep_files(out, "compression", "deforming")[0.0])[1]["checkpoint"]
     for label, start in (
@@ -223,7 +222,7 @@ def fig12(out, bins=18):
     ):
         network = contact_network(run, **start)
         angles = contact_angles(network["dx"], network["dy"])
-        sliding = sliding_mask(network["normal_force"], network["tangential_force"], scene.contact.mu)
+        sliding = network["sliding"]
         centres, every = orientation_histogram(angles, network["n_grains"], bins)
         _, slid = orientation_histogram(angles[sliding], network["n_grains"], bins)
         panels[label] = (centres, every, slid)
