@@ -188,6 +188,39 @@ def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     assert not list((directory / "checkpoints").glob("*.tmp"))
 
 
+@pytest.fixture(scope="module")
+def packing_256(tmp_path_factory):
+    """256 grains: enough that, on 2 ranks, grains change ranks between checkpoints."""
+    directory = tmp_path_factory.mktemp("packing_256")
+    prepare(load_scene(overrides={"grains": {"n_grains": 256}}), directory, quiet=True)
+    return directory
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_a_run_killed_and_resumed_is_the_uninterrupted_run_bitwise(packing_256, tmp_path, ranks):
+    def command(out, *more):
+        mpiexec = [str(BIN / "mpiexec"), "-n", str(ranks)] if ranks > 1 else []
+        options = ["--grains", "256", "--strain-rate", "1e-3", "--max-strain", "6e-5", "--quiet", *more]
+        biaxial = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing_256), "--out", str(out)]
+        return [*mpiexec, *biaxial, *options]
+
+    subprocess.run(command(tmp_path / "uninterrupted"), check=True, capture_output=True, timeout=300)
+    killed = tmp_path / "killed"
+    # its own process group: kill -9 reaches mpiexec and every rank at once
+    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(command(killed), start_new_session=True, **quiet)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(Catalog(killed).entries) < 3:
+        time.sleep(0.01)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    assert 3 <= len(Catalog(killed).entries) < 6
+    subprocess.run(command(killed, "--resume"), check=True, capture_output=True, timeout=300)
+    uninterrupted = [(e["name"], e["step"], e["sha256"]) for e in Catalog(tmp_path / "uninterrupted").entries]
+    assert len(uninterrupted) == 6
+    assert [(e["name"], e["step"], e["sha256"]) for e in Catalog(killed).entries] == uninterrupted
+
+
 def test_an_existing_run_is_not_overwritten(scene, packing, compression):
     with pytest.raises(ParameterError, match="holds a run; --resume"):
         biaxial(scene, packing[0], compression, quiet=True)

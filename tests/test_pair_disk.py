@@ -8,6 +8,7 @@ rotating, sliding gas; its springs survive a restart file and a move between
 ranks; bad input is refused by name.
 """
 
+import contextlib
 import os
 import shutil
 import subprocess
@@ -235,6 +236,20 @@ def test_refuses_a_setting_it_cannot_honour(change, message):
             session.command("run", 0)
 
 
+@contextlib.contextmanager
+def restarted(path):
+    """A session of verify's sliding scene read back from a restart file, without a new
+    pair_style command."""
+    with Session() as session:
+        session.commands(
+            ("read_restart", path),
+            ("newton", "off", "on"),
+            ("comm_modify", "vel", "yes"),
+            ("neighbor", 0.3, "nsq"),  # the base is a disk much larger than the slider, as in the scene
+        )
+        yield session
+
+
 @pytest.mark.parametrize("rule, drop", [("lammps", 1.0), ("paper", 0.0)])
 def test_a_restart_file_keeps_the_slip_rule(tmp_path, rule, drop):
     # a contact dragged into sliding, written to a restart file, read back without a new
@@ -251,15 +266,8 @@ def test_a_restart_file_keeps_the_slip_rule(tmp_path, rule, drop):
             ("write_restart", tmp_path / "sliding.restart"),
         )
         f_n = verify._contact_forces(session, np.zeros(2))[0]
-    with Session() as session:
-        session.commands(
-            ("read_restart", tmp_path / "sliding.restart"),
-            ("newton", "off", "on"),
-            ("comm_modify", "vel", "yes"),
-            ("neighbor", 0.3, "nsq"),  # the base is a disk much larger than the slider, as in the scene
-            ("fix", "drag", "slider", "move", "linear", 0.0, 0.0, 0.0),
-            ("run", 1),
-        )
+    with restarted(tmp_path / "sliding.restart") as session:
+        session.commands(("fix", "drag", "slider", "move", "linear", 0.0, 0.0, 0.0), ("run", 1))
         f_t = verify._contact_forces(session, np.zeros(2))[1]
     # LAMMPS's drop is gamma_t v_t, v_t the drag along the tangent, tilted from it by cos(theta)
     # on the curved base (2e-9): exact for the paper's rule
@@ -284,13 +292,7 @@ def test_a_restart_file_keeps_the_slip_activation_law(tmp_path):
             ("write_restart", tmp_path / "relaxing.restart"),
         )
         uninterrupted = sample(session, 20, 1, tangential)
-    with Session() as session:
-        session.commands(
-            ("read_restart", tmp_path / "relaxing.restart"),
-            ("newton", "off", "on"),
-            ("comm_modify", "vel", "yes"),
-            ("neighbor", 0.3, "nsq"),
-        )
-        restarted = sample(session, 20, 1, tangential)
+    with restarted(tmp_path / "relaxing.restart") as session:
+        again = sample(session, 20, 1, tangential)
     assert uninterrupted[-1] > mu * load * (1 + 1e-6)  # still relaxing: above the cap
-    assert restarted == pytest.approx(uninterrupted, rel=1e-12)
+    assert again == pytest.approx(uninterrupted, rel=1e-12)

@@ -106,31 +106,33 @@ def test_zero_coefficients_change_nothing_bitwise():
         assert np.array_equal(with_fix, without)
 
 
+BASE_RADIUS, RADIUS, LOAD = 100.0, 0.5, LAW.kn * 1e-3
+R_EFF = BASE_RADIUS * RADIUS / (BASE_RADIUS + RADIUS)
+
+
+def disk_on_base(law, velocity=0.0, omega=0.0):
+    """A unit disk pressed (overlap LOAD / kn) on top of a fixed disk of radius 100."""
+    top = BASE_RADIUS + RADIUS - LOAD / law.kn
+    box = ((-BASE_RADIUS - 2, BASE_RADIUS + 2), (-BASE_RADIUS - 2, BASE_RADIUS + 3))
+    positions, diameters = [(0.0, 0.0), (0.0, top)], [2 * BASE_RADIUS, 1.0]
+    velocities, omegas = [(0, 0), (velocity, 0)], [0.0, omega]
+    return disk_scene(
+        positions, diameters, box, law, periodic=(False, False), velocities=velocities, omegas=omegas, binned=False
+    )
+
+
 def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
     # rolling without slipping with a resisting torque mu_r R_eff F_n:
     # dv/dt = -R mu_r R_eff F_n / (I + m R^2), I = m R^2 / 2 for a disk
-    base_radius, radius, load = 100.0, 0.5, LAW.kn * 1e-3
     law = contact_law(ContactParameters(mu=0.5), [M, M])
     v0, mu_r = 0.1, 0.05
-    r_eff = base_radius * radius / (base_radius + radius)
-    deceleration = radius * mu_r * r_eff * load / (1.5 * M * radius**2)
+    deceleration = RADIUS * mu_r * R_EFF * LOAD / (1.5 * M * RADIUS**2)
     stop_time = v0 / deceleration
-    top = base_radius + radius - load / law.kn
-    box = ((-base_radius - 2, base_radius + 2), (-base_radius - 2, base_radius + 3))
-    with disk_scene(
-        [(0.0, 0.0), (0.0, top)],
-        [2 * base_radius, 1.0],
-        box,
-        law,
-        periodic=(False, False),
-        velocities=[(0, 0), (v0, 0)],
-        omegas=[0.0, -v0 / radius],
-        binned=False,
-    ) as session:
+    with disk_on_base(law, v0, -v0 / RADIUS) as session:
         session.commands(
             ("group", "rolling", "id", 2),
             *integrate_commands("rolling"),
-            ("fix", "load", "rolling", "addforce", 0.0, -load, 0.0),
+            ("fix", "load", "rolling", "addforce", 0.0, -LOAD, 0.0),
             # a critically damped rolling spring: the disk comes to rest, not to ringing
             rolling_tokens(law.kn / 4, 2 * math.sqrt(law.kn / 4 * 1.5 * M), mu_r, law),
         )
@@ -149,28 +151,16 @@ def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop):
     # a frictionless disk held spinning on a fixed one (nothing integrates: its rolling spring
     # advances at a constant v_roll until it slides at the cap), then stopped dead: its
     # rolling torque drops by R_eff gamma v_roll (LAMMPS's rule) or not at all (the paper's)
-    base_radius, radius, load = 100.0, 0.5, LAW.kn * 1e-3
     law = contact_law(ContactParameters(mu=0.0), [M, M])
     k, gamma, mu_r = law.kn / 4, 0.5 * law.gamma_n, 0.05
-    r_eff = base_radius * radius / (base_radius + radius)
-    top = base_radius + radius - load / law.kn
-    box = ((-base_radius - 2, base_radius + 2), (-base_radius - 2, base_radius + 3))
-    v_roll = 0.3 * mu_r * load / gamma  # the dashpot alone is 30 % of the cap
-    with disk_scene(
-        [(0.0, 0.0), (0.0, top)],
-        [2 * base_radius, 1.0],
-        box,
-        law,
-        periodic=(False, False),
-        omegas=[0.0, -v_roll / r_eff],
-        binned=False,
-    ) as session:
+    v_roll = 0.3 * mu_r * LOAD / gamma  # the dashpot alone is 30 % of the cap
+    with disk_on_base(law, omega=-v_roll / R_EFF) as session:
         session.commands((*rolling_tokens(k, gamma, mu_r, law), "slip", rule), ("run", 1000))
         sliding_torque = abs(session.gather("torque", 3)[1, 2])
         session.commands(("set", "atom", 2, "omega", 0.0, 0.0, 0.0), ("run", 1))
         stopped_torque = abs(session.gather("torque", 3)[1, 2])
-    assert sliding_torque == pytest.approx(r_eff * mu_r * load, rel=1e-9)  # at the cap
-    assert (sliding_torque - stopped_torque) / (r_eff * gamma * v_roll) == pytest.approx(drop, abs=1e-9)
+    assert sliding_torque == pytest.approx(R_EFF * mu_r * LOAD, rel=1e-9)  # at the cap
+    assert (sliding_torque - stopped_torque) / (R_EFF * gamma * v_roll) == pytest.approx(drop, abs=1e-9)
 
 
 def test_the_rolling_history_survives_a_restart(tmp_path):

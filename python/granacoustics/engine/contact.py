@@ -27,11 +27,9 @@ from ..model.units import ContactLaw
 from .decks import deck_commands
 
 
-def pair_commands(law: ContactLaw):
-    """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
-    as token tuples for Session.commands."""
-    return deck_commands(
-        "contact.lmp",
+def law_variables(law: ContactLaw):
+    """The variables of lammps_inputs/contact.lmp for a contact law."""
+    return dict(
         kn=law.kn,
         gamman=law.gamma_n,
         kt=law.kt,
@@ -40,6 +38,12 @@ def pair_commands(law: ContactLaw):
         slip=law.slip_rule,
         slip_time=law.slip_time,
     )
+
+
+def pair_commands(law: ContactLaw):
+    """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
+    as token tuples for Session.commands."""
+    return deck_commands("contact.lmp", **law_variables(law))
 
 
 def stock_pair_commands(law: ContactLaw):

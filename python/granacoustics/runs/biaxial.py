@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine.contact import sliding_counts
-from ..engine.decks import deck_path
+from ..engine.contact import law_variables, sliding_counts
+from ..engine.decks import deck_commands, deck_path
 from ..engine.memory import check_run_memory
 from ..engine.session import Session
 from ..engine.tokens import check_lammps_path, token
@@ -80,14 +80,10 @@ def setup_variables(scene, packing, walls, mode):
         packing=Path(packing),
         dt=law.timestep,
         skin=0.3 * float(scene.diameters.mean()),
+        # a bin's diagonal, sqrt(2) x this, below the closest two disk centres can be
+        sort_bin=0.35 * float(scene.diameters.min()),
         every=record_steps(scene),
-        kn=law.kn,
-        gamman=law.gamma_n,
-        kt=law.kt,
-        gammat=law.gamma_t,
-        mu=law.mu,
-        slip=law.slip_rule,
-        slip_time=law.slip_time,
+        **law_variables(law),
         pressure=scene.units.p_star,
         wall_mass=scene.wall_mass,
         top_velocity=sign * scene.biaxial.strain_rate * height,
@@ -439,6 +435,10 @@ class BiaxialTest:
             series.commit()  # the rows up to the checkpoint are on disk before it
         # write_restart is collective; the writer renames the file and hashes it
         write_atomically(path, session.write_restart, commit=self.writer)
+        # set up again, split among the ranks as a run resumed from this checkpoint is: both
+        # go on alike, bitwise
+        session.commands(*deck_commands("balance.lmp"))
+        session.run(0)
         walls = wall_state(session, "walls")
         self.catalog.add(
             {
