@@ -1,6 +1,7 @@
 """A user's mistake at the command line ends in one line, `granacoustics CMD: error: ...`,
 naming what is wrong, with exit status 2 and no traceback."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -122,3 +123,12 @@ def test_the_grain_ceiling_is_the_largest_count_that_fits(lammps):
     check_grain_memory(ceiling, lammps=lammps, available=available)
     with pytest.raises(ParameterError, match=f"at most {ceiling} grains"):
         check_grain_memory(ceiling + 1, lammps=lammps, available=available)
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    # stdout into a pipe nobody reads any more (`granacoustics scene --print | head -1`)
+    read, write = os.pipe()
+    os.close(read)
+    done = subprocess.run([CLI, "scene", "--print"], stdout=write, stderr=subprocess.PIPE, text=True, timeout=60)
+    os.close(write)
+    assert done.returncode == 1 and done.stderr == ""

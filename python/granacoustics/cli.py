@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import os
 import sys
 import time
 import traceback
@@ -323,6 +324,11 @@ def main(argv=None):
         line = f"granacoustics {args.command}: error: {' '.join(str(err).split())}\n"
         failures.end(2, line)
         parser.exit(2, line)
+    except BrokenPipeError:
+        # the reader of stdout stopped early (`| head`): nothing more to say, and nowhere to
+        # flush it to at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except BaseException:
         failures.end(1, traceback.format_exc())
         raise

@@ -12,7 +12,7 @@ from .prepare import prepare
 from .probes import Signal
 from .repair import check_catalog, rebuild_catalog
 from .replay import replay
-from .states import checkpoint_setup, make_state
+from .states import checkpoint_setup, make_state, quiet_checkpoint
 from .sweep import sweep
 from .verify import run_all
 
@@ -28,6 +28,7 @@ __all__ = [
     "replay",
     "checkpoint_setup",
     "make_state",
+    "quiet_checkpoint",
     "sweep",
     "run_all",
 ]
