@@ -236,6 +236,16 @@ def test_refuses_a_setting_it_cannot_honour(change, message):
             session.command("run", 0)
 
 
+def dragged(speed, steps):
+    """Commands: verify's slider (atom 2) dragged at `speed` for `steps`, then let go."""
+    return (
+        ("group", "slider", "id", 2),
+        ("fix", "drag", "slider", "move", "linear", speed, 0.0, 0.0),
+        ("run", steps),
+        ("unfix", "drag"),
+    )
+
+
 @contextlib.contextmanager
 def restarted(path):
     """A session of verify's sliding scene read back from a restart file, without a new
@@ -258,13 +268,7 @@ def test_a_restart_file_keeps_the_slip_rule(tmp_path, rule, drop):
     scene, law, load, m = verify._sliding_scene(mu, slip_rule=rule)
     speed = 0.3 * mu * load / law.gamma_t
     with scene as session:
-        session.commands(
-            ("group", "slider", "id", 2),
-            ("fix", "drag", "slider", "move", "linear", speed, 0.0, 0.0),
-            ("run", 100),
-            ("unfix", "drag"),
-            ("write_restart", tmp_path / "sliding.restart"),
-        )
+        session.commands(*dragged(speed, 100), ("write_restart", tmp_path / "sliding.restart"))
         f_n = verify._contact_forces(session, np.zeros(2))[0]
     with restarted(tmp_path / "sliding.restart") as session:
         session.commands(("fix", "drag", "slider", "move", "linear", 0.0, 0.0, 0.0), ("run", 1))
@@ -283,10 +287,7 @@ def test_a_restart_file_keeps_the_slip_activation_law(tmp_path):
     tangential = lambda s: verify._contact_forces(s, np.zeros(2))[1]  # noqa: E731
     with scene as session:
         session.commands(
-            ("group", "slider", "id", 2),
-            ("fix", "drag", "slider", "move", "linear", speed, 0.0, 0.0),
-            ("run", 500),
-            ("unfix", "drag"),
+            *dragged(speed, 500),
             ("set", "atom", 2, "vx", 0.0, "vy", 0.0),
             ("run", 10),
             ("write_restart", tmp_path / "relaxing.restart"),
