@@ -127,19 +127,14 @@ def test_float32_recordings_cost_a_known_error(run, tmp_path):
     assert 0.0 < error < 1e-7  # float32 rounding: 2^-24 = 6e-8
 
 
+# a frame's scalars of a packing at rest, its right wall still
+AT_REST = dict(kinetic_energy=0.0, right_wall_position=1.0, right_wall_velocity=0.0, right_wall_force=1.0)
+
+
 @pytest.mark.parametrize("frames", [None, 5])  # growing, or laid out for 5 frames
 def test_an_unfinished_recording_says_so(tmp_path, frames):
     recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=frames)
-    recording.append(
-        np.ones((3, 2)),
-        time=0.0,
-        sliding_contacts=0,
-        contacts=2,
-        kinetic_energy=0.0,
-        right_wall_position=1.0,
-        right_wall_velocity=0.0,
-        right_wall_force=1.0,
-    )
+    recording.append(np.ones((3, 2)), time=0.0, sliding_contacts=0, contacts=2, **AT_REST)
     recording.file.close()  # as if killed: never finished
     data, attributes = read_recording(tmp_path / "r.h5")
     assert not attributes["complete"] and data["velocity"].shape == (1, 3, 2)
@@ -149,22 +144,8 @@ def test_an_unfinished_recording_says_so(tmp_path, frames):
 
 def test_a_failed_write_in_the_background_is_raised(tmp_path):
     recording = Recording(tmp_path / "r.h5", np.zeros((3, 2)), np.ones(3), frames=5, background=True)
-    recording.append(
-        np.ones((3, 2)),
-        time=0.0,
-        kinetic_energy=0.0,
-        right_wall_position=1.0,
-        right_wall_velocity=0.0,
-        right_wall_force=1.0,
-    )
-    recording.append(
-        np.ones((4, 2)),
-        time=1.0,
-        kinetic_energy=0.0,
-        right_wall_position=1.0,  # 4 grains, not 3
-        right_wall_velocity=0.0,
-        right_wall_force=1.0,
-    )
+    recording.append(np.ones((3, 2)), time=0.0, **AT_REST)
+    recording.append(np.ones((4, 2)), time=1.0, **AT_REST)  # 4 grains, not 3
     with pytest.raises(TypeError, match="broadcast"):
         recording.finish()
     assert not read_recording(tmp_path / "r.h5")[1]["complete"]

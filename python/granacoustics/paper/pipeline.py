@@ -27,7 +27,7 @@ from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..model.params import check_count, check_number
 from ..model.scene import load_scene
-from ..runs.biaxial import biaxial
+from ..runs.biaxial import biaxial, strain_sign
 from ..runs.options import ReplayOptions, StateOptions
 from ..runs.pool import parallel
 from ..runs.prepare import SUMMARY, prepare
@@ -119,8 +119,7 @@ def load_plan(path=None, **overrides):
 
 def _deform(scene, packing, directory, mode, strain, quiet):
     catalog = Catalog(directory)
-    sign = 1.0 if mode == "compression" else -1.0  # compression > 0
-    if catalog.last is None or sign * catalog.last["strain_yy"] < strain:
+    if catalog.last is None or strain_sign(mode) * catalog.last["strain_yy"] < strain:
         biaxial(scene, packing, directory, mode, resume=True, quiet=quiet, max_strain=strain)
 
 

@@ -64,6 +64,11 @@ UNITS = {
 }
 
 
+def strain_sign(mode):
+    """+1 in compression (strain > 0, the top wall moving down), -1 in extension."""
+    return 1.0 if mode == "compression" else -1.0
+
+
 def record_steps(scene):
     """Steps between two rows of the time series."""
     checkpoint_time = scene.biaxial.checkpoint_strain / scene.biaxial.strain_rate
@@ -74,7 +79,6 @@ def setup_variables(scene, packing, walls, mode):
     """The variables of biaxial_setup.lmp for a scene, a packing file and its walls."""
     law = scene.law
     height = walls["top"] - walls["bottom"]
-    sign = -1.0 if mode == "compression" else 1.0
     variables = dict(
         deckdir=deck_path("contact.lmp").parent,
         packing=Path(packing),
@@ -86,7 +90,7 @@ def setup_variables(scene, packing, walls, mode):
         **law_variables(law),
         pressure=scene.units.p_star,
         wall_mass=scene.wall_mass,
-        top_velocity=sign * scene.biaxial.strain_rate * height,
+        top_velocity=-strain_sign(mode) * scene.biaxial.strain_rate * height,
         x_left=walls["left"],
         x_right=walls["right"],
         y_bottom=walls["bottom"],
@@ -266,12 +270,12 @@ class BiaxialTest:
 
     @property
     def done(self):
+        # only in its own direction
         return self.sign * self.strain[1] >= self.max_strain
 
     @property
     def sign(self):
-        """+1 in compression (strain > 0), -1 in extension: a run is done only in its own direction."""
-        return 1.0 if self.mode == "compression" else -1.0
+        return strain_sign(self.mode)
 
     @contextlib.contextmanager
     def prepare(self, session, quiet):

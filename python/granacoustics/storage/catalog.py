@@ -155,20 +155,14 @@ class Catalog:
     def last(self):
         return self.entries[-1] if self.entries else None
 
-    def find(self, strain=None, name=None):
-        """The entry of the given name, or the one whose eps_yy is nearest `strain`."""
-        if name is not None:
-            for entry in self.entries:
-                if entry["name"] == name:
-                    return entry
-            names = [e["name"] for e in self.entries]
-            listed = f"{names[0]} .. {names[-1]}" if len(names) > 3 else ", ".join(names) or "none"
-            raise ParameterError(f"no checkpoint named {name!r} in {self.path} (it has {listed})")
-        if not self.entries:
-            raise ParameterError(f"no checkpoints in {self.path}")
-        if strain is None:
-            raise ParameterError("a checkpoint is chosen by name or by strain")
-        return min(self.entries, key=lambda e: abs(e["strain_yy"] - strain))
+    def find(self, name):
+        """The entry of the given name (by strain: runs.states.quiet_checkpoint)."""
+        for entry in self.entries:
+            if entry["name"] == name:
+                return entry
+        names = [e["name"] for e in self.entries]
+        listed = f"{names[0]} .. {names[-1]}" if len(names) > 3 else ", ".join(names) or "none"
+        raise ParameterError(f"no checkpoint named {name!r} in {self.path} (it has {listed})")
 
     def verify(self, entry, remedy="choose it, or an earlier one"):
         """The path of the entry's file; raise, naming it and the last intact entry before
