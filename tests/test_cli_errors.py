@@ -23,6 +23,7 @@ def places(tmp_path_factory, compression_run):
     (here / "into_proc.h5").symlink_to("/proc/granacoustics_test.h5")
     (here / "damaged").mkdir()
     (here / "damaged" / "catalog.json").write_text("{")
+    (here / "damaged" / "biaxial.vars.lmp").write_text("")  # a run, but for its catalog
     return here, compression_run
 
 
@@ -58,6 +59,11 @@ CASES = {
     "radiate infinite": (["state", "--run", "{run}", "--name", "n", "--strain", "0", "--radiate", "inf"], "radiate"),
     "a scene beyond memory": (["scene", "--print", "--grains", "100000000000"], "(its scene alone)"),
     "a damaged catalog": (["catalog", "--run", "{here}/damaged"], "not a readable catalog"),
+    "a catalog of what is not a run": (["catalog", "--run", "{here}"], "not a biaxial run directory"),
+    "an unknown checkpoint to resume from": (
+        ["biaxial", "--packing", "{run}/../../packing0", "--out", "{run}", "--resume-from", "ckpt_99999"],
+        "no checkpoint named 'ckpt_99999'",
+    ),
     "a path LAMMPS cannot take": (["prepare", "--grains", "16", "--out", "{here}/a b"], "out = '"),
     "a state name that is a path": (["state", "--run", "{run}", "--name", "../n", "--strain", "0"], "name = '../n'"),
     "a state name LAMMPS cannot take": (["state", "--run", "{run}", "--name", "$n", "--strain", "0"], "name = '$n'"),

@@ -26,6 +26,38 @@ def test_contact_parameter_errors_name_the_parameter_and_range(field, value, mes
         ContactParameters(**{field: value})
 
 
+@pytest.mark.parametrize(
+    "fields, message",
+    [
+        (dict(slip_rule="stick"), "slip_rule = 'stick': must be one of lammps, paper, activation"),
+        (dict(slip_rule="activation"), r"slip_time = 0.0: must be in \(0, inf\)"),
+        (dict(slip_rule="activation", slip_time=float("nan")), r"slip_time = nan: must be in \(0, inf\)"),
+        (dict(slip_rule="activation", slip_time=float("inf")), r"slip_time = inf: must be in \(0, inf\)"),
+        (dict(slip_rule="activation", slip_time=-1.0), r"slip_time = -1.0: must be in \(0, inf\)"),
+        (dict(slip_rule="activation", slip_time="1"), "slip_time = '1': must be a number"),
+        (dict(slip_rule="activation", slip_time=0.1, kt_over_kn=0.0), "kt_over_kn \\(with slip_rule = activation\\)"),
+        (dict(slip_rule="paper", slip_time=0.1), 'slip_time = 0.1: acts only with slip_rule = "activation"'),
+    ],
+)
+def test_slip_rule_and_time_are_refused_outside_their_range(fields, message):
+    with pytest.raises(ParameterError, match=message):
+        ContactParameters(**fields)
+
+
+def test_slip_time_at_its_edges():
+    masses = [1.0, 1.0]
+    activation = dict(slip_rule="activation")
+    # t_a = 0.0198 t* at the paper's units: the smallest float rounds to 0 in time units
+    with pytest.raises(ParameterError, match=r"slip_time \(in time units\) = 0.0: must be in \(0, inf\)"):
+        units.contact_law(ContactParameters(**activation, slip_time=5e-324), masses)
+    # t_a = 19.8 t* at p* = 1e-6: the largest float overflows
+    slow = units.PaperUnits(p_star=1e-6)
+    with pytest.raises(ParameterError, match=r"slip_time \(in time units\) = inf"):
+        units.contact_law(ContactParameters(**activation, slip_time=1.7e308), masses, slow)
+    assert units.contact_law(ContactParameters(**activation, slip_time=1e300), masses).slip_time > 0.0
+    assert units.contact_law(ContactParameters(slip_rule="paper"), masses).slip_time == 0.0
+
+
 @pytest.mark.parametrize("value", [0, -5, 2.5, "16", True])
 def test_grain_count_must_be_a_positive_integer(value):
     with pytest.raises(ParameterError, match=r"n_grains = .*: must be an integer >= 1"):

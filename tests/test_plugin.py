@@ -108,6 +108,8 @@ def test_plugin_refuses_a_lammps_of_another_version(foreign_plugin, tmp_path):
         ((0, "mu", 0.2), "N must be >= 1"),
         ((1, "mu", 0.2, "tolerance", 1.0), r"tolerance must be in \[0, 1\)"),
         ((1, "mu", 0.2, "sideways", 1), "Unknown fix sliding/contacts keyword: sideways"),
+        ((1, "mu", 0.2, "local", "maybe"), "Expected boolean parameter instead of 'maybe'"),
+        ((1, "mu", 0.2, "local"), "Illegal fix sliding/contacts local command: missing argument"),
     ],
 )
 def test_fix_sliding_contacts_validates_its_keywords(arguments, message):

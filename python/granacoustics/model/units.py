@@ -204,7 +204,13 @@ def contact_law(contact: ContactParameters, masses, units=PaperUnits()):
         gamma_t=gamma_t,
         mu=contact.mu,
         slip_rule=contact.slip_rule,
-        slip_time=contact.slip_time * acoustic_time(kn, units),
+        # in time units a slip_time at the ends of the floats could overflow or round to 0
+        slip_time=check_number(
+            "slip_time (in time units)",
+            contact.slip_time * acoustic_time(kn, units),
+            low=0.0,
+            low_open=contact.slip_rule == "activation",
+        ),
         timestep=contact.timestep_fraction * t_c,
         contact_time=t_c,
         stable_timestep=stable,

@@ -19,12 +19,12 @@ from ..engine.walls import wall_state
 from ..errors import LammpsError, ParameterError
 from ..storage.catalog import CATALOG, Catalog, intact, sha256
 from ..storage.series import read_series
-from .biaxial import SERIES
-from .states import run_variables
+from .biaxial import SERIES, run_variables
 
 
 def check_catalog(run):
     """[(entry, intact)] of every checkpoint in the run's catalog, in order."""
+    run_variables(run)  # refuses a directory that is not a run (it would list nothing)
     catalog = Catalog(run)
     return [(entry, intact(run, entry)) for entry in catalog.entries]
 
