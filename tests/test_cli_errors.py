@@ -10,6 +10,7 @@ import pytest
 
 from granacoustics.errors import ParameterError
 from granacoustics.model.memory import PROCESS_BYTES, available_memory, check_grain_memory, per_grain_bytes
+from granacoustics.storage.series import read_attributes
 
 CLI = str(Path(sys.executable).parent / "granacoustics")
 
@@ -61,7 +62,7 @@ CASES = {
     "a damaged catalog": (["catalog", "--run", "{here}/damaged"], "not a readable catalog"),
     "a catalog of what is not a run": (["catalog", "--run", "{here}"], "not a biaxial run directory"),
     "an unknown checkpoint to resume from": (
-        ["biaxial", "--packing", "{run}/../../packing0", "--out", "{run}", "--resume-from", "ckpt_99999"],
+        ["biaxial", "--packing", "{packing}", "--out", "{run}", "--resume-from", "ckpt_99999"],
         "no checkpoint named 'ckpt_99999'",
     ),
     "a path LAMMPS cannot take": (["prepare", "--grains", "16", "--out", "{here}/a b"], "out = '"),
@@ -74,7 +75,9 @@ CASES = {
 def test_a_mistake_gets_one_line_naming_it(places, case):
     here, run = places
     words, expected = CASES[case]
-    command = [CLI, *(w.format(here=here, run=run) for w in words)]
+    # the run's packing, as the run names it (relative to itself)
+    packing = (run / read_attributes(run / "series.h5")["packing"]).parent
+    command = [CLI, *(w.format(here=here, run=run, packing=packing) for w in words)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     last = done.stderr.strip().splitlines()[-1]
     assert done.returncode == 2, done.stderr
