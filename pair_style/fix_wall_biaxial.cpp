@@ -22,6 +22,7 @@
 #include "contact_slider.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_carry_forces.h"
 #include "force.h"
 #include "input.h"
 #include "memory.h"
@@ -183,6 +184,8 @@ int FixWallBiaxial::setmask()
 void FixWallBiaxial::init()
 {
   reset_dt();
+  const auto carriers = modify->get_fix_by_style("^carry/forces$");
+  carry_forces = carriers.empty() ? nullptr : dynamic_cast<FixCarryForces *>(carriers.front());
   for (int k = 0; k < NWALL; k++) {
     Wall &w = walls[k];
     if (w.variable.empty()) continue;
@@ -234,7 +237,10 @@ void FixWallBiaxial::setup(int /*vflag*/)
     if (w.motion == VELOCITY) w.velocity = current_value(w);
   // like pair granular, set-up recomputes forces without advancing the springs
   contact_forces(false);
-  pressure_forces();
+  // where fix carry/forces gives the grains their last step's forces back, a pressure
+  // wall keeps its own: its first half kick is the one of a run that went on
+  const bool carried = carry_forces != nullptr && carry_forces->carries();
+  if (!(carried && last_step_force)) pressure_forces();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -258,6 +264,7 @@ void FixWallBiaxial::post_force(int /*vflag*/)
 {
   contact_forces(true);
   pressure_forces();
+  last_step_force = true;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -375,8 +382,9 @@ int FixWallBiaxial::modify_param(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   global restart: position, velocity and total force of every wall (the
-   force carries the first half kick of a pressure wall after a restart).
+   global restart: position, velocity and total force of every wall (with
+   fix carry/forces, the force gives a pressure wall its first half kick after
+   a restart).
    A moving wall continues where the file has it; a fixed wall stands, at
    rest, where its command puts it. The log names every wall whose command
    and file disagree.
@@ -423,6 +431,7 @@ void FixWallBiaxial::restart(char *buf)
     w.velocity = list[2 + 3 * k];
     w.total_force = list[3 + 3 * k];
   }
+  last_step_force = true;
 }
 
 /* ---------------------------------------------------------------------- */

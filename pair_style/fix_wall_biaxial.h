@@ -22,6 +22,7 @@ namespace LAMMPS_NS {
 //   (along its axis), [5k+4] number of grains touching it, [5k+5] the sum over
 //   them of (distance from the grain's centre to the wall) x F_n.
 // Per-atom array, one column per wall: the tangential spring displacement.
+// Where a fix carry/forces carries the grains' forces, set-up keeps a pressure wall's last one.
 // fix_modify ID scale_velocity G: multiply the velocities of the pressure walls by
 // G (a replay at a strain rate G times slower scales every velocity by G).
 class FixWallBiaxial : public Fix {
@@ -77,7 +78,9 @@ class FixWallBiaxial : public Fix {
 
   Wall walls[NWALL];
   double dtv, dtf;
-  double **tangential;    // per atom, per wall: tangential spring displacement
+  class FixCarryForces *carry_forces = nullptr;    // a fix carry/forces, if one is defined
+  bool last_step_force = false;                    // total_force is a step's (or a restart file's), not unset
+  double **tangential;                             // per atom, per wall: tangential spring displacement
 
   int parse_wall(int, int, char **);
   double current_value(Wall &);

@@ -9,6 +9,7 @@
    against (GRANACOUSTICS_LAMMPS_VERSION, read from the wheel by CMake).
 ------------------------------------------------------------------------- */
 
+#include "fix_carry_forces.h"
 #include "fix_disk_history.h"
 #include "fix_record_scalars.h"
 #include "fix_record_velocities.h"
@@ -96,6 +97,8 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordVelocities>)},
       {"record/scalars", "granacoustics buffered rows of global values " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordScalars>)},
+      {"carry/forces", "granacoustics last step's forces carried across set-ups " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixCarryForces>)},
       // the contact springs of pair gran/hooke/disk, which creates it
       {"DISK_HISTORY", "granacoustics contact springs of pair gran/hooke/disk " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixDiskHistory>)},

@@ -21,6 +21,7 @@ from granacoustics.runs.biaxial import SERIES, biaxial, record, record_steps, se
 from granacoustics.runs.prepare import PACKING, prepare
 from granacoustics.runs.states import make_state
 from granacoustics.storage.catalog import CATALOG, STATES, Catalog, writer_lock
+from granacoustics.storage.recording import read_recording
 from granacoustics.storage.series import read_series
 
 from conftest import run_lmp, run_on_ranks
@@ -196,13 +197,22 @@ def packing_256(tmp_path_factory):
     return directory
 
 
+def on_ranks(ranks, *command):
+    """A granacoustics command on `ranks` ranks."""
+    mpiexec = [str(BIN / "mpiexec"), "-n", str(ranks)] if ranks > 1 else []
+    return [*mpiexec, str(BIN / "granacoustics"), *map(str, command)]
+
+
+def fast_compression(packing, out, ranks, *more):
+    """A compression of the 256 grains with 6 checkpoints, 190 to 480 steps apart."""
+    options = ["--grains", "256", "--strain-rate", "1e-3", "--max-strain", "6e-5", "--quiet", *more]
+    return on_ranks(ranks, "biaxial", "--packing", packing, "--out", out, *options)
+
+
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_a_run_killed_and_resumed_is_the_uninterrupted_run_bitwise(packing_256, tmp_path, ranks):
     def command(out, *more):
-        mpiexec = [str(BIN / "mpiexec"), "-n", str(ranks)] if ranks > 1 else []
-        options = ["--grains", "256", "--strain-rate", "1e-3", "--max-strain", "6e-5", "--quiet", *more]
-        biaxial = [str(BIN / "granacoustics"), "biaxial", "--packing", str(packing_256), "--out", str(out)]
-        return [*mpiexec, *biaxial, *options]
+        return fast_compression(packing_256, out, ranks, *more)
 
     subprocess.run(command(tmp_path / "uninterrupted"), check=True, capture_output=True, timeout=300)
     killed = tmp_path / "killed"
@@ -219,6 +229,48 @@ def test_a_run_killed_and_resumed_is_the_uninterrupted_run_bitwise(packing_256, 
     uninterrupted = [(e["name"], e["step"], e["sha256"]) for e in Catalog(tmp_path / "uninterrupted").entries]
     assert len(uninterrupted) == 6
     assert [(e["name"], e["step"], e["sha256"]) for e in Catalog(killed).entries] == uninterrupted
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_replays_and_states_in_stages_follow_the_uninterrupted_run(packing_256, tmp_path, ranks):
+    run = tmp_path / "run"
+    subprocess.run(fast_compression(packing_256, run, ranks), check=True, capture_output=True, timeout=300)
+    entries, scene = Catalog(run).entries, load_scene(run / "scene.toml")
+
+    def replayed(start, end, name):
+        """The last frame of a reference replay from checkpoint `start` to the step of `end`,
+        and the velocities `end` holds."""
+        interval = repr((entries[end]["step"] - entries[start]["step"]) * scene.law.timestep / scene.acoustic_time)
+        timing = ("--duration", interval, "--record-interval", interval, "--sliding-interval", interval)
+        replay = on_ranks(ranks, "replay", "--run", run, "--checkpoint", entries[start]["name"], *timing)
+        subprocess.run([*replay, "--out", tmp_path / name], check=True, capture_output=True, timeout=300)
+        with Session() as session:
+            session.command("read_restart", run / entries[end]["file"])
+            return read_recording(tmp_path / name)[0]["velocity"][-1], session.gather("v", 3)[:, :2]
+
+    # from a checkpoint to the next, the run goes as the replay, bitwise
+    replay, run_velocities = replayed(2, 3, "next.h5")
+    assert np.array_equal(replay, run_velocities)
+    # across the run's checkpoints, where it sorts and splits its grains again: rounding,
+    # grown over 1900 steps (3e-15 seen on 1 rank, 7e-10 on 2); set up with forces from
+    # full-step velocities, as LAMMPS does without fix carry/forces, the two part by 1e-6
+    replay, run_velocities = replayed(0, 5, "across.h5")
+    assert np.abs(replay - run_velocities).max() <= 1e-8 * np.abs(run_velocities).max()
+
+    def state(name, *options):
+        command = on_ranks(ranks, "state", "--run", run, "--name", name, *options)
+        subprocess.run(command, check=True, capture_output=True, timeout=300)
+        return Catalog(run, STATES).find(name=name)
+
+    whole = state("whole", "--checkpoint", "ckpt_00003", "--gamma", "0.5", "--add-strain", "2e-6", *STOP_RADIATE)
+    state("slow", "--checkpoint", "ckpt_00003", "--gamma", "0.5", "--add-strain", "2e-6")
+    state("stopped", "--state", "slow", STOP_RADIATE[0], STOP_RADIATE[1])
+    staged = state("radiated", "--state", "stopped", *STOP_RADIATE[2:])
+    assert staged["step"] > entries[2]["step"] + 100
+    assert (staged["sha256"], staged["step"], staged["walls"]) == (whole["sha256"], whole["step"], whole["walls"])
+
+
+STOP_RADIATE = ("--stop-time", "1", "--radiate", "1")
 
 
 def test_an_existing_run_is_not_overwritten(scene, packing, compression):

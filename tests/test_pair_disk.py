@@ -179,12 +179,23 @@ def test_springs_survive_a_restart_file(start, tmp_path):
     assert np.abs(forgetful[:, 3] - straight[:, 3]).max() > 1e-4 * np.abs(straight[:, 3]).max()
 
 
-def test_two_ranks_move_the_same_disks_as_one(start, tmp_path):
+# the slip rules; activation's time, 5 steps, is resolved: its springs stay beyond the
+# cap for several steps, which a rank must carry with the disk
+SLIP_RULES = {"lammps": "", "paper": " slip paper", "activation": " slip activation slip_time 0.01"}
+
+
+@pytest.mark.parametrize("rule", SLIP_RULES)
+def test_two_ranks_move_the_same_disks_as_one(start, tmp_path, rule):
     """Disks cross between the ranks with their springs; contacts across the boundary
     are computed by both ranks, each keeping its own copy of the spring."""
-    one, _ = squeezed(start, tmp_path, DISK, "one", steps=600)
-    two, _ = squeezed(start, tmp_path, DISK, "two", steps=600, ranks=2)
+    pair = DISK.replace("\n", SLIP_RULES[rule] + "\n", 1)
+    one, _ = squeezed(start, tmp_path, pair, "one", steps=600)
+    two, _ = squeezed(start, tmp_path, pair, "two", steps=600, ranks=2)
     assert_same_motion(one, two, 1e-8)
+    if rule != "lammps":
+        # the rule is at work: the disks move otherwise than under LAMMPS's
+        lammps, _ = squeezed(start, tmp_path, DISK, "lammps", steps=600)
+        assert np.abs(lammps[:, 3] - one[:, 3]).max() > 1e-6 * np.abs(one[:, 3]).max()
 
 
 @pytest.mark.parametrize(

@@ -7,7 +7,7 @@ from granacoustics.engine.contact import sliding_counts
 from granacoustics.engine.decks import deck_path
 from granacoustics.engine.session import Session
 from granacoustics.model.scene import load_scene
-from granacoustics.runs.biaxial import SERIES, biaxial
+from granacoustics.runs.biaxial import SERIES, biaxial, drop_last_step
 from granacoustics.runs.prepare import prepare
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
@@ -109,6 +109,7 @@ def test_frictionless_grains_keep_their_spin(compression_run):
     _, _, variables = checkpoint_setup(compression_run, "ckpt_00002")
     with Session() as session:
         session.include(deck_path("biaxial_setup.lmp"), **{**variables, "mu": 0.0})
+        drop_last_step(session)  # the checkpoint's torques are of mu = 0.5
         session.run(0)
         spin = session.gather("omega", 3)
         session.run(2000, pre=False)

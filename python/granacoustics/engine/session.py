@@ -37,6 +37,7 @@ PLUGIN_STYLES = (
     ("fix", "rolling/resistance"),
     ("fix", "record/velocities"),
     ("fix", "record/scalars"),
+    ("fix", "carry/forces"),
     ("pair", "gran/hooke/disk"),
 )
 

@@ -147,6 +147,20 @@ def run_variables(run):
     return {**read_variables(run / VARIABLES), "deckdir": deck_path("contact.lmp").parent}
 
 
+def set_up_again(session):
+    """Split the domain and set the run up as a run started from a restart file written now
+    is (balance.lmp, then `run 0`: grains sorted, neighbour lists built, the last step's
+    forces carried by fix carry/forces): both go on alike, bitwise."""
+    session.commands(*deck_commands("balance.lmp"))
+    session.run(0)
+
+
+def drop_last_step(session):
+    """After a change the last step did not see (velocities scaled, another friction): the next
+    set-up keeps the forces it computes, rather than the last step's (fix carry/forces)."""
+    session.command("fix_modify", "carry", "drop")
+
+
 def record(session, reference, strain):
     """One row of the time series, and the current positions."""
     lmp = session.lmp
@@ -439,10 +453,7 @@ class BiaxialTest:
             series.commit()  # the rows up to the checkpoint are on disk before it
         # write_restart is collective; the writer renames the file and hashes it
         write_atomically(path, session.write_restart, commit=self.writer)
-        # set up again, split among the ranks as a run resumed from this checkpoint is: both
-        # go on alike, bitwise
-        session.commands(*deck_commands("balance.lmp"))
-        session.run(0)
+        set_up_again(session)
         walls = wall_state(session, "walls")
         self.catalog.add(
             {

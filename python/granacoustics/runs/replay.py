@@ -23,7 +23,7 @@ from ..model.scene import load_scene
 from ..storage.frames import exchange_frames, id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording, completed_request
 from ..storage.series import read_series
-from .biaxial import SERIES
+from .biaxial import SERIES, drop_last_step
 from .options import MAX_RUN_STEPS, ReplayOptions
 from .options import options_of as _options
 from .probes import Signal, pressure
@@ -100,6 +100,8 @@ class Replay:
         self.run, self.signal, self.options = Path(run), signal, options
         self.entry, _, self.variables = checkpoint_setup(self.run, *options.start)
         self.scene = load_scene(self.run / "scene.toml")
+        # another friction than the checkpoint's: the last step's forces are not this law's
+        self.law_changed = options.mu is not None and options.mu != self.variables["mu"]
         if options.mu is not None:
             self.variables["mu"] = options.mu
         self.t_a = self.scene.acoustic_time
@@ -152,6 +154,8 @@ class Replay:
             session.command("variable", "signal", "equal", wall_pressure)
             self.variables["pressure"] = "v_signal"
         session.include(deck_path("biaxial_setup.lmp"), **self.variables)
+        if self.law_changed:
+            drop_last_step(session)
         session.command("reset_timestep", 0, "time", 0.0)
         self.positions = session.gather("x", 3)[:, :2]
         if self.signal.kind == "radius" and self.signal.amplitude != 0.0:

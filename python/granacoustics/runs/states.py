@@ -24,7 +24,7 @@ from ..measure.strain import strain_increment
 from ..model.scene import load_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
 from ..storage.series import read_attributes, read_series
-from .biaxial import SERIES, STEPS_ALLOWED, run_variables
+from .biaxial import SERIES, STEPS_ALLOWED, drop_last_step, run_variables, set_up_again
 from .options import MAX_RUN_STEPS, StateOptions, options_of
 from .prepare import SUMMARY
 
@@ -118,15 +118,20 @@ def make_state(run, name, options=None, **fields):
             raise ParameterError(
                 f"{option} = {value!r} t_a: more steps than one run takes; at most {MAX_RUN_STEPS * dt / t_a:.6g} t_a"
             )
+    law_changed = options.mu is not None and options.mu != variables["mu"]
     if options.mu is not None:
         variables["mu"] = options.mu
     with Session() as session:
-        velocity = _slow_down(session, variables, options.gamma)
+        velocity = _slow_down(session, variables, options.gamma, law_changed)
         rate = options.gamma * load_scene(run / "scene.toml").biaxial.strain_rate
         added = _add_strain(session, options.add_strain, variables["every"], options.add_strain / (rate * dt))
+        # each stage starts set up as from a state written at its start: a state made in
+        # stages, one from the other, is this one, bitwise
         if options.stop_time is not None:
+            set_up_again(session)
             velocity = _stop(session, velocity, options.stop_time * t_a, dt)
         if options.radiate > 0.0:
+            set_up_again(session)
             session.run(math.ceil(options.radiate * t_a / dt), pre=False)
         path = run / "states" / f"{name}.restart"
         path.parent.mkdir(exist_ok=True)
@@ -157,9 +162,9 @@ def make_state(run, name, options=None, **fields):
     return states.last
 
 
-def _slow_down(session, variables, gamma):
+def _slow_down(session, variables, gamma, law_changed=False):
     """The checkpoint's set-up with every velocity and the imposed one scaled by gamma;
-    returns the imposed velocity."""
+    returns the imposed velocity. law_changed: the friction is not the checkpoint's."""
     velocity = gamma * variables["top_velocity"]
     # the fix follows a variable of its own name: a ramp is a new definition of it
     session.command("variable", "top_wall_velocity", "equal", velocity)
@@ -168,6 +173,10 @@ def _slow_down(session, variables, gamma):
         session.scatter("v", gamma * session.gather("v", 3))
         session.scatter("omega", gamma * session.gather("omega", 3))
         session.command("fix_modify", "walls", "scale_velocity", gamma)
+    # the last step's dashpots saw the unscaled velocities (its friction, the checkpoint's):
+    # the first half kick takes the set-up's forces, of the scaled ones
+    if gamma != 1.0 or law_changed:
+        drop_last_step(session)
     session.run(0)
     return velocity
 

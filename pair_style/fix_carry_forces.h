@@ -1,0 +1,50 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_CARRY_FORCES_H
+#define LMP_FIX_CARRY_FORCES_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// fix ID group carry/forces
+// Keeps each atom's force and torque of the last step of a run (and writes them to
+// restart files), and puts them back at the end of the next set-up, after every
+// fix before it: the first half kick of the next run is the one a run that went on
+// would give, not one with forces recomputed from full-step velocities. Atoms with
+// no last step (new, or read from a file without it) keep the set-up's forces.
+// Per-atom array of 7 columns: fx fy fz tx ty tz, and 1 where they are carried.
+// fix_modify ID drop: the next set-up keeps the forces it computes (after a change the last
+// step did not see: velocities scaled, another friction); the runs after it carry again.
+class FixCarryForces : public Fix {
+ public:
+  FixCarryForces(class LAMMPS *, int, char **);
+  ~FixCarryForces() override;
+  int setmask() override;
+  void setup(int) override;
+  void post_run() override;
+  int modify_param(int, char **) override;
+  bool carries();
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  static constexpr int NVALUES = 7;
+
+ private:
+  double **carried;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
