@@ -64,6 +64,7 @@ add_library(granacousticsplugin MODULE
   fix_record_scalars.cpp
   fix_disk_history.cpp
   fix_carry_forces.cpp
+  fix_nve_disk.cpp
   pair_gran_hooke_disk.cpp)
 # LAMMPS loads files named *plugin.so from LAMMPS_PLUGIN_PATH
 set_target_properties(granacousticsplugin PROPERTIES PREFIX "" SUFFIX "plugin.so" OUTPUT_NAME "granacoustics")

@@ -27,6 +27,7 @@
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "peratom_restart.h"
 #include "update.h"
 #include "variable.h"
@@ -184,6 +185,7 @@ int FixWallBiaxial::setmask()
 void FixWallBiaxial::init()
 {
   reset_dt();
+  near_valid = false;
   const auto carriers = modify->get_fix_by_style("^carry/forces$");
   carry_forces = carriers.empty() ? nullptr : dynamic_cast<FixCarryForces *>(carriers.front());
   for (int k = 0; k < NWALL; k++) {
@@ -291,54 +293,10 @@ void FixWallBiaxial::final_integrate()
 
 void FixWallBiaxial::contact_forces(bool advance_springs)
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
-  int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-
+  if (near_lists_stale()) build_near_lists();
   double local[3 * NWALL] = {0.0};    // force, contacts, lever sum of each wall
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < NWALL; k++) {
-      const Wall &w = walls[k];
-      const int a = w.axis, b = 1 - w.axis;
-      const double overlap = radius[i] - w.inward * (x[i][a] - w.position);
-      if (!(overlap > 0.0)) {
-        if (std::isnan(overlap)) error->one(FLERR, "Fix wall/biaxial: atom {} has a non-finite position", atom->tag[i]);
-        // most grains touch no wall: read, and write only a spring to forget
-        if (advance_springs && tangential[i][k] != 0.0) tangential[i][k] = 0.0;
-        continue;
-      }
-      // normal n = inward along axis a; tangent t = z x n, along axis b
-      const double tangent_sign = (a == 0) ? w.inward : -w.inward;
-      const double overlap_rate = -w.inward * (v[i][a] - w.velocity);
-      if (!std::isfinite(overlap_rate) || !std::isfinite(omega[i][2]))
-        error->one(FLERR, "Fix wall/biaxial {}: atom {} touches it with a non-finite velocity", SIDE_NAMES[k],
-                   atom->tag[i]);
-      const double normal_force = w.kn * overlap + w.gamman * overlap_rate;
-      double tangential_force = 0.0;
-      if (w.mu > 0.0) {
-        // velocity of the grain's contact point along t: v.t - r omega_z
-        const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
-        double spring = tangential[i][k];
-        ContactSlider::spring_force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), dtv,
-                                       advance_springs, true, w.slip, &tangential_force);
-        if (advance_springs) tangential[i][k] = spring;
-      }
-      f[i][a] += w.inward * normal_force;
-      f[i][b] += tangent_sign * tangential_force;
-      // the force acts at the contact point, -r n from the centre: torque -r F_t z
-      torque[i][2] -= radius[i] * tangential_force;
-      local[k] -= w.inward * normal_force;
-      local[NWALL + k] += 1.0;
-      // centre-to-wall distance times F_n: the wall contacts' share of the contact stress
-      local[2 * NWALL + k] += (radius[i] - overlap) * normal_force;
-    }
-  }
+  for (int k = 0; k < NWALL; k++)
+    for (const int i : near[k]) wall_contact(k, i, advance_springs, local);
 
   // every rank integrates the walls: all need the total force of all grains
   double total[3 * NWALL];
@@ -348,6 +306,92 @@ void FixWallBiaxial::contact_forces(bool advance_springs)
     walls[k].contacts = total[NWALL + k];
     walls[k].lever = total[2 * NWALL + k];
   }
+}
+
+/* ----------------------------------------------------------------------
+   the lists hold every grain within a neighbour skin of its wall when made;
+   until LAMMPS's next neighbour-list build each grain moves at most half a
+   skin (LAMMPS's trigger), so a wall that has also moved at most half a skin
+   touches no grain outside its list. Atoms are reordered and migrate only
+   at those builds.
+------------------------------------------------------------------------- */
+
+bool FixWallBiaxial::near_lists_stale() const
+{
+  if (!near_valid || neighbor->ago == 0 || near_nlocal != atom->nlocal) return true;
+  for (int k = 0; k < NWALL; k++)
+    if (std::fabs(walls[k].position - near_made_at[k]) > 0.5 * neighbor->skin) return true;
+  return false;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallBiaxial::build_near_lists()
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  for (auto &grains : near) grains.clear();
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (!std::isfinite(x[i][0]) || !std::isfinite(x[i][1]))
+      error->one(FLERR, "Fix wall/biaxial: atom {} has a non-finite position", atom->tag[i]);
+    for (int k = 0; k < NWALL; k++) {
+      const Wall &w = walls[k];
+      if (w.inward * (x[i][w.axis] - w.position) - radius[i] < neighbor->skin) near[k].push_back(i);
+    }
+  }
+  for (int k = 0; k < NWALL; k++) near_made_at[k] = walls[k].position;
+  near_nlocal = atom->nlocal;
+  near_valid = true;
+}
+
+/* ----------------------------------------------------------------------
+   the contact of grain i with wall k, if they touch: forces on the grain,
+   the wall's sums in local (force, contacts, lever)
+------------------------------------------------------------------------- */
+
+void FixWallBiaxial::wall_contact(int k, int i, bool advance_springs, double *local)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const Wall &w = walls[k];
+  const int a = w.axis, b = 1 - w.axis;
+  const double overlap = radius[i] - w.inward * (x[i][a] - w.position);
+  if (!(overlap > 0.0)) {
+    if (std::isnan(overlap)) error->one(FLERR, "Fix wall/biaxial: atom {} has a non-finite position", atom->tag[i]);
+    // most grains of the list touch no wall: read, and write only a spring to forget
+    if (advance_springs && tangential[i][k] != 0.0) tangential[i][k] = 0.0;
+    return;
+  }
+  // normal n = inward along axis a; tangent t = z x n, along axis b
+  const double tangent_sign = (a == 0) ? w.inward : -w.inward;
+  const double overlap_rate = -w.inward * (v[i][a] - w.velocity);
+  if (!std::isfinite(overlap_rate) || !std::isfinite(omega[i][2]))
+    error->one(FLERR, "Fix wall/biaxial {}: atom {} touches it with a non-finite velocity", SIDE_NAMES[k],
+               atom->tag[i]);
+  const double normal_force = w.kn * overlap + w.gamman * overlap_rate;
+  double tangential_force = 0.0;
+  if (w.mu > 0.0) {
+    // velocity of the grain's contact point along t: v.t - r omega_z
+    const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
+    double spring = tangential[i][k];
+    ContactSlider::spring_force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), dtv,
+                                   advance_springs, true, w.slip, &tangential_force);
+    if (advance_springs) tangential[i][k] = spring;
+  }
+  f[i][a] += w.inward * normal_force;
+  f[i][b] += tangent_sign * tangential_force;
+  // the force acts at the contact point, -r n from the centre: torque -r F_t z
+  torque[i][2] -= radius[i] * tangential_force;
+  local[k] -= w.inward * normal_force;
+  local[NWALL + k] += 1.0;
+  // centre-to-wall distance times F_n: the wall contacts' share of the contact stress
+  local[2 * NWALL + k] += (radius[i] - overlap) * normal_force;
 }
 
 /* ---------------------------------------------------------------------- */

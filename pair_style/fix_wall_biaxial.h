@@ -9,6 +9,7 @@
 #include "fix.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -82,10 +83,19 @@ class FixWallBiaxial : public Fix {
   bool last_step_force = false;                    // total_force is a step's (or a restart file's), not unset
   double **tangential;                             // per atom, per wall: tangential spring displacement
 
+  // per wall, the local grains within a neighbour skin of it (see near_lists_stale)
+  std::vector<int> near[NWALL];
+  double near_made_at[NWALL] = {0.0};    // the wall's position when its list was made
+  int near_nlocal = -1;
+  bool near_valid = false;
+
   int parse_wall(int, int, char **);
   double current_value(Wall &);
   double length(int) const;
   void contact_forces(bool advance_springs);
+  bool near_lists_stale() const;
+  void build_near_lists();
+  void wall_contact(int k, int i, bool advance_springs, double *local);
   void pressure_forces();
 };
 

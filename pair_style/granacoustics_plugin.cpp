@@ -11,6 +11,7 @@
 
 #include "fix_carry_forces.h"
 #include "fix_disk_history.h"
+#include "fix_nve_disk.h"
 #include "fix_record_scalars.h"
 #include "fix_record_velocities.h"
 #include "fix_rolling_resistance.h"
@@ -97,6 +98,8 @@ extern "C" void lammpsplugin_init(void *ptr, void *handle, void *regfunc)
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordVelocities>)},
       {"record/scalars", "granacoustics buffered rows of global values " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixRecordScalars>)},
+      {"nve/disk", "granacoustics velocity Verlet for disks in the plane " GRANACOUSTICS_VERSION,
+       reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixNVEDisk>)},
       {"carry/forces", "granacoustics last step's forces carried across set-ups " GRANACOUSTICS_VERSION,
        reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixCarryForces>)},
       // the contact springs of pair gran/hooke/disk, which creates it

@@ -401,11 +401,12 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
+  // LAMMPS's per-atom arrays are contiguous, 3 values per atom: one load per value
+  const double *x = atom->x[0];
+  const double *v = atom->v[0];
+  double *f = atom->f[0];
+  const double *omega = atom->omega[0];
+  double *torque = atom->torque[0];
   const double *radius = atom->radius;
   const int nlocal = atom->nlocal;
   const int inum = list->inum;
@@ -418,8 +419,8 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1];
-    const double vxi = v[i][0], vyi = v[i][1], wi = omega[i][2];
+    const double xi = x[3 * i], yi = x[3 * i + 1];
+    const double vxi = v[3 * i], vyi = v[3 * i + 1], wi = omega[3 * i + 2];
     const double radi = radius[i];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
@@ -430,19 +431,19 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       const int j = jlist[jj] & NEIGHMASK;
       double *h = &hi[2 * jj];
 
-      const double dx = xi - x[j][0];
-      const double dy = yi - x[j][1];
+      const double dx = xi - x[3 * j];
+      const double dy = yi - x[3 * j + 1];
       const double rsq = dx * dx + dy * dy;
       const double radj = radius[j];
       const double radsum = radi + radj;
       if (rsq >= radsum * radsum) {
-        // an open contact forgets its spring
-        h[0] = h[1] = 0.0;
+        // an open contact forgets its spring (most pairs of the list are open: read, write rarely)
+        if (h[0] != 0.0 || h[1] != 0.0) h[0] = h[1] = 0.0;
         continue;
       }
 
-      const Contact c =
-          contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[j][0], vyi - v[j][1], wi, omega[j][2], kn, gamman);
+      const Contact c = contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[3 * j], vyi - v[3 * j + 1], wi,
+                                omega[3 * j + 2], kn, gamman);
       const Tangential fs =
           tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true, slip);
 
@@ -454,15 +455,15 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       fyi += fy;
       tzi += (radi - 0.5 * c.delta) * tz;
       if (j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        torque[j][2] += (radj - 0.5 * c.delta) * tz;
+        f[3 * j] -= fx;
+        f[3 * j + 1] -= fy;
+        torque[3 * j + 2] += (radj - 0.5 * c.delta) * tz;
       }
       if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, dx, dy, 0.0);
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    torque[i][2] += tzi;
+    f[3 * i] += fxi;
+    f[3 * i + 1] += fyi;
+    torque[3 * i + 2] += tzi;
   }
   pending = true;
 }

@@ -89,7 +89,4 @@ def test_python_issues_the_decks_own_contact_law_and_integrators():
         ),
         ("pair_coeff", "*", "*"),
     )
-    assert integrate_commands() == (
-        ("fix", "integrate", "all", "nve/sphere", "disc"),
-        ("fix", "plane", "all", "enforce2d"),
-    )
+    assert integrate_commands() == (("fix", "integrate", "all", "nve/disk"),)

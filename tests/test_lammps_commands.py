@@ -374,7 +374,7 @@ create_atoms    1 single 0.98 0 0
 set             group all density/disc 1.0
 pair_style      gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3
 pair_coeff      * *
-fix             integrate all nve/sphere disc
+fix             integrate all nve/disk
 """
 )
 

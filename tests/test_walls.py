@@ -69,6 +69,28 @@ def test_a_free_pressure_wall_follows_newton():
     assert x == pytest.approx(x0 + v0 * t - 3.0 * length * t**2 / (2 * mass), rel=1e-12)
 
 
+@pytest.mark.parametrize("skin", [0.05, 0.3, 2.0])
+def test_a_wall_misses_no_grain_whatever_the_skin(skin):
+    # the walls act on the grains within a skin of them, their lists made again when LAMMPS
+    # builds its neighbour lists or a wall has moved half a skin. A pressure wall hits
+    # a grain at rest, throws it at the opposite wall and back: with no skin (lists made at
+    # every step, where the grain or a wall moved) the same motion, bitwise
+    def bounced(skin):
+        scene, walls = lone_grain_scene(motion="pressure", value=2.0, mass=1.0)
+        with scene as session:
+            session.commands(("neighbor", skin, "bin"), *integrate_commands(), wall_fix_command("walls", "all", walls))
+            trajectory = []
+            for _ in range(40):
+                session.run(100, pre=False)
+                state = wall_state(session, "walls")
+                trajectory.append([*session.gather("x", 3)[0, :2], state["right"]["position"], state["left"]["force"]])
+            return np.array(trajectory)
+
+    reference, skinned = bounced(0.0), bounced(skin)
+    assert np.ptp(reference[:, 0]) > 2.0 and np.count_nonzero(reference[:, 3]) > 0  # it crossed and hit the left
+    assert np.array_equal(skinned, reference)
+
+
 def test_a_delta_pulse_is_the_impulse_p_a_p_L_t_in_one_step():
     mass, length, p_star, p_a, t_star, pulse_step = 2.0, 10.0, 1.0, 1e-3, 1.0, 50
     pressure = Expression(f"{p_star!r}*(1+(step=={pulse_step})*{p_a!r}*{t_star!r}/dt)")

@@ -1,8 +1,8 @@
 """2D disks in LAMMPS: a data file of grains and the commands that make them disks.
 
 LAMMPS's `atom_style sphere` holds disks when `dimension 2`; the mass must be
-set with `density/disc` (area density) and the integrator must be
-`nve/sphere disc` for the moment of inertia m r^2 / 2.
+set with `density/disc` (area density) and the integrator must give a disk the
+moment of inertia m r^2 / 2 (the plugin's `nve/disk`, or `nve/sphere disc`).
 """
 
 import tempfile
@@ -80,11 +80,11 @@ def disk_commands(data_path, law: ContactLaw, skin, density=1.0, periodic=(True,
 
 
 def integrate_commands(group="all", rotation=True, disc=True):
-    """Velocity Verlet for disks in the plane (lammps_inputs/integrate.lmp); for a test
-    rig, rotation=False keeps omega = 0 (pure sliding) and disc=False gives the disks a
-    sphere's inertia (only to show the difference)."""
-    if group == "all" and rotation and disc:
-        return deck_commands("integrate.lmp")
+    """Velocity Verlet for disks in the plane (lammps_inputs/integrate.lmp: fix nve/disk);
+    for a test rig, LAMMPS's own: rotation=False keeps omega = 0 (pure sliding) and
+    disc=False gives the disks a sphere's inertia (only to show the difference)."""
+    if rotation and disc:
+        return tuple((*c[:2], group, *c[3:]) for c in deck_commands("integrate.lmp"))
     style = ("nve",) if not rotation else ("nve/sphere", "disc") if disc else ("nve/sphere",)
     return (
         ("fix", "integrate", group, *style),

@@ -1,0 +1,116 @@
+/* ----------------------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+
+   A 2D packing moves in x and y and spins about z: nve/sphere disc updates
+   all three components of x, v and omega, and enforce2d zeroes the ones
+   out of the plane at every step. This fix updates only the in-plane ones,
+   with nve/sphere's operations in nve/sphere's order (so that the two give
+   the same trajectory bitwise); forces along z and torques about x and y,
+   which no contact in the plane makes, are not read.
+------------------------------------------------------------------------- */
+
+#include "fix_nve_disk.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+// a disk's moment of inertia, in units of m r^2
+static constexpr double INERTIA = 0.5;
+
+/* ---------------------------------------------------------------------- */
+
+FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), dtv(0.0), dtf(0.0)
+{
+  if (narg != 3) error->all(FLERR, "Fix nve/disk takes no arguments, got {}", narg - 3);
+  if (domain->dimension != 2) error->all(FLERR, "Fix nve/disk requires a 2d simulation");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Fix nve/disk requires atom style sphere");
+  time_integrate = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixNVEDisk::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixNVEDisk::init()
+{
+  reset_dt();
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && radius[i] == 0.0)
+      error->one(FLERR, "Fix nve/disk requires disks of finite size: atom {} has radius 0", atom->tag[i]);
+}
+
+/* ----------------------------------------------------------------------
+   also called by the timestep command between runs
+------------------------------------------------------------------------- */
+
+void FixNVEDisk::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixNVEDisk::initial_integrate(int /*vflag*/)
+{
+  kick(true);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixNVEDisk::final_integrate()
+{
+  kick(false);
+}
+
+/* ----------------------------------------------------------------------
+   half a kick of v and omega_z, then (drift) a whole step of x; LAMMPS's
+   arrays are contiguous, 3 values per atom
+------------------------------------------------------------------------- */
+
+void FixNVEDisk::kick(bool drift)
+{
+  double *x = atom->x[0];
+  double *v = atom->v[0];
+  const double *f = atom->f[0];
+  double *omega = atom->omega[0];
+  const double *torque = atom->torque[0];
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const double dtfrotate = dtf / INERTIA;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dtfm = dtf / rmass[i];
+    v[3 * i] += dtfm * f[3 * i];
+    v[3 * i + 1] += dtfm * f[3 * i + 1];
+    if (drift) {
+      x[3 * i] += dtv * v[3 * i];
+      x[3 * i + 1] += dtv * v[3 * i + 1];
+      // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
+      if (!std::isfinite(x[3 * i]) || !std::isfinite(x[3 * i + 1]))
+        error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
+                   atom->tag[i]);
+    }
+    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+    omega[3 * i + 2] += dtirotate * torque[3 * i + 2];
+  }
+}

@@ -1,0 +1,32 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_NVE_DISK_H
+#define LMP_FIX_NVE_DISK_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// fix ID group nve/disk
+// Velocity Verlet for disks in the plane: x, y, vx, vy and omega_z, with a disk's moment of
+// inertia m r^2 / 2; the same arithmetic as nve/sphere disc, whose trajectory with enforce2d
+// it gives bitwise, without the components a 2D packing never has (no enforce2d needed).
+class FixNVEDisk : public Fix {
+ public:
+  FixNVEDisk(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void reset_dt() override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+
+ private:
+  double dtv, dtf;
+  void kick(bool drift);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
