@@ -1,11 +1,13 @@
 """Where the time goes in a biaxial run and in a replay with recording.
 
     .venv/bin/python benchmarks/profile_runs.py --packing DIR [--checkpoints 5] [--duration 3]
+        [--strain-rate R]
     .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/profile_runs.py --packing DIR
 
 DIR is a prepared packing (granacoustics prepare). Two profiles: a biaxial
 compression of `checkpoints` checkpoints from it, and a replay of `duration` t_a
-of its first checkpoint recording every 0.005 t_a. For each: LAMMPS's own timing
+of its first checkpoint recording every 0.005 t_a; --strain-rate (default the
+packing's scene's) sets how many steps a checkpoint takes. For each: LAMMPS's own timing
 breakdown summed over every run the driver makes (Pair, Neigh, Comm, Output,
 Modify: our fixes and LAMMPS's, Other), the time outside LAMMPS's loop (Python,
 set-up, HDF5), and the Python functions that take the most of it (cProfile).
@@ -62,8 +64,10 @@ def main():
     parser.add_argument("--packing", type=Path, required=True)
     parser.add_argument("--checkpoints", type=int, default=5)
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
+    parser.add_argument("--strain-rate", type=float, help="1/t* (default: the packing's scene's)")
     args = parser.parse_args()
-    scene = load_scene(args.packing / "scene.toml")
+    faster = {"biaxial": {"strain_rate": args.strain_rate}} if args.strain_rate else None
+    scene = load_scene(args.packing / "scene.toml", overrides=faster)
     comm = MPI.COMM_WORLD
     tmp = Path(comm.bcast(tempfile.mkdtemp() if comm.Get_rank() == 0 else None))  # one run for all ranks
     try:

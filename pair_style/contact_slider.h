@@ -89,6 +89,19 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) h[c] = -(f[c] + share * v[c]) / k;
   }
 
+  // in the plane (D = 2) the tangent plane is the line along t = (-n_y, n_x): the turned
+  // spring is +-|h| t, what the projection and rescaling above give, without dividing
+  template <> inline void turn_into_plane<2>(double *h, const double *n, double k, double cap)
+  {
+    const double along = dot<2>(h, n);
+    if (std::fabs(along) * k <= FRAME_EPSILON * cap) return;
+    const double across = n[0] * h[1] - n[1] * h[0];    // h . t
+    const double length = std::sqrt(dot<2>(h, h));
+    const double signed_length = across > 0.0 ? length : across < 0.0 ? -length : 0.0;
+    h[0] = -signed_length * n[1];
+    h[1] = signed_length * n[0];
+  }
+
   // f = -k h - gamma v capped at `cap` (Eqs. 4-5). A contact without a spring whose
   // dashpot alone exceeds the cap carries no force (a new contact, as in LAMMPS); with
   // `reset` a capped contact slips by `rule` (without a spring, k = 0, the dashpot alone acts)
@@ -97,8 +110,10 @@ namespace ContactSlider {
                     double *f)
   {
     for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * v[c];
-    const double magnitude = std::sqrt(dot<D>(f, f));
-    if (magnitude <= cap) return;
+    // squares: most contacts stick, and need no root
+    const double squared = dot<D>(f, f);
+    if (squared <= cap * cap) return;
+    const double magnitude = std::sqrt(squared);
     bool spring = false;
     for (int c = 0; c < D; c++) spring = spring || h[c] != 0.0;
     if (!spring) {

@@ -15,6 +15,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include <cmath>
@@ -63,6 +64,32 @@ void FixNVEDisk::reset_dt()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
+  make_kicks();
+}
+
+/* ----------------------------------------------------------------------
+   masses and radii are read at each set-up and wherever LAMMPS reorders
+   the atoms (at its neighbour-list builds): a `set` of them between runs
+   needs a run with a set-up (`pre yes`, the default)
+------------------------------------------------------------------------- */
+
+void FixNVEDisk::make_kicks()
+{
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const double dtfrotate = dtf / INERTIA;
+  kicks.resize(2 * static_cast<size_t>(atom->nlocal));
+  for (int i = 0; i < atom->nlocal; i++) {
+    kicks[2 * i] = dtf / rmass[i];
+    kicks[2 * i + 1] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixNVEDisk::setup(int /*vflag*/)
+{
+  make_kicks();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -72,10 +99,14 @@ void FixNVEDisk::initial_integrate(int /*vflag*/)
   kick(true);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   after this step's forces: where the neighbour lists were built, atoms
+   were sorted or moved between ranks
+------------------------------------------------------------------------- */
 
 void FixNVEDisk::final_integrate()
 {
+  if (neighbor->ago == 0) make_kicks();
   kick(false);
 }
 
@@ -91,26 +122,29 @@ void FixNVEDisk::kick(bool drift)
   const double *f = atom->f[0];
   double *omega = atom->omega[0];
   const double *torque = atom->torque[0];
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
+  const double *k = kicks.data();
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
-  const double dtfrotate = dtf / INERTIA;
+  // group all: no test per atom, and a loop without branches the compiler can vectorise
+  const int every_atom = (igroup == 0);
 
+  bool finite = true;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / rmass[i];
+    if (!every_atom && !(mask[i] & groupbit)) continue;
+    const double dtfm = k[2 * i];
     v[3 * i] += dtfm * f[3 * i];
     v[3 * i + 1] += dtfm * f[3 * i + 1];
     if (drift) {
       x[3 * i] += dtv * v[3 * i];
       x[3 * i + 1] += dtv * v[3 * i + 1];
-      // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
-      if (!std::isfinite(x[3 * i]) || !std::isfinite(x[3 * i + 1]))
-        error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
-                   atom->tag[i]);
+      finite &= std::isfinite(x[3 * i]) & std::isfinite(x[3 * i + 1]);
     }
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    omega[3 * i + 2] += dtirotate * torque[3 * i + 2];
+    omega[3 * i + 2] += k[2 * i + 1] * torque[3 * i + 2];
   }
+  if (finite) return;
+  // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
+  for (int i = 0; i < nlocal; i++)
+    if ((mask[i] & groupbit) && !(std::isfinite(x[3 * i]) && std::isfinite(x[3 * i + 1])))
+      error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
+                 atom->tag[i]);
 }

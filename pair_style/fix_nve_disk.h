@@ -7,6 +7,8 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // fix ID group nve/disk
@@ -19,11 +21,16 @@ class FixNVEDisk : public Fix {
   int setmask() override;
   void init() override;
   void reset_dt() override;
+  void setup(int) override;
   void initial_integrate(int) override;
   void final_integrate() override;
 
  private:
   double dtv, dtf;
+  // per local atom: dtf / m and the same for the spin, (dtf / inertia) / (r^2 m), as
+  // nve/sphere computes them at every step; made again when atoms are reordered
+  std::vector<double> kicks;
+  void make_kicks();
   void kick(bool drift);
 };
 
