@@ -14,7 +14,6 @@
 #include "atom.h"
 #include "error.h"
 #include "memory.h"
-#include "peratom_restart.h"
 
 #include <cstring>
 
@@ -23,32 +22,11 @@ using namespace FixConst;
 
 /* ---------------------------------------------------------------------- */
 
-FixCarryForces::FixCarryForces(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), carried(nullptr)
+FixCarryForces::FixCarryForces(LAMMPS *lmp, int narg, char **arg) : FixPerAtomColumns<NVALUES>(lmp, narg, arg)
 {
   if (narg != 3) error->all(FLERR, "Fix carry/forces takes no arguments, got {}", narg - 3);
   if (!atom->torque_flag) error->all(FLERR, "Fix carry/forces requires atoms with torques (atom style sphere)");
-
-  peratom_flag = 1;
-  size_peratom_cols = NVALUES;
-  peratom_freq = 1;
-  restart_peratom = 1;
-  maxexchange = NVALUES;
-  create_attribute = 1;
-
-  FixCarryForces::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) FixCarryForces::set_arrays(i);
-}
-
-/* ---------------------------------------------------------------------- */
-
-FixCarryForces::~FixCarryForces()
-{
-  if (copymode) return;
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(carried);
+  keep_columns();
 }
 
 /* ----------------------------------------------------------------------
@@ -71,10 +49,10 @@ void FixCarryForces::setup(int /*vflag*/)
   double **torque = atom->torque;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || carried[i][6] == 0.0) continue;
+    if (!(mask[i] & groupbit) || columns[i][6] == 0.0) continue;
     for (int d = 0; d < 3; d++) {
-      f[i][d] = carried[i][d];
-      torque[i][d] = carried[i][3 + d];
+      f[i][d] = columns[i][d];
+      torque[i][d] = columns[i][3 + d];
     }
   }
 }
@@ -93,10 +71,10 @@ void FixCarryForces::post_run()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     for (int d = 0; d < 3; d++) {
-      carried[i][d] = f[i][d];
-      carried[i][3 + d] = torque[i][d];
+      columns[i][d] = f[i][d];
+      columns[i][3 + d] = torque[i][d];
     }
-    carried[i][6] = 1.0;
+    columns[i][6] = 1.0;
   }
 }
 
@@ -105,7 +83,7 @@ void FixCarryForces::post_run()
 int FixCarryForces::modify_param(int /*narg*/, char **arg)
 {
   if (strcmp(arg[0], "drop") != 0) return 0;
-  for (int i = 0; i < atom->nlocal; i++) carried[i][6] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) columns[i][6] = 0.0;
   return 1;
 }
 
@@ -117,84 +95,9 @@ bool FixCarryForces::carries()
 {
   const int *mask = atom->mask;
   int local = 0;
-  for (int i = 0; i < atom->nlocal && !local; i++) local = (mask[i] & groupbit) && carried[i][6] != 0.0;
+  for (int i = 0; i < atom->nlocal && !local; i++) local = (mask[i] & groupbit) && columns[i][6] != 0.0;
   // every rank takes the answer of all: a rank with no atoms knows nothing by itself
   int any = 0;
   MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_MAX, world);
   return any != 0;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixCarryForces::grow_arrays(int nmax)
-{
-  memory->grow(carried, nmax, NVALUES, "carry/forces:carried");
-  array_atom = carried;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixCarryForces::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int k = 0; k < NVALUES; k++) carried[j][k] = carried[i][k];
-}
-
-/* ----------------------------------------------------------------------
-   an atom with no last step keeps the forces its set-up computes
-------------------------------------------------------------------------- */
-
-void FixCarryForces::set_arrays(int i)
-{
-  for (int k = 0; k < NVALUES; k++) carried[i][k] = 0.0;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixCarryForces::pack_exchange(int i, double *buf)
-{
-  for (int k = 0; k < NVALUES; k++) buf[k] = carried[i][k];
-  return NVALUES;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixCarryForces::unpack_exchange(int nlocal, double *buf)
-{
-  for (int k = 0; k < NVALUES; k++) carried[nlocal][k] = buf[k];
-  return NVALUES;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixCarryForces::pack_restart(int i, double *buf)
-{
-  return pack_restart_record(this, i, buf);
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixCarryForces::unpack_restart(int nlocal, int nth)
-{
-  unpack_exchange(nlocal, peratom_restart_values(atom, nlocal, nth));
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixCarryForces::size_restart(int /*i*/)
-{
-  return NVALUES + 1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixCarryForces::maxsize_restart()
-{
-  return NVALUES + 1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-double FixCarryForces::memory_usage()
-{
-  return static_cast<double>(atom->nmax) * NVALUES * sizeof(double);
 }

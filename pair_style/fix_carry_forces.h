@@ -5,7 +5,7 @@
 #ifndef LMP_FIX_CARRY_FORCES_H
 #define LMP_FIX_CARRY_FORCES_H
 
-#include "fix.h"
+#include "fix_peratom_columns.h"
 
 namespace LAMMPS_NS {
 
@@ -18,31 +18,16 @@ namespace LAMMPS_NS {
 // Per-atom array of 7 columns: fx fy fz tx ty tz, and 1 where they are carried.
 // fix_modify ID drop: the next set-up keeps the forces it computes (after a change the last
 // step did not see: velocities scaled, another friction); the runs after it carry again.
-class FixCarryForces : public Fix {
+class FixCarryForces : public FixPerAtomColumns<7> {
  public:
   FixCarryForces(class LAMMPS *, int, char **);
-  ~FixCarryForces() override;
   int setmask() override;
   void setup(int) override;
   void post_run() override;
   int modify_param(int, char **) override;
   bool carries();
 
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
-
-  static constexpr int NVALUES = 7;
-
- private:
-  double **carried;
+  static constexpr int NVALUES = 7;    // the columns
 };
 
 }    // namespace LAMMPS_NS

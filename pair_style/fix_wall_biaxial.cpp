@@ -28,7 +28,6 @@
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
-#include "peratom_restart.h"
 #include "update.h"
 #include "variable.h"
 
@@ -49,7 +48,7 @@ static int side_index(const char *name)
 
 /* ---------------------------------------------------------------------- */
 
-FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), tangential(nullptr)
+FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) : FixPerAtomColumns<NWALL>(lmp, narg, arg)
 {
   if (domain->dimension != 2) error->all(FLERR, "Fix wall/biaxial requires a 2d simulation");
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
@@ -66,18 +65,8 @@ FixWallBiaxial::FixWallBiaxial(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
   size_vector = NOUTPUT * NWALL;
   global_freq = 1;
   extvector = 0;
-  peratom_flag = 1;    // the tangential springs, one column per wall
-  size_peratom_cols = NWALL;
-  peratom_freq = 1;
   restart_global = 1;
-  restart_peratom = 1;
-  maxexchange = NWALL;
-  create_attribute = 1;
-
-  FixWallBiaxial::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) FixWallBiaxial::set_arrays(i);
+  keep_columns();
 }
 
 /* ----------------------------------------------------------------------
@@ -161,16 +150,6 @@ int FixWallBiaxial::parse_wall(int iarg, int narg, char **arg)
   if (const char *problem = ContactSlider::slip_law_problem(w.slip, w.mu > 0.0 ? w.kt : 1.0))
     error->all(FLERR, "Fix wall/biaxial {}: {}", SIDE_NAMES[k], problem);
   return iarg;
-}
-
-/* ---------------------------------------------------------------------- */
-
-FixWallBiaxial::~FixWallBiaxial()
-{
-  if (copymode) return;
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(tangential);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -476,79 +455,4 @@ void FixWallBiaxial::restart(char *buf)
     w.total_force = list[3 + 3 * k];
   }
   last_step_force = true;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixWallBiaxial::grow_arrays(int nmax)
-{
-  memory->grow(tangential, nmax, NWALL, "wall/biaxial:tangential");
-  array_atom = tangential;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixWallBiaxial::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int k = 0; k < NWALL; k++) tangential[j][k] = tangential[i][k];
-}
-
-/* ----------------------------------------------------------------------
-   an atom created during a run has no wall springs yet
-------------------------------------------------------------------------- */
-
-void FixWallBiaxial::set_arrays(int i)
-{
-  for (int k = 0; k < NWALL; k++) tangential[i][k] = 0.0;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixWallBiaxial::pack_exchange(int i, double *buf)
-{
-  for (int k = 0; k < NWALL; k++) buf[k] = tangential[i][k];
-  return NWALL;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixWallBiaxial::unpack_exchange(int nlocal, double *buf)
-{
-  for (int k = 0; k < NWALL; k++) tangential[nlocal][k] = buf[k];
-  return NWALL;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixWallBiaxial::pack_restart(int i, double *buf)
-{
-  return pack_restart_record(this, i, buf);
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixWallBiaxial::unpack_restart(int nlocal, int nth)
-{
-  unpack_exchange(nlocal, peratom_restart_values(atom, nlocal, nth));
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixWallBiaxial::size_restart(int /*i*/)
-{
-  return NWALL + 1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixWallBiaxial::maxsize_restart()
-{
-  return NWALL + 1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-double FixWallBiaxial::memory_usage()
-{
-  return static_cast<double>(atom->nmax) * NWALL * sizeof(double);
 }

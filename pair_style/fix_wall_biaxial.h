@@ -6,7 +6,7 @@
 #define LMP_FIX_WALL_BIAXIAL_H
 
 #include "contact_slider.h"
-#include "fix.h"
+#include "fix_peratom_columns.h"
 
 #include <string>
 #include <vector>
@@ -26,10 +26,9 @@ namespace LAMMPS_NS {
 // Where a fix carry/forces carries the grains' forces, set-up keeps a pressure wall's last one.
 // fix_modify ID scale_velocity G: multiply the velocities of the pressure walls by
 // G (a replay at a strain rate G times slower scales every velocity by G).
-class FixWallBiaxial : public Fix {
+class FixWallBiaxial : public FixPerAtomColumns<4> {
  public:
   FixWallBiaxial(class LAMMPS *, int, char **);
-  ~FixWallBiaxial() override;
   int setmask() override;
   void init() override;
   void reset_dt() override;
@@ -42,16 +41,6 @@ class FixWallBiaxial : public Fix {
 
   void write_restart(FILE *) override;
   void restart(char *) override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
 
   static constexpr int NWALL = 4;
   static constexpr int NOUTPUT = 5;    // values per wall in the global vector
@@ -81,7 +70,7 @@ class FixWallBiaxial : public Fix {
   double dtv, dtf;
   class FixCarryForces *carry_forces = nullptr;    // a fix carry/forces, if one is defined
   bool last_step_force = false;                    // total_force is a step's (or a restart file's), not unset
-  double **tangential;                             // per atom, per wall: tangential spring displacement
+  double **&tangential = columns;                  // per atom, per wall: tangential spring displacement
 
   // per wall, the local grains within a neighbour skin of it (see near_lists_stale)
   std::vector<int> near[NWALL];
