@@ -38,6 +38,7 @@ PLUGIN_STYLES = (
     ("fix", "record/velocities"),
     ("fix", "record/scalars"),
     ("fix", "carry/forces"),
+    ("fix", "nve/disk"),
     ("pair", "gran/hooke/disk"),
 )
 
