@@ -273,6 +273,13 @@ def test_replays_and_states_in_stages_follow_the_uninterrupted_run(packing_256, 
 STOP_RADIATE = ("--stop-time", "1", "--radiate", "1")
 
 
+def test_a_maximum_strain_below_one_checkpoint_ends_at_the_first(scene, packing, tmp_path):
+    # the run stops at the first checkpoint at or beyond max_strain: its guard against a
+    # packing that does not deform counts the steps to that checkpoint, not to max_strain
+    catalog = biaxial(scene, packing[0], tmp_path / "short", max_strain=1e-7, quiet=True)
+    assert len(catalog.entries) == 1 and catalog.last["strain_yy"] >= scene.biaxial.checkpoint_strain
+
+
 def test_an_existing_run_is_not_overwritten(scene, packing, compression):
     with pytest.raises(ParameterError, match="holds a run; --resume"):
         biaxial(scene, packing[0], compression, quiet=True)

@@ -439,7 +439,9 @@ class BiaxialTest:
                 "contact.timestep_fraction"
             )
         steps = row["step"] - self.first_step
-        needed = (self.max_strain - self.start_strain) / (self.scene.biaxial.strain_rate * self.scene.law.timestep)
+        # it stops at the first checkpoint at or beyond max_strain: at least one checkpoint on
+        target = max(self.max_strain, self.start_strain + self.scene.biaxial.checkpoint_strain)
+        needed = (target - self.start_strain) / (self.scene.biaxial.strain_rate * self.scene.law.timestep)
         if steps > STEPS_ALLOWED * needed + 10 * self.variables["every"]:
             raise ParameterError(
                 f"biaxial.max_strain = {self.max_strain!r}: the strain is {row['strain_yy']:.3g} after {steps:.0f} "
