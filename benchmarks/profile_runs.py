@@ -28,6 +28,7 @@ from pathlib import Path
 from mpi4py import MPI
 
 from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
+from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import biaxial
 from granacoustics.runs.probes import Signal
@@ -66,8 +67,11 @@ def main():
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
     parser.add_argument("--strain-rate", type=float, help="1/t* (default: the packing's scene's)")
     args = parser.parse_args()
-    faster = {"biaxial": {"strain_rate": args.strain_rate}} if args.strain_rate else None
-    scene = load_scene(args.packing / "scene.toml", overrides=faster)
+    faster = {"biaxial": {"strain_rate": args.strain_rate}} if args.strain_rate is not None else None
+    try:
+        scene = load_scene(args.packing / "scene.toml", overrides=faster)
+    except (ParameterError, OSError) as err:
+        parser.error(str(err))
     comm = MPI.COMM_WORLD
     tmp = Path(comm.bcast(tempfile.mkdtemp() if comm.Get_rank() == 0 else None))  # one run for all ranks
     try:

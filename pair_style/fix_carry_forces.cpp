@@ -22,7 +22,7 @@ using namespace FixConst;
 
 /* ---------------------------------------------------------------------- */
 
-FixCarryForces::FixCarryForces(LAMMPS *lmp, int narg, char **arg) : FixPerAtomColumns<NVALUES>(lmp, narg, arg)
+FixCarryForces::FixCarryForces(LAMMPS *lmp, int narg, char **arg) : FixPerAtomColumns<CARRY_COLUMNS>(lmp, narg, arg)
 {
   if (narg != 3) error->all(FLERR, "Fix carry/forces takes no arguments, got {}", narg - 3);
   if (!atom->torque_flag) error->all(FLERR, "Fix carry/forces requires atoms with torques (atom style sphere)");
@@ -49,7 +49,7 @@ void FixCarryForces::setup(int /*vflag*/)
   double **torque = atom->torque;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || columns[i][6] == 0.0) continue;
+    if (!(mask[i] & groupbit) || columns[i][CARRIED] == 0.0) continue;
     for (int d = 0; d < 3; d++) {
       f[i][d] = columns[i][d];
       torque[i][d] = columns[i][3 + d];
@@ -74,7 +74,7 @@ void FixCarryForces::post_run()
       columns[i][d] = f[i][d];
       columns[i][3 + d] = torque[i][d];
     }
-    columns[i][6] = 1.0;
+    columns[i][CARRIED] = 1.0;
   }
 }
 
@@ -83,7 +83,7 @@ void FixCarryForces::post_run()
 int FixCarryForces::modify_param(int /*narg*/, char **arg)
 {
   if (strcmp(arg[0], "drop") != 0) return 0;
-  for (int i = 0; i < atom->nlocal; i++) columns[i][6] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) columns[i][CARRIED] = 0.0;
   return 1;
 }
 
@@ -95,7 +95,7 @@ bool FixCarryForces::carries()
 {
   const int *mask = atom->mask;
   int local = 0;
-  for (int i = 0; i < atom->nlocal && !local; i++) local = (mask[i] & groupbit) && columns[i][6] != 0.0;
+  for (int i = 0; i < atom->nlocal && !local; i++) local = (mask[i] & groupbit) && columns[i][CARRIED] != 0.0;
   // every rank takes the answer of all: a rank with no atoms knows nothing by itself
   int any = 0;
   MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_MAX, world);

@@ -18,7 +18,10 @@ namespace LAMMPS_NS {
 // Per-atom array of 7 columns: fx fy fz tx ty tz, and 1 where they are carried.
 // fix_modify ID drop: the next set-up keeps the forces it computes (after a change the last
 // step did not see: velocities scaled, another friction); the runs after it carry again.
-class FixCarryForces : public FixPerAtomColumns<7> {
+// the per-atom columns: fx fy fz tx ty tz, then CARRIED (1 where they are carried)
+constexpr int CARRY_COLUMNS = 7, CARRIED = 6;
+
+class FixCarryForces : public FixPerAtomColumns<CARRY_COLUMNS> {
  public:
   FixCarryForces(class LAMMPS *, int, char **);
   int setmask() override;
@@ -26,8 +29,6 @@ class FixCarryForces : public FixPerAtomColumns<7> {
   void post_run() override;
   int modify_param(int, char **) override;
   bool carries();
-
-  static constexpr int NVALUES = 7;    // the columns
 };
 
 }    // namespace LAMMPS_NS

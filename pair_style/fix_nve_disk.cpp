@@ -48,7 +48,8 @@ int FixNVEDisk::setmask()
 
 void FixNVEDisk::init()
 {
-  reset_dt();
+  // the kicks are made at set-up, once the atoms are in their order for the run
+  set_steps();
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
@@ -62,9 +63,16 @@ void FixNVEDisk::init()
 
 void FixNVEDisk::reset_dt()
 {
+  set_steps();
+  make_kicks();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixNVEDisk::set_steps()
+{
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
-  make_kicks();
 }
 
 /* ----------------------------------------------------------------------
@@ -125,26 +133,20 @@ void FixNVEDisk::kick(bool drift)
   const double *k = kicks.data();
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
-  // group all: no test per atom, and a loop without branches the compiler can vectorise
-  const int every_atom = (igroup == 0);
 
-  bool finite = true;
   for (int i = 0; i < nlocal; i++) {
-    if (!every_atom && !(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit)) continue;
     const double dtfm = k[2 * i];
     v[3 * i] += dtfm * f[3 * i];
     v[3 * i + 1] += dtfm * f[3 * i + 1];
     if (drift) {
       x[3 * i] += dtv * v[3 * i];
       x[3 * i + 1] += dtv * v[3 * i + 1];
-      finite &= std::isfinite(x[3 * i]) & std::isfinite(x[3 * i + 1]);
+      // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
+      if (!std::isfinite(x[3 * i]) || !std::isfinite(x[3 * i + 1]))
+        error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
+                   atom->tag[i]);
     }
     omega[3 * i + 2] += k[2 * i + 1] * torque[3 * i + 2];
   }
-  if (finite) return;
-  // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
-  for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && !(std::isfinite(x[3 * i]) && std::isfinite(x[3 * i + 1])))
-      error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
-                 atom->tag[i]);
 }

@@ -30,6 +30,7 @@ class FixNVEDisk : public Fix {
   // per local atom: dtf / m and the same for the spin, (dtf / inertia) / (r^2 m), as
   // nve/sphere computes them at every step; made again when atoms are reordered
   std::vector<double> kicks;
+  void set_steps();
   void make_kicks();
   void kick(bool drift);
 };

@@ -27,7 +27,7 @@ from .biaxial import SERIES, drop_last_step
 from .options import MAX_RUN_STEPS, ReplayOptions
 from .options import options_of as _options
 from .probes import Signal, pressure
-from .states import checkpoint_setup
+from .states import checkpoint_setup, override_friction
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
 # and at most this many bytes of them: at 16384 grains (32 frames) the writer thread
@@ -100,10 +100,7 @@ class Replay:
         self.run, self.signal, self.options = Path(run), signal, options
         self.entry, _, self.variables = checkpoint_setup(self.run, *options.start)
         self.scene = load_scene(self.run / "scene.toml")
-        # another friction than the checkpoint's: the last step's forces are not this law's
-        self.law_changed = options.mu is not None and options.mu != self.variables["mu"]
-        if options.mu is not None:
-            self.variables["mu"] = options.mu
+        self.law_changed = override_friction(self.variables, options.mu)
         self.t_a = self.scene.acoustic_time
         dt = self.variables["dt"]
         if options.record_interval * self.t_a < dt * (1.0 - 1e-9):

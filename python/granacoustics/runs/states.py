@@ -100,6 +100,15 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     return entry, restart, variables
 
 
+def override_friction(variables, mu):
+    """Set the grains' friction to `mu` in a checkpoint's set-up variables (None keeps the
+    checkpoint's); whether that changes it, so that the last step's forces are not this law's."""
+    changed = mu is not None and mu != variables["mu"]
+    if mu is not None:
+        variables["mu"] = mu
+    return changed
+
+
 def make_state(run, name, options=None, **fields):
     """Make a state from a checkpoint (or from another state) and enter it in the
     run's states.json; returns its entry. options: a StateOptions, or its fields as
@@ -118,9 +127,7 @@ def make_state(run, name, options=None, **fields):
             raise ParameterError(
                 f"{option} = {value!r} t_a: more steps than one run takes; at most {MAX_RUN_STEPS * dt / t_a:.6g} t_a"
             )
-    law_changed = options.mu is not None and options.mu != variables["mu"]
-    if options.mu is not None:
-        variables["mu"] = options.mu
+    law_changed = override_friction(variables, options.mu)
     with Session() as session:
         velocity = _slow_down(session, variables, options.gamma, law_changed)
         rate = options.gamma * load_scene(run / "scene.toml").biaxial.strain_rate
