@@ -74,7 +74,12 @@ target_compile_definitions(granacousticsplugin PRIVATE
   LAMMPS_SMALLBIG
   GRANACOUSTICS_LAMMPS_VERSION=${GRANACOUSTICS_LAMMPS_VERSION}
   GRANACOUSTICS_VERSION="${GRANACOUSTICS_VERSION}")
-target_compile_options(granacousticsplugin PRIVATE -Wall -Wextra)
+# none changes a result: sqrt need not set errno, floating-point operations may be computed
+# where they are not used (selects), so that the loops over contacts vectorise, and a*b + c
+# is never fused where the processor could (fused, the two disks of a contact would not
+# compute its force as exact opposites)
+target_compile_options(granacousticsplugin PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math
+  -ffp-contract=off)
 target_link_libraries(granacousticsplugin PRIVATE "${LAMMPS_PACKAGE_DIR}/liblammps.so.0" "${MPI_LIBRARY}")
 
 install(TARGETS granacousticsplugin LIBRARY DESTINATION granacoustics/lib)

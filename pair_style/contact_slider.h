@@ -81,48 +81,43 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) h[c] *= scale;
   }
 
-  // the spring of a contact sliding with the capped force f (LAMMPS's: with the dashpot;
-  // the paper's: alone)
-  template <int D> inline void slip(double *h, const double *f, const double *v, double k, double gamma, SlipRule rule)
-  {
-    const double share = rule == SlipRule::LAMMPS ? gamma : 0.0;
-    for (int c = 0; c < D; c++) h[c] = -(f[c] + share * v[c]) / k;
-  }
-
   // in the plane (D = 2) the tangent plane is the line along t = (-n_y, n_x): the turned
-  // spring is +-|h| t, what the projection and rescaling above give, without dividing
+  // spring is +-|h| t, what the projection and rescaling above give, without dividing;
+  // written as selects, so that a loop over contacts vectorises
   template <> inline void turn_into_plane<2>(double *h, const double *n, double k, double cap)
   {
     const double along = dot<2>(h, n);
-    if (std::fabs(along) * k <= FRAME_EPSILON * cap) return;
+    const bool turn = std::fabs(along) * k > FRAME_EPSILON * cap;
     const double across = n[0] * h[1] - n[1] * h[0];    // h . t
     const double length = std::sqrt(dot<2>(h, h));
     const double signed_length = across > 0.0 ? length : across < 0.0 ? -length : 0.0;
-    h[0] = -signed_length * n[1];
-    h[1] = signed_length * n[0];
+    h[0] = turn ? -signed_length * n[1] : h[0];
+    h[1] = turn ? signed_length * n[0] : h[1];
   }
 
   // f = -k h - gamma v capped at `cap` (Eqs. 4-5). A contact without a spring whose
   // dashpot alone exceeds the cap carries no force (a new contact, as in LAMMPS); with
-  // `reset` a capped contact slips by `rule` (without a spring, k = 0, the dashpot alone acts)
+  // `reset` a capped contact slips by `rule` (without a spring, k = 0, the dashpot alone
+  // acts). Selects, not branches: a loop over contacts vectorises
   template <int D>
   inline void force(double *h, const double *v, double k, double gamma, double cap, bool reset, SlipRule rule,
                     double *f)
   {
     for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * v[c];
-    // squares: most contacts stick, and need no root
     const double squared = dot<D>(f, f);
-    if (squared <= cap * cap) return;
-    const double magnitude = std::sqrt(squared);
+    const bool capped = squared > cap * cap;
     bool spring = false;
-    for (int c = 0; c < D; c++) spring = spring || h[c] != 0.0;
-    if (!spring) {
-      for (int c = 0; c < D; c++) f[c] = 0.0;
-      return;
-    }
-    const double scale = cap / magnitude;
+    for (int c = 0; c < D; c++) spring = spring | (h[c] != 0.0);
+    const double scale = capped ? (spring ? cap / std::sqrt(squared) : 0.0) : 1.0;
     for (int c = 0; c < D; c++) f[c] *= scale;
-    if (reset && k > 0.0) slip<D>(h, f, v, k, gamma, rule);
+    if (!(reset && k > 0.0)) return;
+    // the spring of a sliding contact: LAMMPS's keeps the dashpot's share, the paper's not
+    const double share = rule == SlipRule::LAMMPS ? gamma : 0.0;
+    const bool slips = capped && spring;
+    for (int c = 0; c < D; c++) {
+      const double slipped = -(f[c] + share * v[c]) / k;
+      h[c] = slips ? slipped : h[c];
+    }
   }
 
   // Eq. 13's rate of h at h itself (where the springs do not advance: set-up, single())
@@ -168,24 +163,32 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) rate[c] = (h[c] - start[c]) / dt;
   }
 
+  // the force of a contact from its spring h under a capping rule (LAMMPS's or the paper's),
+  // advancing h over dt when `advance` (after any turn into the tangent plane)
+  template <int D>
+  inline void capped_spring_force(double *h, const double *v, double k, double gamma, double cap, double dt,
+                                  bool advance, bool reset, SlipRule rule, double *f)
+  {
+    for (int c = 0; c < D; c++) h[c] = advance ? h[c] + v[c] * dt : h[c];
+    force<D>(h, v, k, gamma, cap, reset, rule, f);
+  }
+
   // the force of a contact from its spring h under `law`, advancing h over dt when
   // `advance` (after any turn into the tangent plane); a capping rule slips when `reset`
   template <int D>
   inline void spring_force(double *h, const double *v, double k, double gamma, double cap, double dt, bool advance,
                            bool reset, const SlipLaw &law, double *f)
   {
-    if (law.rule == SlipRule::ACTIVATION) {
-      double rate[D];
-      if (advance)
-        activation_step<D>(h, v, cap / k, law.time, dt, rate);
-      else
-        activation_rate<D>(h, v, cap / k, law.time, rate);
-      for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * rate[c];
+    if (law.rule != SlipRule::ACTIVATION) {
+      capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, reset, law.rule, f);
       return;
     }
+    double rate[D];
     if (advance)
-      for (int c = 0; c < D; c++) h[c] += v[c] * dt;
-    force<D>(h, v, k, gamma, cap, reset, law.rule, f);
+      activation_step<D>(h, v, cap / k, law.time, dt, rate);
+    else
+      activation_rate<D>(h, v, cap / k, law.time, rate);
+    for (int c = 0; c < D; c++) f[c] = -k * h[c] - gamma * rate[c];
   }
 
 }    // namespace ContactSlider

@@ -17,6 +17,7 @@
 #include "force.h"
 #include "neighbor.h"
 #include "update.h"
+#include "vector_clones.h"
 
 #include <cmath>
 
@@ -104,7 +105,7 @@ void FixNVEDisk::setup(int /*vflag*/)
 
 void FixNVEDisk::initial_integrate(int /*vflag*/)
 {
-  kick(true);
+  kick<true>();
 }
 
 /* ----------------------------------------------------------------------
@@ -115,38 +116,67 @@ void FixNVEDisk::initial_integrate(int /*vflag*/)
 void FixNVEDisk::final_integrate()
 {
   if (neighbor->ago == 0) make_kicks();
-  kick(false);
+  kick<false>();
 }
 
 /* ----------------------------------------------------------------------
-   half a kick of v and omega_z, then (drift) a whole step of x; LAMMPS's
-   arrays are contiguous, 3 values per atom
+   half a kick of v and omega_z, then (DRIFT) a whole step of x, of the atoms
+   of the group (ALL: of every atom, a loop without branches that vectorises);
+   LAMMPS's arrays are contiguous, 3 values per atom. Returns whether every
+   position moved is finite
 ------------------------------------------------------------------------- */
 
-void FixNVEDisk::kick(bool drift)
-{
-  double *x = atom->x[0];
-  double *v = atom->v[0];
-  const double *f = atom->f[0];
-  double *omega = atom->omega[0];
-  const double *torque = atom->torque[0];
-  const double *k = kicks.data();
-  const int *mask = atom->mask;
-  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+namespace {
+struct DiskArrays {
+  double *x, *v, *omega;
+  const double *f, *torque, *kicks;
+  const int *mask;
+};
 
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = k[2 * i];
-    v[3 * i] += dtfm * f[3 * i];
-    v[3 * i + 1] += dtfm * f[3 * i + 1];
-    if (drift) {
-      x[3 * i] += dtv * v[3 * i];
-      x[3 * i + 1] += dtv * v[3 * i + 1];
-      // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
-      if (!std::isfinite(x[3 * i]) || !std::isfinite(x[3 * i + 1]))
-        error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
-                   atom->tag[i]);
+template <bool DRIFT, bool ALL>
+inline __attribute__((always_inline)) bool advance(const DiskArrays &a, int n, int groupbit, double dtv)
+{
+  int nonfinite = 0;
+  for (int i = 0; i < n; i++) {
+    if (!ALL && !(a.mask[i] & groupbit)) continue;
+    a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
+    a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
+    a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
+    if (DRIFT) {
+      a.x[3 * i] += dtv * a.v[3 * i];
+      a.x[3 * i + 1] += dtv * a.v[3 * i + 1];
+      // an integer reduction, which vectorises (a bool one does not)
+      nonfinite |= (std::isfinite(a.x[3 * i]) ? 0 : 1) | (std::isfinite(a.x[3 * i + 1]) ? 0 : 1);
     }
-    omega[3 * i + 2] += k[2 * i + 1] * torque[3 * i + 2];
   }
+  return nonfinite == 0;
+}
+
+GRANACOUSTICS_VECTOR_CLONES bool kick_and_drift_all(const DiskArrays &a, int n, double dtv)
+{
+  return advance<true, true>(a, n, 0, dtv);
+}
+
+GRANACOUSTICS_VECTOR_CLONES bool kick_all(const DiskArrays &a, int n)
+{
+  return advance<false, true>(a, n, 0, 0.0);
+}
+}    // namespace
+
+template <bool DRIFT> void FixNVEDisk::kick()
+{
+  const DiskArrays a{atom->x[0], atom->v[0], atom->omega[0], atom->f[0], atom->torque[0], kicks.data(), atom->mask};
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const bool all = igroup == 0;
+  bool finite;
+  if (DRIFT)
+    finite = all ? kick_and_drift_all(a, nlocal, dtv) : advance<true, false>(a, nlocal, groupbit, dtv);
+  else
+    finite = all ? kick_all(a, nlocal) : advance<false, false>(a, nlocal, groupbit, 0.0);
+  if (finite) return;
+  // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
+  for (int i = 0; i < nlocal; i++)
+    if ((a.mask[i] & groupbit) && !(std::isfinite(a.x[3 * i]) && std::isfinite(a.x[3 * i + 1])))
+      error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
+                 atom->tag[i]);
 }

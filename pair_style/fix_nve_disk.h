@@ -32,7 +32,7 @@ class FixNVEDisk : public Fix {
   std::vector<double> kicks;
   void set_steps();
   void make_kicks();
-  void kick(bool drift);
+  template <bool DRIFT> void kick();
 };
 
 }    // namespace LAMMPS_NS

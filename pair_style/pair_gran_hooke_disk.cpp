@@ -12,13 +12,15 @@
    it keeps the dashpot's share (`slip lammps`, the default; `slip paper`
    resets it to -F_t/kt, the paper's rule; `slip activation` with `slip_time
    TAU` relaxes it instead, Eq. 13); a new contact whose dashpot alone exceeds
-   the cap carries no tangential force; at set-up the springs do not
-   advance; the torque arm is the distance to the middle of the overlap.
+   the cap carries no tangential force; at set-up the springs neither
+   advance nor slip (a set-up changes no state, however often it is
+   repeated); the torque arm is the distance to the middle of the overlap.
 
    Why its own style: pair granular evaluates a general 3D model through
    sub-model objects and a neighbour-history fix; this loop does the 2D law
    alone, on springs laid out in the order of the neighbour list, which it
-   streams through. Each disk keeps its own copy of its contacts' springs
+   streams through, in batches of touching contacts whose law is one
+   vectorised loop (also compiled for AVX2 and AVX-512: vector_clones.h). Each disk keeps its own copy of its contacts' springs
    (fix DISK_HISTORY) for moves between ranks and restart files; the copies
    are brought up to date only when something reads or moves them (the
    first per-disk call of the fix, single()), not at every step: writing
@@ -44,6 +46,7 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
+#include "vector_clones.h"
 
 #include <cmath>
 #include <cstring>
@@ -83,11 +86,13 @@ inline Contact contact(double dx, double dy, double r, double radi, double radj,
 }
 
 // the tangential force of one contact from its spring h (Eqs. 4-5, or 13); advances and
-// turns the spring when `advance`, and lets it slip at the cap when `reset`
+// turns the spring when `advance`, and lets it slip at the cap when `reset`. ACTIVATION:
+// whether `slip` is Eq. 13's rule, so that the capping rules compile without it
 struct Tangential {
   double fx, fy;
 };
 
+template <bool ACTIVATION>
 inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap, double kt,
                                    double gammat, double dt, bool advance, bool reset,
                                    const ContactSlider::SlipLaw &slip)
@@ -95,10 +100,63 @@ inline Tangential tangential_force(double *h, double nx, double ny, double vtx, 
   const double n[2] = {nx, ny}, v[2] = {vtx, vty};
   if (advance) ContactSlider::turn_into_plane<2>(h, n, kt, cap);
   double f[2];
-  ContactSlider::spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip, f);
+  if (ACTIVATION)
+    ContactSlider::spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip, f);
+  else
+    ContactSlider::capped_spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip.rule, f);
   return {f[0], f[1]};
 }
+
 }    // namespace
+
+namespace LAMMPS_NS {
+// the touching contacts of a stretch of the list, gathered into arrays so that their law
+// runs as one loop over them, which the compiler vectorises; the forces are added to the
+// disks after it. The open pairs of the list (within the skin) cost only their distance
+constexpr int BATCH = 64;
+struct ContactBatch {
+  int size = 0;
+  int i[BATCH], j[BATCH], entry[BATCH];    // the disks and the spring's entry in the list
+  // gathered: the separation, the radii, the relative velocity and the spins, the spring
+  double dx[BATCH], dy[BATCH], rsq[BATCH], radi[BATCH], radj[BATCH];
+  double vrx[BATCH], vry[BATCH], wi[BATCH], wj[BATCH], hx[BATCH], hy[BATCH];
+  // computed: the force on i and the torques on i and on j
+  double fx[BATCH], fy[BATCH], tzi[BATCH], tzj[BATCH];
+};
+
+struct ContactLaw {
+  double kn, gamman, kt, gammat, mu, dt;
+  ContactSlider::SlipLaw slip;
+};
+}    // namespace LAMMPS_NS
+
+// ADVANCE: whether the springs advance and slip (not at set-up); a constant, so that the
+// loop vectorises
+template <bool ACTIVATION, bool ADVANCE>
+static inline __attribute__((always_inline)) void evaluate(ContactBatch &b, const ContactLaw &law)
+{
+  for (int c = 0; c < b.size; c++) {
+    const Contact k = contact(b.dx[c], b.dy[c], std::sqrt(b.rsq[c]), b.radi[c], b.radj[c], b.vrx[c], b.vry[c], b.wi[c],
+                              b.wj[c], law.kn, law.gamman);
+    double h[2] = {b.hx[c], b.hy[c]};
+    const Tangential fs = tangential_force<ACTIVATION>(h, k.nx, k.ny, k.vtx, k.vty, law.mu * std::fabs(k.fn), law.kt,
+                                                       law.gammat, law.dt, ADVANCE, ADVANCE, law.slip);
+    b.hx[c] = h[0];
+    b.hy[c] = h[1];
+    b.fx[c] = k.fn * k.nx + fs.fx;
+    b.fy[c] = k.fn * k.ny + fs.fy;
+    // both disks turn the same way: the force on j is opposite, and so is its arm
+    const double tz = k.ny * fs.fx - k.nx * fs.fy;
+    b.tzi[c] = (b.radi[c] - 0.5 * k.delta) * tz;
+    b.tzj[c] = (b.radj[c] - 0.5 * k.delta) * tz;
+  }
+}
+
+// a step of a capping rule: what almost every step runs
+GRANACOUSTICS_VECTOR_CLONES static void evaluate_capped_step(ContactBatch &b, const ContactLaw &law)
+{
+  evaluate<false, true>(b, law);
+}
 
 /* ---------------------------------------------------------------------- */
 
@@ -404,19 +462,15 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
   // LAMMPS's per-atom arrays are contiguous, 3 values per atom: one load per value
   const double *x = atom->x[0];
   const double *v = atom->v[0];
-  double *f = atom->f[0];
   const double *omega = atom->omega[0];
-  double *torque = atom->torque[0];
   const double *radius = atom->radius;
-  const int nlocal = atom->nlocal;
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const double dt = update->dt;
-  // set-up recomputes forces without advancing the springs, as LAMMPS's granular styles
-  const bool advance = update->setupflag == 0;
+  const ContactLaw law{kn, gamman, kt, gammat, mu, update->dt, slip};
 
+  ContactBatch batch;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const double xi = x[3 * i], yi = x[3 * i + 1];
@@ -425,47 +479,74 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double *hi = &springs[2 * offset[i]];
-    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      double *h = &hi[2 * jj];
-
       const double dx = xi - x[3 * j];
       const double dy = yi - x[3 * j + 1];
       const double rsq = dx * dx + dy * dy;
       const double radj = radius[j];
       const double radsum = radi + radj;
       if (rsq >= radsum * radsum) {
-        // an open contact forgets its spring (most pairs of the list are open: read, write rarely)
+        // an open pair forgets its spring (read, write rarely)
+        double *h = &hi[2 * jj];
         if (h[0] != 0.0 || h[1] != 0.0) h[0] = h[1] = 0.0;
         continue;
       }
-
-      const Contact c = contact(dx, dy, std::sqrt(rsq), radi, radj, vxi - v[3 * j], vyi - v[3 * j + 1], wi,
-                                omega[3 * j + 2], kn, gamman);
-      const Tangential fs =
-          tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, dt, advance, true, slip);
-
-      const double fx = c.fn * c.nx + fs.fx;
-      const double fy = c.fn * c.ny + fs.fy;
-      // both disks turn the same way: the force on j is opposite, and so is its arm
-      const double tz = c.ny * fs.fx - c.nx * fs.fy;
-      fxi += fx;
-      fyi += fy;
-      tzi += (radi - 0.5 * c.delta) * tz;
-      if (j < nlocal) {
-        f[3 * j] -= fx;
-        f[3 * j + 1] -= fy;
-        torque[3 * j + 2] += (radj - 0.5 * c.delta) * tz;
-      }
-      if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, dx, dy, 0.0);
+      const int c = batch.size++;
+      batch.i[c] = i;
+      batch.j[c] = j;
+      batch.entry[c] = offset[i] + jj;
+      batch.dx[c] = dx;
+      batch.dy[c] = dy;
+      batch.rsq[c] = rsq;
+      batch.radi[c] = radi;
+      batch.radj[c] = radj;
+      batch.vrx[c] = vxi - v[3 * j];
+      batch.vry[c] = vyi - v[3 * j + 1];
+      batch.wi[c] = wi;
+      batch.wj[c] = omega[3 * j + 2];
+      batch.hx[c] = hi[2 * jj];
+      batch.hy[c] = hi[2 * jj + 1];
+      if (batch.size == BATCH) apply_batch(batch, law);
     }
-    f[3 * i] += fxi;
-    f[3 * i + 1] += fyi;
-    torque[3 * i + 2] += tzi;
   }
+  apply_batch(batch, law);
   pending = true;
+}
+
+/* ----------------------------------------------------------------------
+   the law of a batch of contacts, then their forces and torques on both
+   disks (on j if it is owned: newton pair off) and their springs back
+------------------------------------------------------------------------- */
+
+void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
+{
+  // set-up recomputes forces without advancing or slipping the springs, as LAMMPS's granular styles
+  const bool advance = update->setupflag == 0;
+  if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION)
+    advance ? evaluate<true, true>(batch, law) : evaluate<true, false>(batch, law);
+  else
+    advance ? evaluate_capped_step(batch, law) : evaluate<false, false>(batch, law);
+  double *f = atom->f[0];
+  double *torque = atom->torque[0];
+  const int nlocal = atom->nlocal;
+  for (int c = 0; c < batch.size; c++) {
+    const int i = batch.i[c], j = batch.j[c];
+    const double fx = batch.fx[c], fy = batch.fy[c];
+    f[3 * i] += fx;
+    f[3 * i + 1] += fy;
+    torque[3 * i + 2] += batch.tzi[c];
+    if (j < nlocal) {
+      f[3 * j] -= fx;
+      f[3 * j + 1] -= fy;
+      torque[3 * j + 2] += batch.tzj[c];
+    }
+    springs[2 * batch.entry[c]] = batch.hx[c];
+    springs[2 * batch.entry[c] + 1] = batch.hy[c];
+    if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, batch.dx[c], batch.dy[c], 0.0);
+  }
+  batch.size = 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -492,7 +573,7 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   const double *stored = history->springs.find(i, atom->tag[j]);
   double h[2] = {stored ? stored[0] : 0.0, stored ? stored[1] : 0.0};
   const Tangential fs =
-      tangential_force(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip);
+      tangential_force<true>(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip);
 
   fforce = c.fn / r;
   svector[0] = fs.fx;

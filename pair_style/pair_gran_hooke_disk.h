@@ -12,6 +12,9 @@
 
 namespace LAMMPS_NS {
 
+struct ContactBatch;
+struct ContactLaw;
+
 // pair_style gran/hooke/disk kn KN gamman GN kt KT gammat GT mu MU
 // pair_coeff * *
 // The paper's contact law (Eqs. 3-5) for disks in a 2D simulation: Hooke
@@ -67,6 +70,7 @@ class PairGranHookeDisk : public Pair {
   void list_partners(std::vector<int> &count);
   void carry_springs(const std::vector<int> &count);
   void too_many_neighbours(int);
+  void apply_batch(ContactBatch &, const ContactLaw &);
 };
 
 }    // namespace LAMMPS_NS

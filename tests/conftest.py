@@ -31,6 +31,28 @@ def run_lmp(deck, ranks=1, cwd=None, variables=None, check=True):
     return run
 
 
+def build_plugin(directory, *definitions):
+    """The plugin built from pair_style/ into `directory` with extra CMake definitions
+    (-DNAME=VALUE); the path of its library."""
+    from granacoustics.engine.plugin import plugin_path
+
+    cmake = [
+        str(BIN / "cmake"),
+        "-S",
+        str(HERE.parent / "pair_style"),
+        "-B",
+        str(directory),
+        "-G",
+        "Ninja",
+        f"-DCMAKE_MAKE_PROGRAM={BIN / 'ninja'}",
+        f"-DPython_EXECUTABLE={sys.executable}",
+        *definitions,
+    ]
+    subprocess.run(cmake, check=True, capture_output=True)
+    subprocess.run([str(BIN / "cmake"), "--build", str(directory)], check=True, capture_output=True)
+    return Path(directory) / plugin_path().name
+
+
 def run_on_ranks(script, ranks, *arguments):
     """Run tests/<script> under the mpich wheel's mpiexec; its last line of output, as JSON."""
     mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable))

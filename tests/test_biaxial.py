@@ -251,11 +251,15 @@ def test_replays_and_states_in_stages_follow_the_uninterrupted_run(packing_256, 
     # from a checkpoint to the next, the run goes as the replay, bitwise
     replay, run_velocities = replayed(2, 3, "next.h5")
     assert np.array_equal(replay, run_velocities)
-    # across the run's checkpoints, where it sorts and splits its grains again: rounding,
-    # grown over 1900 steps (3e-15 seen on 1 rank, 7e-10 on 2); set up with forces from
+    # across the run's checkpoints, where it sorts and splits its grains again: on one rank
+    # bitwise (the sort is a function of the positions); on two, rounding grown over 1900 steps
+    # where the ranks' shares of the contacts change (1.7e-9 seen); set up with forces from
     # full-step velocities, as LAMMPS does without fix carry/forces, the two part by 1e-6
     replay, run_velocities = replayed(0, 5, "across.h5")
-    assert np.abs(replay - run_velocities).max() <= 1e-8 * np.abs(run_velocities).max()
+    if ranks == 1:
+        assert np.array_equal(replay, run_velocities)
+    else:
+        assert np.abs(replay - run_velocities).max() <= 1e-8 * np.abs(run_velocities).max()
 
     def state(name, *options):
         command = on_ranks(ranks, "state", "--run", run, "--name", name, *options)

@@ -19,9 +19,12 @@ import numpy as np
 import pytest
 
 from granacoustics.engine.disks import sample
+from granacoustics.engine.plugin import plugin_path
 from granacoustics.engine.session import Session
 from granacoustics.errors import LammpsError
 from granacoustics.runs import verify
+
+from conftest import build_plugin
 
 LMP = Path(sys.executable).parent / "lmp"
 MU = 0.5
@@ -196,6 +199,64 @@ def test_two_ranks_move_the_same_disks_as_one(start, tmp_path, rule):
         # the rule is at work: the disks move otherwise than under LAMMPS's
         lammps, _ = squeezed(start, tmp_path, DISK, "lammps", steps=600)
         assert np.abs(lammps[:, 3] - one[:, 3]).max() > 1e-6 * np.abs(one[:, 3]).max()
+
+
+ROLLING = "fix rolling all rolling/resistance kn 1000 gamman 5 k 250 gamma 1 mu 0.05 slip paper\n"
+
+
+@pytest.mark.parametrize("rolling", [False, True], ids=["pair", "pair+rolling"])
+def test_a_set_up_changes_no_spring_however_often_repeated(start, tmp_path, rolling):
+    """A set-up computes forces without advancing a spring or letting it slip (as LAMMPS's
+    granular styles): after the squeeze, with contacts at the cap, one `run 0` or ten before
+    the last 100 steps give the same motion bitwise. Under the paper's rule a slip at set-up
+    would move the spring (to -F_t / kt, not the -(F_t + gammat v_t) / kt a step left it)."""
+    pair = DISK.replace("\n", " slip paper\n", 1) + "\n" + (ROLLING if rolling else "")
+
+    def squeeze(name, set_ups):
+        stepping = STEPPING + COUNTS.format(mu=MU) + "run 500\n" + "run 0\n" * set_ups
+        return run_deck(tmp_path, LOAD.replace("{data}", str(start)) + pair + stepping + FINISH.format(steps=100), name)
+
+    once, thermo = squeeze("once", 1)
+    often, _ = squeeze("often", 10)
+    assert thermo[2] > 0  # contacts at the cap
+    assert np.array_equal(once, often)
+
+
+# the squeeze in a fresh process with a given plugin library (LAMMPS keeps loaded plugins
+# process-wide); saves x, v, omega, f and torque by atom ID
+WITH_PLUGIN = """
+import os, sys
+import numpy as np
+from granacoustics.engine.session import Session
+os.environ["LAMMPS_PLUGIN_PATH"] = ""  # importing lammps put the installed plugin there
+with Session(plugin=False) as session:
+    session.command("plugin", "load", sys.argv[1])
+    session.command("include", sys.argv[2])
+    np.save(sys.argv[3], np.hstack([session.gather(name, 3) for name in ("x", "v", "omega", "f", "torque")]))
+"""
+
+
+@pytest.fixture(scope="module")
+def baseline_plugin(tmp_path_factory):
+    """The plugin built without the clones of its loops for wider vectors (x86-64 baseline alone)."""
+    return build_plugin(tmp_path_factory.mktemp("baseline"), "-DCMAKE_CXX_FLAGS=-DGRANACOUSTICS_VECTOR_CLONES=")
+
+
+@pytest.mark.parametrize("rule", SLIP_RULES)
+def test_the_vectorised_loops_move_the_disks_as_the_baseline_build_bitwise(start, tmp_path, baseline_plugin, rule):
+    """The installed plugin runs the clone for the widest vectors this processor has (AVX-512
+    on the machines we test on; on one with none, this compares the baseline with itself)."""
+    deck = tmp_path / "in.squeeze"
+    pair = DISK.replace("\n", SLIP_RULES[rule] + "\n", 1)
+    deck.write_text(LOAD.replace("{data}", str(start)) + pair + STEPPING + "run 600\n")
+    moved = {}
+    for name, library in (("installed", plugin_path()), ("baseline", baseline_plugin)):
+        out = tmp_path / f"{name}.npy"
+        command = [sys.executable, "-c", WITH_PLUGIN, str(library), str(deck), str(out)]
+        subprocess.run(command, cwd=tmp_path, check=True, capture_output=True, timeout=300)
+        moved[name] = np.load(out)
+    assert np.abs(moved["installed"]).max() > 0.0
+    assert np.array_equal(moved["installed"], moved["baseline"])
 
 
 @pytest.mark.parametrize(

@@ -8,9 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granacoustics.engine.plugin import plugin_path
 from granacoustics.engine.session import Session
 from granacoustics.errors import LammpsError
+
+from conftest import build_plugin
 
 ROOT = Path(__file__).parent.parent
 VENV_BIN = Path(sys.executable).parent
@@ -58,22 +59,7 @@ def test_session_loads_the_plugin():
 @pytest.fixture(scope="module")
 def foreign_plugin(tmp_path_factory):
     """The plugin built for another LAMMPS version (20240207)."""
-    build = tmp_path_factory.mktemp("foreign")
-    cmake = [
-        str(VENV_BIN / "cmake"),
-        "-S",
-        str(ROOT / "pair_style"),
-        "-B",
-        str(build),
-        "-G",
-        "Ninja",
-        f"-DCMAKE_MAKE_PROGRAM={VENV_BIN / 'ninja'}",
-        f"-DPython_EXECUTABLE={sys.executable}",
-        "-DGRANACOUSTICS_EXPECT_LAMMPS_VERSION=20240207",
-    ]
-    subprocess.run(cmake, check=True, capture_output=True)
-    subprocess.run([str(VENV_BIN / "cmake"), "--build", str(build)], check=True, capture_output=True)
-    return build / plugin_path().name
+    return build_plugin(tmp_path_factory.mktemp("foreign"), "-DGRANACOUSTICS_EXPECT_LAMMPS_VERSION=20240207")
 
 
 REFUSAL = """
