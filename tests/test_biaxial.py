@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from granacoustics.engine.decks import deck_path
+from granacoustics.engine.profiling import lammps_timing
 from granacoustics.engine.session import Session
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
@@ -157,6 +158,28 @@ def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):
     ):
         assert deck[:, column] == pytest.approx(python[name], rel=1e-9, abs=1e-15), name
     assert len(list(out.glob("ckpt_*.restart"))) == len(Catalog(compression).entries)
+
+
+def test_no_contact_is_missed_whatever_the_skin(scene, packing, tmp_path, monkeypatch):
+    """The compression with a skin so thin that the lists are built at almost every step goes
+    as with every pair within a grain diameter in the list, to rounding (7e-9 seen, the two
+    summing the forces in other orders): a contact missed, or a spring lost at a build, would
+    part them by far more."""
+    runs_biaxial = sys.modules["granacoustics.runs.biaxial"]  # the module: runs.biaxial is the function
+    last = {}
+    for name, skin in (("thin", 1e-5), ("wide", 1.0)):
+        monkeypatch.setattr(runs_biaxial, "NEIGHBOR_SKIN", skin)
+        with lammps_timing(tmp_path / f"{name}.log") as log:
+            biaxial(scene, packing[0], tmp_path / name, mode="compression", quiet=True)
+        builds = sum(int(line.split("=")[1]) for line in log.read_text().splitlines() if "list builds" in line)
+        entries = Catalog(tmp_path / name).entries
+        with Session() as session:
+            session.command("read_restart", tmp_path / name / entries[-1]["file"])
+            last[name] = (builds, len(entries), session.gather("v", 3)[:, :2])
+    (thin_builds, thin_count, thin_v), (wide_builds, wide_count, wide_v) = last["thin"], last["wide"]
+    assert thin_builds > 10 * thin_count and wide_builds <= wide_count
+    assert thin_count == wide_count
+    assert np.abs(thin_v - wide_v).max() <= 1e-7 * np.abs(wide_v).max()
 
 
 def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):

@@ -75,6 +75,12 @@ def record_steps(scene):
     return max(1, round(checkpoint_time / scene.biaxial.samples_per_checkpoint / scene.law.timestep))
 
 
+# neighbour skin in mean grain diameters: a loaded packing's grains barely move, so a thin
+# skin (fewer open pairs in the list) costs few list builds; LAMMPS checks the displacements
+# at every step, so no contact is missed whatever the skin (benchmarks/neighbor_skin.py)
+NEIGHBOR_SKIN = 0.1
+
+
 def setup_variables(scene, packing, walls, mode):
     """The variables of biaxial_setup.lmp for a scene, a packing file and its walls."""
     law = scene.law
@@ -83,7 +89,7 @@ def setup_variables(scene, packing, walls, mode):
         deckdir=deck_path("contact.lmp").parent,
         packing=Path(packing),
         dt=law.timestep,
-        skin=0.3 * float(scene.diameters.mean()),
+        skin=NEIGHBOR_SKIN * float(scene.diameters.mean()),
         # a bin's diagonal, sqrt(2) x this, below the closest two disk centres can be
         sort_bin=0.35 * float(scene.diameters.min()),
         every=record_steps(scene),

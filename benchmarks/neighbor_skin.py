@@ -1,0 +1,100 @@
+"""What the neighbour skin costs a loaded packing: the biaxial scene's step, and its list builds.
+
+    .venv/bin/python benchmarks/neighbor_skin.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
+        [--steps 3000] [--strain-rate R] [--repeats 3]
+
+DIR is a prepared packing (granacoustics prepare). For each skin (in mean grain
+diameters) the biaxial compression is set up from the packing as `granacoustics
+biaxial` sets it up and run for --steps steps at --strain-rate (default the
+packing's scene's), skins alternating in each round so that the machine's drift
+falls on all alike. Printed: each skin's median loop time per atom-step (LAMMPS's
+Pair and Modify sections beside it), the list builds in the window, and the
+builds a run to 1 % strain takes (the fastest grains, at the driven wall, move by
+strain x height; a build when one moved skin / 2): a smaller skin has fewer open
+pairs in the list to look at every step, and more builds. LAMMPS checks the
+displacements at every step (neigh_modify every 1 check yes), so no skin misses a
+contact (tests/test_biaxial.py).
+"""
+
+import argparse
+import json
+import statistics
+import tempfile
+from pathlib import Path
+
+from granacoustics.engine.decks import deck_path
+from granacoustics.engine.profiling import lammps_timing, timing_breakdown
+from granacoustics.engine.session import Session
+from granacoustics.errors import ParameterError
+from granacoustics.model.scene import load_scene
+from granacoustics.runs.biaxial import setup_variables
+
+
+def one_window(packing, scene, skin, steps, log):
+    """(LAMMPS timing totals, list builds) of `steps` steps of the compression set up with `skin`."""
+    summary = json.loads((packing / "packing.json").read_text())
+    variables = setup_variables(scene, packing / "packing.restart", summary["walls"], "compression")
+    variables["skin"] = skin * float(scene.diameters.mean())
+    with lammps_timing(log):
+        with Session() as session:
+            session.include(deck_path("biaxial_setup.lmp"), **variables)
+            session.run(0)
+            session.run(steps, pre=False)
+    return timing_breakdown(log), list_builds(log)
+
+
+def list_builds(log):
+    """Neighbour list builds of the last run in a LAMMPS log."""
+    counts = [int(line.split("=")[1]) for line in Path(log).read_text().splitlines() if "Neighbor list builds" in line]
+    return counts[-1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--packing", type=Path, required=True)
+    parser.add_argument("--skins", default="0.05,0.1,0.2,0.3", help="mean grain diameters, comma-separated")
+    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--strain-rate", type=float, default=None, help="per t* (default the scene's)")
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    try:
+        skins = [float(s) for s in args.skins.split(",")]
+    except ValueError:
+        raise SystemExit(f"--skins must be numbers separated by commas, got {args.skins!r}") from None
+    if not all(s > 0.0 for s in skins):
+        raise SystemExit(f"--skins must be > 0, got {args.skins}")
+    if args.steps < 1 or args.repeats < 1:
+        raise SystemExit("--steps and --repeats must be >= 1")
+    if not (args.packing / "packing.restart").is_file():
+        raise SystemExit(f"--packing {args.packing}: no packing.restart (granacoustics prepare makes one)")
+    overrides = {} if args.strain_rate is None else {"biaxial": {"strain_rate": args.strain_rate}}
+    try:
+        scene = load_scene(args.packing / "scene.toml", overrides=overrides)
+    except ParameterError as error:
+        raise SystemExit(f"--strain-rate: {error}") from None
+
+    times = {skin: [] for skin in skins}
+    builds = {}
+    with tempfile.TemporaryDirectory() as scratch:
+        for _ in range(args.repeats):
+            for skin in skins:
+                totals, builds[skin] = one_window(args.packing, scene, skin, args.steps, Path(scratch) / "log")
+                per_atom_step = 1e9 / (totals["steps"] * scene.grains.n_grains)
+                times[skin].append({k: totals[k] * per_atom_step for k in ("Loop", "Pair", "Modify")})
+
+    # a square packing's height, in diameters about the square root of its grains
+    height = scene.diameters.mean() * scene.grains.n_grains**0.5
+    rate = scene.biaxial.strain_rate
+    print(f"{scene.grains.n_grains} grains, {args.steps} steps at {rate:g} / t*, median of {args.repeats}")
+    for skin in skins:
+        median = {k: statistics.median(t[k] for t in times[skin]) for k in ("Loop", "Pair", "Modify")}
+        run_builds = 0.01 * height / (0.5 * skin * scene.diameters.mean())
+        print(
+            f"  skin {skin:g} d: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
+            f"Modify {median['Modify']:.1f}), {builds[skin]} list builds in the window, "
+            f"about {run_builds:.0f} in a run to 1 % strain"
+        )
+
+
+if __name__ == "__main__":
+    main()
