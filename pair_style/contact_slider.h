@@ -108,7 +108,9 @@ namespace ContactSlider {
     const bool capped = squared > cap * cap;
     bool spring = false;
     for (int c = 0; c < D; c++) spring = spring | (h[c] != 0.0);
-    const double scale = capped ? (spring ? cap / std::sqrt(squared) : 0.0) : 1.0;
+    // in one dimension the magnitude is |f|, what the root of its square gives, without the root
+    const double magnitude = D == 1 ? std::fabs(f[0]) : std::sqrt(squared);
+    const double scale = capped ? (spring ? cap / magnitude : 0.0) : 1.0;
     for (int c = 0; c < D; c++) f[c] *= scale;
     if (!(reset && k > 0.0)) return;
     // the spring of a sliding contact: LAMMPS's keeps the dashpot's share, the paper's not

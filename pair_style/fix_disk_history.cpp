@@ -29,11 +29,14 @@ FixDiskHistory::FixDiskHistory(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
   restart_peratom = 1;
   create_attribute = 1;
   stores_ids = 1;    // partners by ID: reset_atoms id would scramble them
-  maxexchange = springs.MAXRECORD;
+  maxexchange = springs.MAXRECORD + rolls.MAXRECORD;
   FixDiskHistory::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) springs.clear(i, atom->tag[i]);
+  for (int i = 0; i < atom->nlocal; i++) {
+    springs.clear(i, atom->tag[i]);
+    rolls.clear(i, atom->tag[i]);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -45,6 +48,7 @@ FixDiskHistory::~FixDiskHistory()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   springs.destroy(memory);
+  rolls.destroy(memory);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -59,6 +63,7 @@ int FixDiskHistory::setmask()
 void FixDiskHistory::setup_post_neighbor()
 {
   springs.check_owners(lmp, atom->nlocal, atom->tag, "Pair gran/hooke/disk");
+  rolls.check_owners(lmp, atom->nlocal, atom->tag, "Pair gran/hooke/disk");
   post_neighbor();
 }
 
@@ -82,6 +87,7 @@ void FixDiskHistory::min_post_neighbor()
 void FixDiskHistory::grow_arrays(int nmax)
 {
   springs.grow(memory, nmax, "disk/history");
+  rolls.grow(memory, nmax, "disk/history:rolls");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -90,6 +96,7 @@ void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
   current();
   springs.copy(i, j);
+  rolls.copy(i, j);
 }
 
 /* ----------------------------------------------------------------------
@@ -99,6 +106,7 @@ void FixDiskHistory::copy_arrays(int i, int j, int /*delflag*/)
 void FixDiskHistory::set_arrays(int i)
 {
   springs.clear(i, 0);
+  rolls.clear(i, 0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -113,14 +121,16 @@ void FixDiskHistory::current()
 int FixDiskHistory::pack_exchange(int i, double *buf)
 {
   current();
-  return springs.pack(i, buf);
+  const int m = springs.pack(i, buf);
+  return m + rolls.pack(i, &buf[m]);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixDiskHistory::unpack_exchange(int nlocal, double *buf)
 {
-  return springs.unpack(nlocal, buf, atom->tag[nlocal]);
+  const int m = springs.unpack(nlocal, buf, atom->tag[nlocal]);
+  return m + rolls.unpack(nlocal, &buf[m], atom->tag[nlocal]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -134,7 +144,14 @@ int FixDiskHistory::pack_restart(int i, double *buf)
 
 void FixDiskHistory::unpack_restart(int nlocal, int nth)
 {
-  unpack_exchange(nlocal, peratom_restart_values(atom, nlocal, nth));
+  const double *values = peratom_restart_values(atom, nlocal, nth);
+  const int m = springs.unpack(nlocal, values, atom->tag[nlocal]);
+  // files written before the rolling displacements were kept here end after the springs
+  const int length = static_cast<int>(values[-1]) - 1;
+  if (m < length)
+    rolls.unpack(nlocal, &values[m], atom->tag[nlocal]);
+  else
+    rolls.clear(nlocal, atom->tag[nlocal]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -142,19 +159,19 @@ void FixDiskHistory::unpack_restart(int nlocal, int nth)
 int FixDiskHistory::size_restart(int i)
 {
   current();
-  return 1 + springs.record_size(i);
+  return 1 + springs.record_size(i) + rolls.record_size(i);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixDiskHistory::maxsize_restart()
 {
-  return 1 + springs.MAXRECORD;
+  return 1 + springs.MAXRECORD + rolls.MAXRECORD;
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixDiskHistory::memory_usage()
 {
-  return atom->nmax * springs.bytes_per_atom();
+  return atom->nmax * (springs.bytes_per_atom() + rolls.bytes_per_atom());
 }

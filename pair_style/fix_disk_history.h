@@ -12,7 +12,8 @@ namespace LAMMPS_NS {
 
 // fix ID all DISK_HISTORY (created by pair gran/hooke/disk, not by users)
 // Per disk, the tangential springs of its contacts with its neighbours
-// (partner IDs, 2 components each, seen from this disk). Both disks of a
+// (partner IDs, 2 components each, seen from this disk), and their rolling
+// displacements when the pair style has rolling resistance. Both disks of a
 // contact hold it, so a disk takes its springs along when it moves to
 // another rank or into a restart file; the pair style brings them up to
 // date whenever this fix is about to read or move them.
@@ -41,6 +42,7 @@ class FixDiskHistory : public Fix {
 
   class PairGranHookeDisk *pair;
   PartnerHistory<2, CAPACITY> springs;    // the tangential spring D_t (Eq. 4) of each partner
+  PartnerHistory<1, CAPACITY> rolls;      // the rolling displacement along the tangent t of each
 
  private:
   void current();    // have the pair style store its springs here

@@ -59,8 +59,10 @@ static const char HISTORY_ID[] = "GRANACOUSTICS_DISK_HISTORY";
 // then how far the contact is into sliding (1 at the cap; |D_t| / D_c under Eq. 13)
 static constexpr int SINGLE_EXTRA = 5;
 static int SLIP_RATIO_INDEX = 4;
-// restart files: kn gamman kt gammat mu, the slip rule (its SlipRule value) and its time
-static constexpr int RESTART_VALUES = 7;
+static const char *const ROLLING_NAMES[] = {"k", "gamma", "mu"};
+// restart files: kn gamman kt gammat mu, the slip rule (its SlipRule value) and its time,
+// the rolling resistance's k, gamma and mu (files from before it hold the first 5 or 7)
+static constexpr int RESTART_VALUES = 10;
 
 namespace {
 // one touching contact in the frame of disk i: the normal n (from j to i), the overlap,
@@ -85,26 +87,50 @@ inline Contact contact(double dx, double dy, double r, double radi, double radj,
   return c;
 }
 
-// the tangential force of one contact from its spring h (Eqs. 4-5, or 13); advances and
-// turns the spring when `advance`, and lets it slip at the cap when `reset`. ACTIVATION:
+// the force of a spring-dashpot-slider of D components from its displacement h (Eqs. 4-5,
+// or 13); `advance`: h advances and slips (not at set-up, nor in single()). ACTIVATION:
 // whether `slip` is Eq. 13's rule, so that the capping rules compile without it
+template <bool ACTIVATION, int D>
+inline void slider_force(double *h, const double *v, double k, double gamma, double cap, double dt, bool advance,
+                         const ContactSlider::SlipLaw &slip, double *f)
+{
+  if (ACTIVATION)
+    ContactSlider::spring_force<D>(h, v, k, gamma, cap, dt, advance, advance, slip, f);
+  else
+    ContactSlider::capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, advance, slip.rule, f);
+}
+
+// the tangential force of one contact from its spring h, turned onto the tangent line first
+// when it advances
 struct Tangential {
   double fx, fy;
 };
 
 template <bool ACTIVATION>
 inline Tangential tangential_force(double *h, double nx, double ny, double vtx, double vty, double cap, double kt,
-                                   double gammat, double dt, bool advance, bool reset,
-                                   const ContactSlider::SlipLaw &slip)
+                                   double gammat, double dt, bool advance, const ContactSlider::SlipLaw &slip)
 {
   const double n[2] = {nx, ny}, v[2] = {vtx, vty};
   if (advance) ContactSlider::turn_into_plane<2>(h, n, kt, cap);
   double f[2];
-  if (ACTIVATION)
-    ContactSlider::spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip, f);
-  else
-    ContactSlider::capped_spring_force<2>(h, v, kt, gammat, cap, dt, advance, reset, slip.rule, f);
+  slider_force<ACTIVATION, 2>(h, v, kt, gammat, cap, dt, advance, slip, f);
   return {f[0], f[1]};
+}
+
+// weak rolling resistance in the plane (LAMMPS's `rolling sds`): the rolling velocity
+// R_eff (omega_i - omega_j) z x n lies along the tangent t = (-n_y, n_x), and so does the
+// displacement, turned onto the tangent line as it turns: one number s along t, of which
+// the slider gives F_r t; its torque R_eff n x F_r t is R_eff F_r about z on i, the
+// opposite on j. Returns R_eff F_r
+template <bool ACTIVATION, bool ADVANCE>
+inline double rolling_torque(double &s, double radi, double radj, double wi, double wj, double fn, double kr,
+                             double gammar, double mur, double dt, const ContactSlider::SlipLaw &slip)
+{
+  const double reff = radi * radj / (radi + radj);
+  const double vroll = reff * (wi - wj);
+  double fr;
+  slider_force<ACTIVATION, 1>(&s, &vroll, kr, gammar, mur * std::fabs(fn), dt, ADVANCE, slip, &fr);
+  return reff * fr;
 }
 
 }    // namespace
@@ -119,20 +145,20 @@ struct ContactBatch {
   int i[BATCH], j[BATCH], entry[BATCH];    // the disks and the spring's entry in the list
   // gathered: the separation, the radii, the relative velocity and the spins, the spring
   double dx[BATCH], dy[BATCH], rsq[BATCH], radi[BATCH], radj[BATCH];
-  double vrx[BATCH], vry[BATCH], wi[BATCH], wj[BATCH], hx[BATCH], hy[BATCH];
+  double vrx[BATCH], vry[BATCH], wi[BATCH], wj[BATCH], hx[BATCH], hy[BATCH], roll[BATCH];
   // computed: the force on i and the torques on i and on j
   double fx[BATCH], fy[BATCH], tzi[BATCH], tzj[BATCH];
 };
 
 struct ContactLaw {
-  double kn, gamman, kt, gammat, mu, dt;
+  double kn, gamman, kt, gammat, mu, kr, gammar, mur, dt;
   ContactSlider::SlipLaw slip;
 };
 }    // namespace LAMMPS_NS
 
-// ADVANCE: whether the springs advance and slip (not at set-up); a constant, so that the
-// loop vectorises
-template <bool ACTIVATION, bool ADVANCE>
+// ADVANCE: whether the springs advance and slip (not at set-up); ROLLING: with rolling
+// resistance; constants, so that the loop vectorises
+template <bool ACTIVATION, bool ADVANCE, bool ROLLING>
 static inline __attribute__((always_inline)) void evaluate(ContactBatch &b, const ContactLaw &law)
 {
   for (int c = 0; c < b.size; c++) {
@@ -140,7 +166,7 @@ static inline __attribute__((always_inline)) void evaluate(ContactBatch &b, cons
                               b.wj[c], law.kn, law.gamman);
     double h[2] = {b.hx[c], b.hy[c]};
     const Tangential fs = tangential_force<ACTIVATION>(h, k.nx, k.ny, k.vtx, k.vty, law.mu * std::fabs(k.fn), law.kt,
-                                                       law.gammat, law.dt, ADVANCE, ADVANCE, law.slip);
+                                                       law.gammat, law.dt, ADVANCE, law.slip);
     b.hx[c] = h[0];
     b.hy[c] = h[1];
     b.fx[c] = k.fn * k.nx + fs.fx;
@@ -149,21 +175,44 @@ static inline __attribute__((always_inline)) void evaluate(ContactBatch &b, cons
     const double tz = k.ny * fs.fx - k.nx * fs.fy;
     b.tzi[c] = (b.radi[c] - 0.5 * k.delta) * tz;
     b.tzj[c] = (b.radj[c] - 0.5 * k.delta) * tz;
+    if (ROLLING) {
+      const double rolling = rolling_torque<ACTIVATION, ADVANCE>(b.roll[c], b.radi[c], b.radj[c], b.wi[c], b.wj[c],
+                                                                 k.fn, law.kr, law.gammar, law.mur, law.dt, law.slip);
+      b.tzi[c] += rolling;
+      b.tzj[c] -= rolling;
+    }
   }
 }
 
-// a step of a capping rule: what almost every step runs
+// a step of a capping rule, what almost every step runs, without and with rolling resistance
 GRANACOUSTICS_VECTOR_CLONES static void evaluate_capped_step(ContactBatch &b, const ContactLaw &law)
 {
-  evaluate<false, true>(b, law);
+  evaluate<false, true, false>(b, law);
+}
+
+GRANACOUSTICS_VECTOR_CLONES static void evaluate_capped_rolling_step(ContactBatch &b, const ContactLaw &law)
+{
+  evaluate<false, true, true>(b, law);
+}
+
+// any other law or set-up
+template <bool ROLLING> static void evaluate_any(ContactBatch &b, const ContactLaw &law, bool advance)
+{
+  if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION)
+    advance ? evaluate<true, true, ROLLING>(b, law) : evaluate<true, false, ROLLING>(b, law);
+  else if (!advance)
+    evaluate<false, false, ROLLING>(b, law);
+  else
+    ROLLING ? evaluate_capped_rolling_step(b, law) : evaluate_capped_step(b, law);
 }
 
 /* ---------------------------------------------------------------------- */
 
 PairGranHookeDisk::PairGranHookeDisk(LAMMPS *lmp) :
-    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), maxradius(0.0), history(nullptr),
-    history_lost(false), springs(nullptr), pending(false), offset(nullptr), own(nullptr), mirror(nullptr),
-    partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0), new_partners(nullptr)
+    Pair(lmp), kn(-1.0), gamman(-1.0), kt(-1.0), gammat(-1.0), mu(-1.0), kr(0.0), gammar(0.0), mur(0.0), rolling(false),
+    maxradius(0.0), history(nullptr), history_lost(false), springs(nullptr), rolls(nullptr), pending(false),
+    offset(nullptr), own(nullptr), mirror(nullptr), partner_slot(nullptr), mapped_nlocal(0), maxlocal(0), maxpairs(0),
+    new_partners(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -190,6 +239,7 @@ PairGranHookeDisk::~PairGranHookeDisk()
     memory->destroy(cutsq);
   }
   memory->destroy(springs);
+  memory->destroy(rolls);
   memory->destroy(offset);
   memory->destroy(own);
   memory->destroy(mirror);
@@ -217,9 +267,22 @@ void PairGranHookeDisk::settings(int narg, char **arg)
   const char *names[] = {"kn", "gamman", "kt", "gammat", "mu"};
   for (double *target : targets) *target = -1.0;
   slip = ContactSlider::SlipLaw();
+  kr = gammar = mur = 0.0;
 
   int iarg = 0;
   while (iarg < narg) {
+    if (strcmp(arg[iarg], "rolling") == 0) {
+      if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "pair gran/hooke/disk rolling", error);
+      double *rolling_targets[] = {&kr, &gammar, &mur};
+      for (int k = 0; k < 3; k++) {
+        *rolling_targets[k] = utils::numeric(FLERR, arg[iarg + 1 + k], false, lmp);
+        if (*rolling_targets[k] < 0.0)
+          error->all(FLERR, "Pair gran/hooke/disk rolling {} must be >= 0, got {}", ROLLING_NAMES[k],
+                     *rolling_targets[k]);
+      }
+      iarg += 4;
+      continue;
+    }
     if (strcmp(arg[iarg], "slip") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair gran/hooke/disk slip", error);
       if (!ContactSlider::parse_slip_rule(arg[iarg + 1], slip.rule))
@@ -248,6 +311,9 @@ void PairGranHookeDisk::settings(int narg, char **arg)
     if (*targets[k] < 0.0) error->all(FLERR, "Pair gran/hooke/disk requires the keyword {}", names[k]);
   if (const char *problem = ContactSlider::slip_law_problem(slip, kt))
     error->all(FLERR, "Pair gran/hooke/disk: {} (slip_time {}, kt {})", problem, slip.time, kt);
+  rolling = kr > 0.0 || gammar > 0.0;
+  if (const char *problem = rolling ? ContactSlider::slip_law_problem(slip, kr) : nullptr)
+    error->all(FLERR, "Pair gran/hooke/disk rolling: {} (slip_time {}, k {})", problem, slip.time, kr);
   // a new pair_style command after an unfix of the springs starts without them
   history_lost = false;
 }
@@ -314,9 +380,11 @@ void PairGranHookeDisk::store_history()
 {
   if (!pending) return;
   double **spring = history->springs.values;
+  double **roll = history->rolls.values;
   for (int a = 0; a < mapped_nlocal; a++) {
     const double *mine = &springs[2 * offset[a]];
     for (int s = 0; s < 2 * own[a]; s++) spring[a][s] = mine[s];
+    for (int s = 0; s < own[a]; s++) roll[a][s] = rolls[offset[a] + s];
   }
   const int pairs = mapped_nlocal > 0 ? offset[mapped_nlocal - 1] + own[mapped_nlocal - 1] : 0;
   for (int k = 0; k < pairs; k++) {
@@ -324,6 +392,8 @@ void PairGranHookeDisk::store_history()
     double *copy = &spring[mirror[k]][2 * partner_slot[k]];
     copy[0] = -springs[2 * k];
     copy[1] = -springs[2 * k + 1];
+    // along the other disk's tangent, -t: the same displacement
+    roll[mirror[k]][partner_slot[k]] = -rolls[k];
   }
   pending = false;
 }
@@ -387,9 +457,11 @@ void PairGranHookeDisk::lay_out_entries(std::vector<int> &count)
   if (pairs > maxpairs) {
     maxpairs = pairs;
     memory->destroy(springs);
+    memory->destroy(rolls);
     memory->destroy(mirror);
     memory->destroy(partner_slot);
     memory->create(springs, 2 * maxpairs, "pair:springs");
+    memory->create(rolls, maxpairs, "pair:rolls");
     memory->create(mirror, maxpairs, "pair:mirror");
     memory->create(partner_slot, maxpairs, "pair:partner_slot");
   }
@@ -432,16 +504,21 @@ void PairGranHookeDisk::list_partners(std::vector<int> &count)
 void PairGranHookeDisk::carry_springs(const std::vector<int> &count)
 {
   PartnerHistory<2, FixDiskHistory::CAPACITY> &store = history->springs;
-  double carried[2 * FixDiskHistory::CAPACITY];
+  PartnerHistory<1, FixDiskHistory::CAPACITY> &roll_store = history->rolls;
+  double carried[2 * FixDiskHistory::CAPACITY], carried_rolls[FixDiskHistory::CAPACITY];
   for (int a = 0; a < atom->nlocal; a++) {
     const tagint *wanted = &new_partners[static_cast<bigint>(a) * FixDiskHistory::CAPACITY];
     for (int s = 0; s < count[a]; s++) {
       const double *old = store.find(a, wanted[s]);
       carried[2 * s] = old ? old[0] : 0.0;
       carried[2 * s + 1] = old ? old[1] : 0.0;
+      const double *old_roll = roll_store.find(a, wanted[s]);
+      carried_rolls[s] = old_roll ? old_roll[0] : 0.0;
     }
     store.assign(a, atom->tag[a], count[a], wanted, carried);
+    roll_store.assign(a, atom->tag[a], count[a], wanted, carried_rolls);
     for (int s = 0; s < 2 * own[a]; s++) springs[2 * offset[a] + s] = carried[s];
+    for (int s = 0; s < own[a]; s++) rolls[offset[a] + s] = carried_rolls[s];
   }
 }
 
@@ -468,7 +545,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const ContactLaw law{kn, gamman, kt, gammat, mu, update->dt, slip};
+  const ContactLaw law{kn, gamman, kt, gammat, mu, kr, gammar, mur, update->dt, slip};
 
   ContactBatch batch;
   for (int ii = 0; ii < inum; ii++) {
@@ -491,6 +568,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
         // an open pair forgets its spring (read, write rarely)
         double *h = &hi[2 * jj];
         if (h[0] != 0.0 || h[1] != 0.0) h[0] = h[1] = 0.0;
+        if (rolling && rolls[offset[i] + jj] != 0.0) rolls[offset[i] + jj] = 0.0;
         continue;
       }
       const int c = batch.size++;
@@ -508,6 +586,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       batch.wj[c] = omega[3 * j + 2];
       batch.hx[c] = hi[2 * jj];
       batch.hy[c] = hi[2 * jj + 1];
+      batch.roll[c] = rolling ? rolls[offset[i] + jj] : 0.0;
       if (batch.size == BATCH) apply_batch(batch, law);
     }
   }
@@ -524,10 +603,10 @@ void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
 {
   // set-up recomputes forces without advancing or slipping the springs, as LAMMPS's granular styles
   const bool advance = update->setupflag == 0;
-  if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION)
-    advance ? evaluate<true, true>(batch, law) : evaluate<true, false>(batch, law);
+  if (rolling)
+    evaluate_any<true>(batch, law, advance);
   else
-    advance ? evaluate_capped_step(batch, law) : evaluate<false, false>(batch, law);
+    evaluate_any<false>(batch, law, advance);
   double *f = atom->f[0];
   double *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
@@ -544,6 +623,7 @@ void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
     }
     springs[2 * batch.entry[c]] = batch.hx[c];
     springs[2 * batch.entry[c] + 1] = batch.hy[c];
+    if (rolling) rolls[batch.entry[c]] = batch.roll[c];
     if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, batch.dx[c], batch.dy[c], 0.0);
   }
   batch.size = 0;
@@ -573,7 +653,7 @@ double PairGranHookeDisk::single(int i, int j, int /*itype*/, int /*jtype*/, dou
   const double *stored = history->springs.find(i, atom->tag[j]);
   double h[2] = {stored ? stored[0] : 0.0, stored ? stored[1] : 0.0};
   const Tangential fs =
-      tangential_force<true>(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, false, slip);
+      tangential_force<true>(h, c.nx, c.ny, c.vtx, c.vty, mu * std::fabs(c.fn), kt, gammat, 0.0, false, slip);
 
   fforce = c.fn / r;
   svector[0] = fs.fx;
@@ -615,8 +695,8 @@ void PairGranHookeDisk::write_restart_settings(FILE *fp)
 {
   // a negative count first (the law's first value, kn, is >= 0): files written before the
   // slip rule was a keyword hold the five numbers of the law alone
-  const double law[RESTART_VALUES + 1] = {-static_cast<double>(RESTART_VALUES), kn,       gamman, kt, gammat, mu,
-                                          static_cast<double>(slip.rule),       slip.time};
+  const double law[RESTART_VALUES + 1] = {-static_cast<double>(RESTART_VALUES), kn,        gamman, kt,     gammat, mu,
+                                          static_cast<double>(slip.rule),       slip.time, kr,     gammar, mur};
   fwrite(law, sizeof(double), RESTART_VALUES + 1, fp);
 }
 
@@ -630,8 +710,8 @@ void PairGranHookeDisk::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, law, sizeof(double), 1, fp, nullptr, error);
     const int skip = law[0] < 0.0 ? 1 : 0;
     if (skip) count = static_cast<int>(-law[0]);
-    if (count != 5 && count != RESTART_VALUES)
-      error->one(FLERR, "Pair gran/hooke/disk: restart file holds {} values of the law, expected 5 or {}", count,
+    if (count != 5 && count != 7 && count != RESTART_VALUES)
+      error->one(FLERR, "Pair gran/hooke/disk: restart file holds {} values of the law, expected 5, 7 or {}", count,
                  RESTART_VALUES);
     utils::sfread(FLERR, law + 1, sizeof(double), count - 1 + skip, fp, nullptr, error);
     if (skip)
@@ -645,6 +725,10 @@ void PairGranHookeDisk::read_restart_settings(FILE *fp)
   mu = law[4];
   slip.rule = static_cast<ContactSlider::SlipRule>(static_cast<int>(law[5]));
   slip.time = law[6];
+  kr = law[7];
+  gammar = law[8];
+  mur = law[9];
+  rolling = kr > 0.0 || gammar > 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -664,5 +748,5 @@ void *PairGranHookeDisk::extract(const char *name, int &dim)
 double PairGranHookeDisk::memory_usage()
 {
   return static_cast<double>(maxlocal) * (2 * sizeof(int) + FixDiskHistory::CAPACITY * sizeof(tagint)) +
-      static_cast<double>(maxpairs) * (2 * sizeof(double) + 2 * sizeof(int));
+      static_cast<double>(maxpairs) * (3 * sizeof(double) + 2 * sizeof(int));
 }

@@ -48,7 +48,9 @@ class PairGranHookeDisk : public Pair {
  private:
   double kn, gamman, kt, gammat, mu;
   ContactSlider::SlipLaw slip;    // the slip rule, and tau of `slip activation` (Eq. 13)
-  double maxradius;               // largest disk radius over all ranks, for the cutoff
+  double kr, gammar, mur;         // rolling resistance (keyword rolling; none when kr = gammar = 0)
+  bool rolling;
+  double maxradius;    // largest disk radius over all ranks, for the cutoff
   class FixDiskHistory *history;
   bool history_lost;    // the user deleted the springs' fix; settings() starts afresh
 
@@ -56,7 +58,8 @@ class PairGranHookeDisk : public Pair {
   // which the force loop reads and writes in place; rebuilt from the disks' stores
   // after each list build, written back to them (both disks' copies) when asked
   double *springs;
-  bool pending;    // springs hold values the disks' stores do not have yet
+  double *rolls;    // with rolling resistance: its displacement along the tangent, 1 per entry
+  bool pending;     // springs hold values the disks' stores do not have yet
   // where each entry goes back: disk i keeps entries offset[i] .. + own[i] as its
   // first partners; the other disk (mirror, -1 if a ghost: its owner keeps that
   // copy) at partner_slot

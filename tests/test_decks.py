@@ -86,6 +86,10 @@ def test_python_issues_the_decks_own_contact_law_and_integrators():
             "paper",
             "slip_time",
             "0.0",
+            "rolling",
+            "0.0",
+            "0.0",
+            "0.0",
         ),
         ("pair_coeff", "*", "*"),
     )

@@ -149,6 +149,31 @@ def test_agrees_with_pair_granular_while_squeezed_sliding_and_spinning(start, tm
     assert disk_thermo[3:] == pytest.approx(stock_thermo[3:], rel=1e-9)
 
 
+ROLLING_SDS = "250 1 0.05"  # k, gamma, mu of weak rolling resistance
+
+
+def test_rolling_in_the_pair_style_moves_the_disks_as_fix_rolling_resistance(start, tmp_path):
+    """The squeeze with rolling resistance, each contact's displacement carried across list
+    builds, disks and ranks: the pair style's keyword (2D, one number per contact, half list)
+    against fix rolling/resistance (3D vectors, each disk its own copy, full list). Both agree
+    with LAMMPS's `rolling sds` for two disks to 1e-9 (tests/test_rolling.py); in this squeeze
+    pair granular's own sds parts from both by 5 % within 50 steps (measured), as a rolling
+    history negated when its record passes to the other disk would: the displacement is the
+    same vector seen from either disk."""
+    disk = DISK.replace("\n", f" rolling {ROLLING_SDS}\n", 1)
+    k, gamma, mu = ROLLING_SDS.split()
+    fix = f"{DISK}\nfix rolling all rolling/resistance kn 1000 gamman 5 k {k} gamma {gamma} mu {mu}\n"
+    pair_motion, _ = squeezed(start, tmp_path, disk, "pair")
+    fix_motion, _ = squeezed(start, tmp_path, fix, "fix")
+    plain, _ = squeezed(start, tmp_path, DISK, "plain")
+    # rolling resistance is at work: the spins differ from those without it
+    assert np.abs(plain[:, 5] - pair_motion[:, 5]).max() > 1e-3 * np.abs(plain[:, 5]).max()
+    # rounding grown over 300 steps (1e-12 seen)
+    assert_same_motion(fix_motion, pair_motion, 1e-9)
+    two, _ = squeezed(start, tmp_path, disk, "two", ranks=2)
+    assert_same_motion(pair_motion, two, 1e-8)
+
+
 def test_springs_survive_a_restart_file(start, tmp_path):
     """Run 300 steps and 300 more, in one LAMMPS or with a restart file and a new LAMMPS between.
 
@@ -271,6 +296,12 @@ def test_the_vectorised_loops_move_the_disks_as_the_baseline_build_bitwise(start
         ("kn 1000 gamman 5 kt 0 gammat 3 mu 0.5 slip activation slip_time 1", "and a spring"),
         ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip paper slip_time 1", "slip_time acts only with slip activation"),
         ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip_time -1", "slip_time must be >= 0, got -1"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 rolling 250 -1 0.05", "rolling gamma must be >= 0, got -1"),
+        ("kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 rolling 250 1", "Illegal pair gran/hooke/disk rolling command"),
+        (
+            "kn 1000 gamman 5 kt 800 gammat 3 mu 0.5 slip activation slip_time 1 rolling 0 1 0.05",
+            "rolling: slip activation requires slip_time > 0 and a spring",
+        ),
     ],
 )
 def test_refuses_bad_settings_by_name(settings, message):

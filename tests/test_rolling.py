@@ -1,5 +1,7 @@
-"""fix rolling/resistance against LAMMPS's own rolling sds and against Newton's law."""
+"""Rolling resistance, fix rolling/resistance and pair gran/hooke/disk's `rolling`, against
+LAMMPS's own rolling sds and against Newton's law."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -37,6 +39,18 @@ def rolling_tokens(k, gamma, mu, law=LAW, fix_id="rolling"):
     )
 
 
+IMPLEMENTATIONS = ("fix", "pair")
+
+
+def rolling_commands(k, gamma, mu, law=LAW, implementation="fix", rule=None):
+    """Rolling resistance for the session's disks: fix rolling/resistance, or the pair style
+    issued again with its `rolling` keyword (and `rule`, the slip rule, if given)."""
+    if implementation == "fix":
+        return ((*rolling_tokens(k, gamma, mu, law), *(("slip", rule) if rule else ())),)
+    law = dataclasses.replace(law, slip_rule=rule) if rule else law
+    return pair_commands(law, (k, gamma, mu))
+
+
 def sds_pair(k, gamma, mu):
     """LAMMPS's own law: pair granular with `rolling sds`."""
     style, coeff = stock_pair_commands(LAW)
@@ -72,14 +86,15 @@ def spin_history(session, steps=5000, every=10):
     )
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("spins", [(0.5, -0.3), (0.005, -0.005)], ids=["slider", "spring"])
-def test_torques_agree_with_lammps_rolling_sds(spins):
+def test_torques_agree_with_lammps_rolling_sds(spins, implementation):
     with two_disks() as session:
         spinning_pair(session, sds_pair(**ROLLING), spins)
         lammps_sds = spin_history(session)
     with two_disks() as session:
         spinning_pair(session, spins=spins)
-        session.command(*rolling_tokens(**ROLLING))
+        session.commands(*rolling_commands(**ROLLING, implementation=implementation))
         ours = spin_history(session)
     omega, torque = ours[:, :2], ours[:, 2:]
     assert np.max(np.abs(torque)) > 1e-3  # the rolling torque is at work
@@ -121,7 +136,8 @@ def disk_on_base(law, velocity=0.0, omega=0.0):
     )
 
 
-def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops(implementation):
     # rolling without slipping with a resisting torque mu_r R_eff F_n:
     # dv/dt = -R mu_r R_eff F_n / (I + m R^2), I = m R^2 / 2 for a disk
     law = contact_law(ContactParameters(mu=0.5), [M, M])
@@ -134,7 +150,7 @@ def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
             *integrate_commands("rolling"),
             ("fix", "load", "rolling", "addforce", 0.0, -LOAD, 0.0),
             # a critically damped rolling spring: the disk comes to rest, not to ringing
-            rolling_tokens(law.kn / 4, 2 * math.sqrt(law.kn / 4 * 1.5 * M), mu_r, law),
+            *rolling_commands(law.kn / 4, 2 * math.sqrt(law.kn / 4 * 1.5 * M), mu_r, law, implementation),
         )
         every = 20
         n = int(2 * stop_time / (every * law.timestep))
@@ -146,8 +162,9 @@ def test_a_disk_rolling_on_a_fixed_disk_slows_down_and_stops():
     assert np.max(np.abs(v[stopped])) < 1e-3 * v0
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("rule, drop", [("lammps", 1.0), ("paper", 0.0)])
-def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop):
+def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop, implementation):
     # a frictionless disk held spinning on a fixed one (nothing integrates: its rolling spring
     # advances at a constant v_roll until it slides at the cap), then stopped dead: its
     # rolling torque drops by R_eff gamma v_roll (LAMMPS's rule) or not at all (the paper's)
@@ -155,7 +172,7 @@ def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop):
     k, gamma, mu_r = law.kn / 4, 0.5 * law.gamma_n, 0.05
     v_roll = 0.3 * mu_r * LOAD / gamma  # the dashpot alone is 30 % of the cap
     with disk_on_base(law, omega=-v_roll / R_EFF) as session:
-        session.commands((*rolling_tokens(k, gamma, mu_r, law), "slip", rule), ("run", 1000))
+        session.commands(*rolling_commands(k, gamma, mu_r, law, implementation, rule), ("run", 1000))
         sliding_torque = abs(session.gather("torque", 3)[1, 2])
         session.commands(("set", "atom", 2, "omega", 0.0, 0.0, 0.0), ("run", 1))
         stopped_torque = abs(session.gather("torque", 3)[1, 2])
@@ -195,6 +212,34 @@ def test_the_rolling_history_survives_a_restart(tmp_path):
     scale = np.max(np.abs(reference))
     assert np.max(np.abs(kept - reference)) / scale < 1e-6  # a restart differs at rounding level
     assert np.max(np.abs(lost - reference)) / scale > 1e-2
+
+
+def test_the_pair_styles_rolling_history_survives_a_restart(tmp_path):
+    # slow spins: the rolling spring sticks, and holds a torque across the restart file
+    restart = tmp_path / "rolling.restart"
+    rolling = (ROLLING["k"], ROLLING["gamma"], ROLLING["mu"])
+    with two_disks() as session:
+        spinning_pair(session, pair_commands(LAW, rolling), spins=(0.005, -0.005))
+        session.run(1000)
+        session.command("write_restart", restart)
+        reference = spin_history(session, 1000)[-1]
+
+    def replay(rolling):
+        with Session() as session:
+            session.commands(
+                ("read_restart", restart),
+                *pair_commands(LAW, rolling),
+                ("comm_modify", "vel", "yes"),
+                *integrate_commands(),
+                ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
+                ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
+            )
+            return spin_history(session, 1000)[-1]
+
+    kept, without = replay(rolling), replay((0.0, 0.0, 0.0))
+    scale = np.max(np.abs(reference))
+    assert np.max(np.abs(kept - reference)) / scale < 1e-6  # a restart differs at rounding level
+    assert np.max(np.abs(without - reference)) / scale > 1e-2
 
 
 @pytest.mark.parametrize(

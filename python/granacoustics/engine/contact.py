@@ -27,8 +27,9 @@ from ..model.units import ContactLaw
 from .decks import deck_commands
 
 
-def law_variables(law: ContactLaw):
-    """The variables of lammps_inputs/contact.lmp for a contact law."""
+def law_variables(law: ContactLaw, rolling=(0.0, 0.0, 0.0)):
+    """The variables of lammps_inputs/contact.lmp for a contact law; rolling: the k, gamma
+    and mu of weak rolling resistance (none when k and gamma are 0)."""
     return dict(
         kn=law.kn,
         gamman=law.gamma_n,
@@ -37,13 +38,16 @@ def law_variables(law: ContactLaw):
         mu=law.mu,
         slip=law.slip_rule,
         slip_time=law.slip_time,
+        rolling_k=rolling[0],
+        rolling_gamma=rolling[1],
+        rolling_mu=rolling[2],
     )
 
 
-def pair_commands(law: ContactLaw):
+def pair_commands(law: ContactLaw, rolling=(0.0, 0.0, 0.0)):
     """newton, pair_style and pair_coeff for grain-grain contacts (lammps_inputs/contact.lmp),
-    as token tuples for Session.commands."""
-    return deck_commands("contact.lmp", **law_variables(law))
+    as token tuples for Session.commands; rolling: as law_variables takes it."""
+    return deck_commands("contact.lmp", **law_variables(law, rolling))
 
 
 def stock_pair_commands(law: ContactLaw):

@@ -77,13 +77,13 @@ def record_steps(scene):
 
 # neighbour skin in mean grain diameters: a loaded packing's grains barely move, so a thin
 # skin (fewer open pairs in the list) costs few list builds; LAMMPS checks the displacements
-# at every step, so no contact is missed whatever the skin (benchmarks/neighbor_skin.py)
+# at every step, so no contact is missed whatever the skin (benchmarks/step_cost.py)
 NEIGHBOR_SKIN = 0.1
 
 
 def setup_variables(scene, packing, walls, mode):
     """The variables of biaxial_setup.lmp for a scene, a packing file and its walls."""
-    law = scene.law
+    law, rolling = scene.law, scene.rolling
     height = walls["top"] - walls["bottom"]
     variables = dict(
         deckdir=deck_path("contact.lmp").parent,
@@ -93,7 +93,7 @@ def setup_variables(scene, packing, walls, mode):
         # a bin's diagonal, sqrt(2) x this, below the closest two disk centres can be
         sort_bin=0.35 * float(scene.diameters.min()),
         every=record_steps(scene),
-        **law_variables(law),
+        **law_variables(law, (rolling.k_over_kn * law.kn, rolling.gamma_over_gamman * law.gamma_n, rolling.mu)),
         pressure=scene.units.p_star,
         wall_mass=scene.wall_mass,
         top_velocity=-strain_sign(mode) * scene.biaxial.strain_rate * height,
@@ -101,10 +101,7 @@ def setup_variables(scene, packing, walls, mode):
         x_right=walls["right"],
         y_bottom=walls["bottom"],
         y_top=walls["top"],
-        rolling=int(scene.rolling.enabled),
-        rolling_k=scene.rolling.k_over_kn * law.kn,
-        rolling_gamma=scene.rolling.gamma_over_gamman * law.gamma_n,
-        rolling_mu=scene.rolling.mu,
+        rolling=int(rolling.enabled),
     )
     for side in ("left", "right", "bottom", "top"):
         variables[f"{side}_kn"], variables[f"{side}_gamman"] = scene.wall_contact(side)

@@ -1,22 +1,26 @@
-"""What the neighbour skin costs a loaded packing: the biaxial scene's step, and its list builds.
+"""What the biaxial scene's step costs with each neighbour skin, and with rolling resistance.
 
-    .venv/bin/python benchmarks/neighbor_skin.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
-        [--steps 3000] [--strain-rate R] [--repeats 3]
+    .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
+        [--rolling] [--steps 3000] [--strain-rate R] [--repeats 3]
 
-DIR is a prepared packing (granacoustics prepare). For each skin (in mean grain
-diameters) the biaxial compression is set up from the packing as `granacoustics
-biaxial` sets it up and run for --steps steps at --strain-rate (default the
-packing's scene's), skins alternating in each round so that the machine's drift
-falls on all alike. Printed: each skin's median loop time per atom-step (LAMMPS's
-Pair and Modify sections beside it), the list builds in the window, and the
-builds a run to 1 % strain takes (the fastest grains, at the driven wall, move by
-strain x height; a build when one moved skin / 2): a smaller skin has fewer open
-pairs in the list to look at every step, and more builds. LAMMPS checks the
-displacements at every step (neigh_modify every 1 check yes), so no skin misses a
-contact (tests/test_biaxial.py).
+DIR is a prepared packing (granacoustics prepare). Each variant sets the biaxial
+compression up from the packing as `granacoustics biaxial` does and runs --steps
+steps at --strain-rate (default the packing's scene's), the variants alternating
+in each round so that the machine's drift falls on all alike. Printed: each
+variant's median loop time per atom-step (LAMMPS's Pair and Modify sections
+beside it) and the list builds in the window.
+
+- skins (in mean grain diameters): also the builds a run to 1 % strain takes (the
+  fastest grains, at the driven wall, move by strain x height; a build when one
+  moved skin / 2): a smaller skin has fewer open pairs in the list to look at every
+  step, and more builds. LAMMPS checks the displacements at every step (neigh_modify
+  every 1 check yes), so no skin misses a contact (tests/test_biaxial.py).
+- --rolling: the default skin without and with the scene's rolling resistance
+  (`[rolling]`, enabled), and the ratio of the two (the goal: at most 1.15).
 """
 
 import argparse
+import dataclasses
 import json
 import statistics
 import tempfile
@@ -27,11 +31,12 @@ from granacoustics.engine.profiling import lammps_timing, timing_breakdown
 from granacoustics.engine.session import Session
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
-from granacoustics.runs.biaxial import setup_variables
+from granacoustics.runs.biaxial import NEIGHBOR_SKIN, setup_variables
 
 
 def one_window(packing, scene, skin, steps, log):
-    """(LAMMPS timing totals, list builds) of `steps` steps of the compression set up with `skin`."""
+    """(LAMMPS timing totals, list builds) of `steps` steps of the compression set up with
+    `skin` (mean grain diameters)."""
     summary = json.loads((packing / "packing.json").read_text())
     variables = setup_variables(scene, packing / "packing.restart", summary["walls"], "compression")
     variables["skin"] = skin * float(scene.diameters.mean())
@@ -53,6 +58,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--packing", type=Path, required=True)
     parser.add_argument("--skins", default="0.05,0.1,0.2,0.3", help="mean grain diameters, comma-separated")
+    parser.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--strain-rate", type=float, default=None, help="per t* (default the scene's)")
     parser.add_argument("--repeats", type=int, default=3)
@@ -73,27 +79,36 @@ def main():
     except ParameterError as error:
         raise SystemExit(f"--strain-rate: {error}") from None
 
-    times = {skin: [] for skin in skins}
+    rolling_on = dataclasses.replace(scene, rolling=dataclasses.replace(scene.rolling, enabled=True))
+    if args.rolling:
+        variants = {"without rolling": (scene, NEIGHBOR_SKIN), "with rolling": (rolling_on, NEIGHBOR_SKIN)}
+    else:
+        variants = {f"skin {skin:g} d": (scene, skin) for skin in skins}
+    times = {name: [] for name in variants}
     builds = {}
     with tempfile.TemporaryDirectory() as scratch:
         for _ in range(args.repeats):
-            for skin in skins:
-                totals, builds[skin] = one_window(args.packing, scene, skin, args.steps, Path(scratch) / "log")
+            for name, (variant, skin) in variants.items():
+                totals, builds[name] = one_window(args.packing, variant, skin, args.steps, Path(scratch) / "log")
                 per_atom_step = 1e9 / (totals["steps"] * scene.grains.n_grains)
-                times[skin].append({k: totals[k] * per_atom_step for k in ("Loop", "Pair", "Modify")})
+                times[name].append({k: totals[k] * per_atom_step for k in ("Loop", "Pair", "Modify")})
 
     # a square packing's height, in diameters about the square root of its grains
     height = scene.diameters.mean() * scene.grains.n_grains**0.5
     rate = scene.biaxial.strain_rate
     print(f"{scene.grains.n_grains} grains, {args.steps} steps at {rate:g} / t*, median of {args.repeats}")
-    for skin in skins:
-        median = {k: statistics.median(t[k] for t in times[skin]) for k in ("Loop", "Pair", "Modify")}
-        run_builds = 0.01 * height / (0.5 * skin * scene.diameters.mean())
-        print(
-            f"  skin {skin:g} d: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
-            f"Modify {median['Modify']:.1f}), {builds[skin]} list builds in the window, "
-            f"about {run_builds:.0f} in a run to 1 % strain"
+    for name, (_, skin) in variants.items():
+        median = {k: statistics.median(t[k] for t in times[name]) for k in ("Loop", "Pair", "Modify")}
+        line = (
+            f"  {name}: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
+            f"Modify {median['Modify']:.1f}), {builds[name]} list builds in the window"
         )
+        if not args.rolling:
+            line += f", about {0.01 * height / (0.5 * skin * scene.diameters.mean()):.0f} in a run to 1 % strain"
+        print(line)
+    if args.rolling:
+        ratios = [on["Loop"] / off["Loop"] for off, on in zip(times["without rolling"], times["with rolling"])]
+        print(f"  with / without rolling: {statistics.median(ratios):.2f} (median of the rounds' ratios; goal <= 1.15)")
 
 
 if __name__ == "__main__":
