@@ -180,66 +180,42 @@ def test_a_rolling_contact_that_stops_keeps_its_slip_rules_torque(rule, drop, im
     assert (sliding_torque - stopped_torque) / (R_EFF * gamma * v_roll) == pytest.approx(drop, abs=1e-9)
 
 
-def test_the_rolling_history_survives_a_restart(tmp_path):
-    # slow spins: the rolling spring sticks, and holds a torque across the restart
-    restart = tmp_path / "rolling.restart"
-
-    def continued(session, steps=1000):
-        return spin_history(session, steps)[-1]
-
-    with two_disks() as session:
-        spinning_pair(session, spins=(0.005, -0.005))
-        session.command(*rolling_tokens(**ROLLING))
-        session.run(1000)
-        session.command("write_restart", restart)
-        reference = continued(session)
-
-    def replay(fix_id):
-        with Session() as session:
-            session.commands(
-                ("read_restart", restart),
-                *pair_commands(LAW),
-                ("comm_modify", "vel", "yes"),
-                *integrate_commands(),
-                ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
-                ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
-                rolling_tokens(**ROLLING, fix_id=fix_id),
-            )
-            return continued(session)
-
-    kept = replay("rolling")
-    lost = replay("fresh")  # another ID: the restart's history is not given to it
-    scale = np.max(np.abs(reference))
-    assert np.max(np.abs(kept - reference)) / scale < 1e-6  # a restart differs at rounding level
-    assert np.max(np.abs(lost - reference)) / scale > 1e-2
+def pressed_from(restart, *commands):
+    """The two disks read back from `restart`, pressed again, with `commands` (the pair style,
+    rolling resistance); their spins and torques after 1000 more steps."""
+    with Session() as session:
+        session.commands(
+            ("read_restart", restart),
+            *commands,
+            ("comm_modify", "vel", "yes"),
+            *integrate_commands(),
+            ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
+            ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
+        )
+        return spin_history(session, 1000)[-1]
 
 
-def test_the_pair_styles_rolling_history_survives_a_restart(tmp_path):
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_the_rolling_history_survives_a_restart(tmp_path, implementation):
     # slow spins: the rolling spring sticks, and holds a torque across the restart file
     restart = tmp_path / "rolling.restart"
     rolling = (ROLLING["k"], ROLLING["gamma"], ROLLING["mu"])
     with two_disks() as session:
-        spinning_pair(session, pair_commands(LAW, rolling), spins=(0.005, -0.005))
+        spinning_pair(session, spins=(0.005, -0.005))
+        session.commands(*rolling_commands(**ROLLING, implementation=implementation))
         session.run(1000)
         session.command("write_restart", restart)
         reference = spin_history(session, 1000)[-1]
-
-    def replay(rolling):
-        with Session() as session:
-            session.commands(
-                ("read_restart", restart),
-                *pair_commands(LAW, rolling),
-                ("comm_modify", "vel", "yes"),
-                *integrate_commands(),
-                ("fix", "press1", "one", "addforce", LAW.kn * 1e-3, 0.0, 0.0),
-                ("fix", "press2", "two", "addforce", -LAW.kn * 1e-3, 0.0, 0.0),
-            )
-            return spin_history(session, 1000)[-1]
-
-    kept, without = replay(rolling), replay((0.0, 0.0, 0.0))
+    if implementation == "fix":
+        kept = pressed_from(restart, *pair_commands(LAW), rolling_tokens(**ROLLING))
+        # another ID: the restart's history is not given to it
+        lost = pressed_from(restart, *pair_commands(LAW), rolling_tokens(**ROLLING, fix_id="fresh"))
+    else:
+        kept = pressed_from(restart, *pair_commands(LAW, rolling))
+        lost = pressed_from(restart, *pair_commands(LAW))  # without the torque the history held
     scale = np.max(np.abs(reference))
     assert np.max(np.abs(kept - reference)) / scale < 1e-6  # a restart differs at rounding level
-    assert np.max(np.abs(without - reference)) / scale > 1e-2
+    assert np.max(np.abs(lost - reference)) / scale > 1e-2
 
 
 @pytest.mark.parametrize(
