@@ -4,8 +4,9 @@
    The spring-dashpot-slider of the paper's Eqs. 4-5 on a displacement of D
    components: F = -k h - gamma v, capped at |F| <= cap (Eq. 5). It is the
    tangential law of a grain contact (D = 2, pair gran/hooke/disk) and of a
-   wall contact (D = 1, fix wall/biaxial), and the rolling law (D = 3, fix
-   rolling/resistance, cap mu |F_n|, as LAMMPS's `rolling sds`).
+   wall contact (D = 1, fix wall/biaxial), and the rolling law (cap mu |F_n|,
+   as LAMMPS's `rolling sds`: D = 1 along the tangent in pair gran/hooke/disk,
+   D = 3 in fix rolling/resistance).
 
    Once the force is capped, the spring is reset by a slip rule: LAMMPS's
    gives the capped force with the dashpot, h = -(F + gamma v) / k, so the

@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
    granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
 
-   The contact springs of pair gran/hooke/disk, kept per disk. After each
+   The contact springs of pair gran/hooke/disk, and the rolling displacements
+   of its rolling resistance, kept per disk. After each
    neighbour list build the pair style lays each disk's store out in the
    order of its half list (own entries first, then the contacts in which it
    is the second disk) and copies them into its own list-ordered array, on

@@ -174,6 +174,23 @@ def test_rolling_in_the_pair_style_moves_the_disks_as_fix_rolling_resistance(sta
     assert_same_motion(pair_motion, two, 1e-8)
 
 
+def test_a_restart_file_from_before_rolling_resistance_reads_with_its_springs():
+    """tests/data/two_disks_before_rolling.restart: two disks pressed together and sliding past
+    each other, written by the plugin before it kept rolling displacements (each disk's record
+    ends after its springs, the law holds 7 values). Read now, the contact has its spring back:
+    single() gives the tangential force the plugin that wrote the file gave, to the last bit."""
+    with Session() as session:
+        session.commands(
+            ("read_restart", Path(__file__).parent / "data" / "two_disks_before_rolling.restart"),
+            ("newton", "off", "on"),
+            ("comm_modify", "vel", "yes"),
+            ("compute", "tangential", "all", "pair/local", "p1", "p2", "p3", "p4"),
+        )
+        session.run(0)
+        rows = np.asarray(session.local_array("tangential"))
+    assert rows.tolist() == [[-0.0001574397301515576, 0.020910812244755377, 0.0, 0.02091140492659548]]
+
+
 def test_springs_survive_a_restart_file(start, tmp_path):
     """Run 300 steps and 300 more, in one LAMMPS or with a restart file and a new LAMMPS between.
 
