@@ -166,24 +166,25 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) rate[c] = (h[c] - start[c]) / dt;
   }
 
-  // the force of a contact from its spring h under a capping rule (LAMMPS's or the paper's),
-  // advancing h over dt when `advance` (after any turn into the tangent plane)
+  // the force of a contact from its spring h under a capping rule (LAMMPS's or the paper's);
+  // with `advance` h advances over dt (after any turn into the tangent plane) and slips at
+  // the cap, without it (a set-up, a look at the contact) h stays as it is
   template <int D>
   inline void capped_spring_force(double *h, const double *v, double k, double gamma, double cap, double dt,
-                                  bool advance, bool reset, SlipRule rule, double *f)
+                                  bool advance, SlipRule rule, double *f)
   {
     for (int c = 0; c < D; c++) h[c] = advance ? h[c] + v[c] * dt : h[c];
-    force<D>(h, v, k, gamma, cap, reset, rule, f);
+    force<D>(h, v, k, gamma, cap, advance, rule, f);
   }
 
-  // the force of a contact from its spring h under `law`, advancing h over dt when
-  // `advance` (after any turn into the tangent plane); a capping rule slips when `reset`
+  // the force of a contact from its spring h under `law`; with `advance` h advances over dt
+  // (after any turn into the tangent plane) and slips or relaxes, without it h stays
   template <int D>
   inline void spring_force(double *h, const double *v, double k, double gamma, double cap, double dt, bool advance,
-                           bool reset, const SlipLaw &law, double *f)
+                           const SlipLaw &law, double *f)
   {
     if (law.rule != SlipRule::ACTIVATION) {
-      capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, reset, law.rule, f);
+      capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, law.rule, f);
       return;
     }
     double rate[D];

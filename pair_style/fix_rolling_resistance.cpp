@@ -214,7 +214,7 @@ void FixRollingResistance::roll(int i, int j, const double *dx, double *xi, bool
 
   if (advance) ContactSlider::turn_into_plane<3>(xi, n, k, cap);
   double fr[3];
-  ContactSlider::spring_force<3>(xi, vroll, k, gamma, cap, update->dt, advance, advance, slip, fr);
+  ContactSlider::spring_force<3>(xi, vroll, k, gamma, cap, update->dt, advance, slip, fr);
   double rolling_torque[3];
   cross3(n, fr, rolling_torque);
   for (int c = 0; c < 3; c++) atom->torque[i][c] += reff * rolling_torque[c];

@@ -358,10 +358,9 @@ void FixWallBiaxial::wall_contact(int k, int i, bool advance_springs, double *lo
   if (w.mu > 0.0) {
     // velocity of the grain's contact point along t: v.t - r omega_z
     const double slip_rate = tangent_sign * v[i][b] - radius[i] * omega[i][2];
-    double spring = tangential[i][k];
-    ContactSlider::spring_force<1>(&spring, &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), dtv,
-                                   advance_springs, true, w.slip, &tangential_force);
-    if (advance_springs) tangential[i][k] = spring;
+    // at a set-up the spring neither advances nor slips
+    ContactSlider::spring_force<1>(&tangential[i][k], &slip_rate, w.kt, w.gammat, w.mu * std::fabs(normal_force), dtv,
+                                   advance_springs, w.slip, &tangential_force);
   }
   f[i][a] += w.inward * normal_force;
   f[i][b] += tangent_sign * tangential_force;

@@ -95,9 +95,9 @@ inline void slider_force(double *h, const double *v, double k, double gamma, dou
                          const ContactSlider::SlipLaw &slip, double *f)
 {
   if (ACTIVATION)
-    ContactSlider::spring_force<D>(h, v, k, gamma, cap, dt, advance, advance, slip, f);
+    ContactSlider::spring_force<D>(h, v, k, gamma, cap, dt, advance, slip, f);
   else
-    ContactSlider::capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, advance, slip.rule, f);
+    ContactSlider::capped_spring_force<D>(h, v, k, gamma, cap, dt, advance, slip.rule, f);
 }
 
 // the tangential force of one contact from its spring h, turned onto the tangent line first
@@ -555,7 +555,8 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
     const double radi = radius[i];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    double *hi = &springs[2 * offset[i]];
+    const int first = offset[i];    // disk i's entries: first + jj
+    double *hi = &springs[2 * first];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -568,13 +569,13 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
         // an open pair forgets its spring (read, write rarely)
         double *h = &hi[2 * jj];
         if (h[0] != 0.0 || h[1] != 0.0) h[0] = h[1] = 0.0;
-        if (rolling && rolls[offset[i] + jj] != 0.0) rolls[offset[i] + jj] = 0.0;
+        if (rolling && rolls[first + jj] != 0.0) rolls[first + jj] = 0.0;
         continue;
       }
       const int c = batch.size++;
       batch.i[c] = i;
       batch.j[c] = j;
-      batch.entry[c] = offset[i] + jj;
+      batch.entry[c] = first + jj;
       batch.dx[c] = dx;
       batch.dy[c] = dy;
       batch.rsq[c] = rsq;
@@ -586,7 +587,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       batch.wj[c] = omega[3 * j + 2];
       batch.hx[c] = hi[2 * jj];
       batch.hy[c] = hi[2 * jj + 1];
-      batch.roll[c] = rolling ? rolls[offset[i] + jj] : 0.0;
+      batch.roll[c] = rolling ? rolls[first + jj] : 0.0;
       if (batch.size == BATCH) apply_batch(batch, law);
     }
   }
