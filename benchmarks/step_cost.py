@@ -22,6 +22,7 @@ beside it) and the list builds in the window.
 import argparse
 import dataclasses
 import json
+import math
 import statistics
 import tempfile
 from pathlib import Path
@@ -67,8 +68,8 @@ def main():
         skins = [float(s) for s in args.skins.split(",")]
     except ValueError:
         raise SystemExit(f"--skins must be numbers separated by commas, got {args.skins!r}") from None
-    if not all(s > 0.0 for s in skins):
-        raise SystemExit(f"--skins must be > 0, got {args.skins}")
+    if not all(0.0 < s < math.inf for s in skins):
+        raise SystemExit(f"--skins must be finite and > 0, got {args.skins}")
     if args.steps < 1 or args.repeats < 1:
         raise SystemExit("--steps and --repeats must be >= 1")
     if not (args.packing / "packing.restart").is_file():

@@ -1,0 +1,61 @@
+"""benchmarks/step_cost.py: one clear line for every bad option, before any run; a window runs."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from granacoustics.runs.biaxial import VARIABLES, read_variables
+
+SCRIPT = Path(__file__).parent.parent / "benchmarks" / "step_cost.py"
+
+
+def step_cost(*arguments):
+    command = [sys.executable, str(SCRIPT), *map(str, arguments)]
+    return subprocess.run(command, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def packing(compression_run):
+    """The packing directory the shared compression was made from."""
+    return Path(read_variables(compression_run / VARIABLES)["packing"]).parent
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (("--skins", "0"), "--skins must be finite and > 0, got 0"),
+        (("--skins", "0.1,-1"), "--skins must be finite and > 0, got 0.1,-1"),
+        (("--skins", "inf"), "--skins must be finite and > 0, got inf"),
+        (("--skins", "nan"), "--skins must be finite and > 0, got nan"),
+        (("--skins", "thin"), "--skins must be numbers separated by commas, got 'thin'"),
+        (("--steps", "0"), "--steps and --repeats must be >= 1"),
+        (("--repeats", "0"), "--steps and --repeats must be >= 1"),
+        (("--strain-rate", "0"), "--strain-rate: biaxial.strain_rate = 0.0: must be in (0, 0.01]"),
+        (("--strain-rate", "nan"), "--strain-rate: biaxial.strain_rate = nan: must be in (0, 0.01]"),
+    ],
+)
+def test_a_bad_option_is_one_line_naming_it(packing, options, message):
+    run = step_cost("--packing", packing, *options)
+    assert run.returncode != 0
+    assert run.stderr.strip() == message
+
+
+def test_a_missing_packing_is_one_line(tmp_path):
+    run = step_cost("--packing", tmp_path / "none")
+    assert run.returncode != 0
+    assert run.stderr.strip() == f"--packing {tmp_path / 'none'}: no packing.restart (granacoustics prepare makes one)"
+
+
+@pytest.mark.parametrize("variant", [("--skins", "0.05,1"), ("--rolling",)], ids=["skins", "rolling"])
+def test_a_window_runs_and_reports_each_variant(packing, variant):
+    run = step_cost("--packing", packing, "--steps", 1, "--repeats", 1, *variant)
+    assert run.returncode == 0, run.stderr[-2000:]
+    lines = run.stdout.splitlines()
+    assert lines[0].startswith("100 grains, 1 steps")
+    if variant[0] == "--rolling":
+        assert lines[1].startswith("  without rolling: ") and lines[2].startswith("  with rolling: ")
+        assert lines[3].startswith("  with / without rolling: ")
+    else:
+        assert lines[1].startswith("  skin 0.05 d: ") and lines[2].startswith("  skin 1 d: ")
