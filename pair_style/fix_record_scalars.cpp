@@ -10,6 +10,7 @@
 
 #include "comm.h"
 #include "compute.h"
+#include "compute_schedule.h"
 #include "error.h"
 #include "input.h"
 #include "memory.h"
@@ -145,7 +146,7 @@ void FixRecordScalars::end_of_step()
   // computes and variables reduce over all ranks: every rank evaluates, rank 0 keeps
   modify->clearstep_compute();
   for (std::size_t j = 0; j < values.size(); j++) table[row][j] = evaluate(values[j]);
-  modify->addstep_compute(update->ntimestep + nevery);
+  schedule_invoked_computes(modify, update->ntimestep + nevery);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -19,6 +19,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute_schedule.h"
 #include "contact_slider.h"
 #include "domain.h"
 #include "error.h"
@@ -196,7 +197,7 @@ double FixWallBiaxial::current_value(Wall &w)
   if (w.ivariable < 0) return w.value;
   modify->clearstep_compute();
   const double value = input->variable->compute_equal(w.ivariable);
-  modify->addstep_compute(update->ntimestep + 1);
+  schedule_invoked_computes(modify, update->ntimestep + 1);
   return value;
 }
 

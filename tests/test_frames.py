@@ -30,7 +30,7 @@ def test_frames_in_id_order_does_the_same_in_several_passes(monkeypatch):
     ids, frames = rng.permutation(1000) + 1, 5
     rows = rng.random((1000, 2 * frames))
     one_pass = frames_in_id_order(rows, ids, frames)
-    monkeypatch.setattr(frames_module, "PASS_BYTES", 16 * frames * 7)  # passes of 7 atoms
+    monkeypatch.setattr(frames_module, "PASS_ATOMS", 7)
     assert np.array_equal(frames_in_id_order(rows, ids, frames), one_pass)
     assert np.array_equal(one_pass[2, ids - 1], rows[:, 4:6])
 

@@ -245,7 +245,7 @@ timestep        1e-4
 fix             integrate all nve/sphere disc
 fix             walls all wall/biaxial left -5 fixed kn 2000 gamman 5 mu 0.3 kt 1000 gammat 2.5 &
                   right 5 fixed kn 2000 bottom -5 fixed kn 2000 top 5 fixed kn 2000
-fix             frames all record/velocities 1 10
+fix             frames all record/velocities 1 11
 run             20
 group           slider id 2
 delete_atoms    group slider compress no
@@ -253,12 +253,69 @@ create_atoms    1 single 3 3 0
 set             atom 2 diameter 1.0
 set             atom 2 density/disc 1.0
 run             0
-write_dump      all custom {tmp_path / "created.dump"} id f_walls[1] f_frames[2] f_frames[20] modify sort id
+write_dump      all custom {tmp_path / "created.dump"} id f_walls[1] f_frames[2] f_frames[22] modify sort id
 """,
     )
     atoms = np.loadtxt(tmp_path / "created.dump", skiprows=9)
     assert atoms[1, 0] == 2 and np.array_equal(atoms[1, 1:], np.zeros(3))
     assert atoms[0, 2] == 1.0  # the other atom's frames are kept: vy
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_recorded_frames_are_the_velocities_of_their_steps(tmp_path, ranks):
+    # a gas crossing the ranks' boundary, lists rebuilt at every step (atoms move between
+    # ranks mid-stage); M = 10 frames are staged 5 at a time, and the runs of 3, 4, 3 steps
+    # end with frames still staged; every frame must be the velocities dumped at its step
+    run_script(
+        tmp_path,
+        "frames",
+        f"""
+units           lj
+dimension       2
+atom_style      sphere
+atom_modify     map array
+boundary        p p p
+newton          off on
+comm_modify     vel yes
+region          box block 0 10 0 10 -0.5 0.5
+create_box      1 box
+create_atoms    1 random 24 7 NULL overlap 0.9 maxtry 1000
+set             group all diameter 1.0
+set             group all density/disc 1.0
+velocity        all create 2500.0 5 dist gaussian
+pair_style      gran/hooke/disk kn 2000 gamman 5 kt 1000 gammat 2.5 mu 0.3
+pair_coeff      * *
+neighbor        0.2 bin
+neigh_modify    every 1 delay 0 check no
+timestep        2e-3
+fix             integrate all nve/sphere disc
+fix             frames all record/velocities 1 10
+dump            steps all custom 1 {tmp_path / "steps.dump"} id x vx vy
+dump_modify     steps sort id format float %.17g
+run             3
+run             4
+undump          steps
+dump            steps all custom 1 {tmp_path / "last.dump"} id x vx vy
+dump_modify     steps sort id format float %.17g
+dump            frames all custom 10 {tmp_path / "frames.dump"} id f_frames[*]
+dump_modify     frames sort id format float %.17g
+run             3
+""",
+        ranks=ranks,
+    )
+
+    def snapshots(path):
+        lines = path.read_text().splitlines()
+        return {int(lines[k + 1]): np.loadtxt(lines[k + 9 : k + 33]) for k in range(0, len(lines), 33)}
+
+    steps = snapshots(tmp_path / "steps.dump") | snapshots(tmp_path / "last.dump")
+    frames = snapshots(tmp_path / "frames.dump")[10]
+    assert sorted(steps) == list(range(11)) and frames.shape == (24, 21)
+    for frame in range(10):
+        np.testing.assert_array_equal(frames[:, 1 + 2 * frame : 3 + 2 * frame], steps[frame + 1][:, 2:])
+    # some atoms cross x = 5 (the ranks' boundary), some collide (their velocities change)
+    assert np.any((steps[0][:, 1] < 5.0) != (steps[10][:, 1] < 5.0))
+    assert np.abs(np.diff([steps[k][:, 2] for k in range(1, 11)], axis=0)).max() > 0.0
 
 
 def test_created_atoms_conserve_spin_under_rolling_resistance(tmp_path):

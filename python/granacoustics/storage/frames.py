@@ -4,27 +4,26 @@ share in frame order, so that each rank writes its own share of a recording."""
 
 import numpy as np
 
-# atoms per pass of frames_in_id_order: about half a megabyte of their rows, so that
-# a pass's reads stay in cache while its writes go to `frames` places
-PASS_BYTES = 1 << 19
+# atoms per pass of frames_in_id_order: each pass writes a short stretch of every
+# frame's row, so a pass's reads and writes stay in cache (128 measured best at 1024
+# and 16384 atoms, 200 frames; 3x faster than passes of half a megabyte of rows)
+PASS_ATOMS = 128
 
 
 def frames_in_id_order(rows, ids, frames):
     """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
     atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N (a rank's share
     of them, shifted to start at 1)."""
-    rows = np.asarray(rows).reshape(len(ids), frames, 2)
-    row_of = np.full(len(ids), -1, dtype=np.int64)
-    if len(ids) and (ids.min() < 1 or ids.max() > len(ids)):
-        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once (LAMMPS's gather needs the same)")
-    row_of[ids - 1] = np.arange(len(ids))
-    if (row_of < 0).any():
-        raise ValueError(f"atom IDs must be 1 .. {len(ids)}, each once: some are missing or repeated")
-    ordered = np.empty((frames, len(ids), 2))
-    atoms = max(1, PASS_BYTES // (16 * frames))
-    for first in range(0, len(ids), atoms):
-        ordered[:, first : first + atoms] = rows[row_of[first : first + atoms]].transpose(1, 0, 2)
-    return ordered
+    n = len(ids)
+    order = np.argsort(ids, kind="stable")
+    if not np.array_equal(ids[order], np.arange(1, n + 1)):
+        raise ValueError(f"atom IDs must be 1 .. {n}, each once (LAMMPS's gather needs the same)")
+    # (vx, vy) as one 16-byte item, so the transposition moves pairs, not single values
+    pairs = np.ascontiguousarray(rows, dtype=np.float64).reshape(n, 2 * frames).view(np.complex128)
+    ordered = np.empty((frames, n), dtype=np.complex128)
+    for first in range(0, n, PASS_ATOMS):
+        ordered[:, first : first + PASS_ATOMS] = pairs[order[first : first + PASS_ATOMS]].T
+    return ordered.view(np.float64).reshape(frames, n, 2)
 
 
 def id_range(n_atoms, rank, size):
