@@ -170,6 +170,27 @@ def test_a_confined_packing_comes_to_rest_with_the_wall_force_p_times_l():
     assert state["right"]["contacts"] >= 4
 
 
+def test_a_pressure_variable_may_use_the_pair_virial():
+    # the wall schedules the computes its variable invokes for the next step: the pair
+    # virial is tallied at every step it is asked for (else LAMMPS stops: "Virial was not
+    # tallied on needed timestep"), and the wall moves as under the constant it equals
+    def squeeze(pressure, *commands):
+        scene, walls, _ = confined_scene(pressure)
+        with scene as session:
+            session.commands(*integrate_commands(), *commands, wall_fix_command("walls", "all", walls))
+            session.run(300)
+            return wall_state(session, "walls")
+
+    constant = squeeze(20.0)
+    using_virial = squeeze(
+        "v_p",
+        ("compute", "pair_stress", "all", "pressure", "NULL", "pair"),
+        ("variable", "p", "equal", Expression("20.0+0.0*c_pair_stress[1]")),
+    )
+    assert using_virial == constant
+    assert constant["right"]["contacts"] >= 1
+
+
 def test_wall_friction_caps_the_tangential_force_at_mu_f_n():
     # a grain pressed on the bottom wall, rotation held, pushed along it at 2 mu F_n:
     # it slides with the acceleration (F_push - mu F_n) / m
