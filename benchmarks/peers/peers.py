@@ -15,6 +15,8 @@ times that, ours about as long (about twice the steps, see below).
   bare      bare.lmp: the packing's restart, pair granular hooke + linear_history
             (damping velocity), a fix wall/gran plane at each wall with the law the
             packing was made with, nve/sphere disc, enforce2d - LAMMPS alone.
+  bare-history  bare.lmp with pair gran/hooke/history instead: its damping is per
+            effective mass, set to gamman / m_eff of two grains of the mean mass.
   ours      granacoustics biaxial from the packing, as a user runs it: compression
             at the scene's strain rate, pressure-controlled and absorbing walls,
             sliding-contact count, records and checkpoints; timed as one call
@@ -62,12 +64,12 @@ import numpy as np  # noqa: E402
 from granacoustics.engine.session import Session  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.model.walls import SIDES  # noqa: E402
-from granacoustics.runs.biaxial import SERIES, biaxial  # noqa: E402
+from granacoustics.runs.biaxial import NEIGHBOR_SKIN, SERIES, biaxial  # noqa: E402
 from granacoustics.runs.prepare import PACKING, SUMMARY, prepare  # noqa: E402
 from granacoustics.storage.series import read_series  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-CODES = ("bare", "ours", "liggghts", "yade")
+CODES = ("bare", "bare-history", "ours", "liggghts", "yade")
 LMP = Path(sys.executable).parent / "lmp"
 
 # from the issue: bare LAMMPS measured on this machine, what the peers are expected to cost
@@ -82,6 +84,9 @@ GOALS = (
 
 # where each code's physics or masses are not bare LAMMPS's, and why
 DIFFERENCES = {
+    "bare-history": "normal and tangential damping proportional to each contact's effective mass "
+    "(equal to bare's for two grains of the mean mass); LAMMPS's gran/hooke/history rescales "
+    "the tangential spring when it slides.",
     "ours": "walls of the biaxial test, not fixed planes: the right one under the pressure p* "
     "(mass M*/100), the top one moving at the strain rate; the packing compresses slowly.",
     "liggghts": "sliding contacts: LIGGGHTS caps the tangential spring at mu F_n and drops the "
@@ -117,7 +122,7 @@ class Packing:
 
     @property
     def skin(self):
-        return 0.6 * float(np.mean(self.grains["radius"]))  # 0.3 d, as the biaxial scene's
+        return NEIGHBOR_SKIN * 2.0 * float(np.mean(self.grains["radius"]))  # the biaxial scene's
 
     @property
     def elastic_energy_scale(self):
@@ -270,9 +275,12 @@ def peers_line(output):
     return {name: float(value) for name, value in zip(words[::2], words[1::2])}
 
 
-def run_bare(packing, warmup, steps, workdir):
+def run_bare(packing, warmup, steps, workdir, pair="granular"):
     law = packing.law
+    mean_mass = float(np.mean(packing.grains["mass"]))
     variables = {
+        "pair": pair,
+        "gamman_per_mass": law.gamma_n / (mean_mass / 2.0),
         "packing": packing.directory.resolve() / PACKING,
         "kn": law.kn,
         "gamman": law.gamma_n,
@@ -336,7 +344,17 @@ def run_ours(packing, warmup, steps, workdir):
     return Result(seconds / done, done, 2 * series["contacts"][-1] / packing.n, series["kinetic_translation"][-1])
 
 
-RUNNERS = {"bare": run_bare, "ours": run_ours, "liggghts": run_liggghts, "yade": run_yade}
+def run_bare_history(packing, warmup, steps, workdir):
+    return run_bare(packing, warmup, steps, workdir, pair="history")
+
+
+RUNNERS = {
+    "bare": run_bare,
+    "bare-history": run_bare_history,
+    "ours": run_ours,
+    "liggghts": run_liggghts,
+    "yade": run_yade,
+}
 
 
 def check_physics(packing, codes, steps, tolerance, workdir):
@@ -404,12 +422,12 @@ def print_table(packing, table, goals, check):
     rounds = len(next(iter(table.values()))["rounds_ns_per_particle_step"])
     print(f"\n{packing.n} grains, one core, medians of {rounds} rounds; z: grain-grain contacts per grain")
     print(
-        f"{'code':9s} {'ns/particle-step':>17s} {'x bare':>7s} {'z (check)':>10s} {'z (end)':>8s} "
+        f"{'code':12s} {'ns/particle-step':>17s} {'x bare':>7s} {'z (check)':>10s} {'z (end)':>8s} "
         f"{'E_kin (end)':>12s}  expected"
     )
     for code, row in table.items():
         print(
-            f"{code:9s} {row['ns_per_particle_step']:17.0f} {row['ratio_to_bare']:7.2f} "
+            f"{code:12s} {row['ns_per_particle_step']:17.0f} {row['ratio_to_bare']:7.2f} "
             f"{check[code].coordination:10.3f} "
             f"{row['coordination']:8.3f} {row['kinetic']:12.3g}  {EXPECTED.get(code, '')}"
         )
@@ -465,7 +483,7 @@ def main():
         print(f"physics check: {args.check_steps} steps from the packing at rest", flush=True)
         check, failures = check_physics(packing, codes, args.check_steps, args.tolerance, workdir)
         for code, result in check.items():
-            print(f"  {code:9s} coordination {result.coordination:.3f}, kinetic energy {result.kinetic:.3g}")
+            print(f"  {code:12s} coordination {result.coordination:.3f}, kinetic energy {result.kinetic:.3g}")
         if failures:
             sys.exit("the codes do not step the same physics:\n  " + "\n  ".join(failures))
         print(f"timing: {args.warmup} + {steps} steps per code, {args.repeats} rounds", flush=True)
