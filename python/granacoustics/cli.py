@@ -215,6 +215,12 @@ def _paper(args):
     from .paper.pipeline import load_plan, run_paper
 
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
+    if args.seeds is not None:
+        from .paper.ensemble import parse_seeds, run_ensemble
+
+        ensemble = run_ensemble(args.out, plan, parse_seeds(args.seeds), scene_path=args.scene, quiet=args.quiet)
+        print(json.dumps({k: ensemble[k] for k in ("seeds", "table2", "table5")}, indent=1))
+        return 0
     summary = run_paper(args.out, plan, scene_path=args.scene, quiet=args.quiet)
     print(json.dumps({k: summary[k] for k in ("table2", "table5")}, indent=1))
     return 0
@@ -311,6 +317,11 @@ def main(argv=None):
     paper.add_argument("--grains", type=int, help="number of grains (default 1024, or the plan's)")
     paper.add_argument("--plan", type=Path, help="TOML of the pipeline's choices (amplitudes, states, ...)")
     paper.add_argument("--workers", type=int, help="processes on this machine (default 2)")
+    paper.add_argument(
+        "--seeds",
+        help="packings (grain seeds), e.g. 1-4: each in OUT/seed_S, then mean and standard error over the "
+        "finished ones; processes started on one OUT share the packings out",
+    )
     paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
     paper.add_argument("--quiet", action="store_true", help="plain log lines, no progress bars")
     paper.set_defaults(run=_paper)

@@ -17,7 +17,7 @@ import json
 import math
 import time
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -106,7 +106,6 @@ class Plan:
 def load_plan(path=None, **overrides):
     """A Plan from a TOML file of its fields (lists for tuples), then `overrides`."""
     import tomllib
-    from dataclasses import fields
 
     data = tomllib.loads(Path(path).read_text()) if path else {}
     data.update({k: v for k, v in overrides.items() if v is not None})
@@ -335,6 +334,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     out = Path(out)
     overrides = _with(overrides or {}, "grains", n_grains=plan.grains)
     scene = load_scene(scene_path, overrides=overrides)
+    _check_record_interval(scene)
     _keep_choices(out, plan, scene)
     stages = _Stages(out, quiet)
     packing, runs = out / "packing", {mode: out / mode for mode in MODES}
@@ -359,6 +359,18 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     with stages.stage("draw"):
         write_figures(out)
     return summary
+
+
+def _check_record_interval(scene):
+    """Refuse, before any run, a scene whose timestep exceeds the pulse replays' record
+    interval (frames are whole steps): a small packing of a few grains a side."""
+    interval = next(f.default for f in fields(ReplayOptions) if f.name == "record_interval")
+    dt = scene.law.timestep / scene.acoustic_time
+    if interval < dt * (1.0 - 1e-9):
+        raise ParameterError(
+            f"grains = {scene.grains.n_grains}: the timestep is {dt:.4g} t_a, longer than the replays' record "
+            f"interval {interval:g} t_a; use more grains or a smaller contact.timestep_fraction"
+        )
 
 
 def _keep_choices(out, plan, scene):

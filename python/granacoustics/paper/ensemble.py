@@ -1,0 +1,190 @@
+"""The paper over several packings (`granacoustics paper --seeds 1-4 --out DIR`): each
+packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its own;
+over the packings that have finished, every pulse speed, every entry of Tables 2 and 5
+and the static state's sign gap get their mean and standard error (DIR/ensemble.json,
+DIR/tables/). Several processes may work on one DIR at once: each takes the packings
+no other process holds (a lock per packing), so a study can run as two commands on two
+cores, or be stopped and resumed packing by packing.
+"""
+
+import contextlib
+import fcntl
+import json
+import logging
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..model.params import check_count
+from .figures import MEASUREMENTS, PLAN
+from .pipeline import EXPERIMENTS, MODES, _markdown, _with, run_paper
+
+ENSEMBLE = "ensemble.json"
+SUMMARY = "summary.json"
+LOCK = ".pipeline.lock"
+log = logging.getLogger(__name__)
+
+
+def parse_seeds(text):
+    """Seeds from "1-4", "1,3,7" or "2-3,9": a tuple in the given order, each once."""
+    seeds = []
+    for part in str(text).split(","):
+        match = re.fullmatch(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?", part)
+        if not match:
+            raise ParameterError(f"seeds = {text!r}: must be seeds and ranges of them, e.g. 1-4 or 1,3,5")
+        first, last = int(match[1]), int(match[2] or match[1])
+        if last < first:
+            raise ParameterError(f"seeds = {text!r}: the range {part.strip()} runs backwards")
+        seeds += [s for s in range(first, last + 1) if s not in seeds]
+    for seed in seeds:
+        check_count("seeds", seed, low=0)
+    return tuple(seeds)
+
+
+def seed_directory(out, seed):
+    return Path(out) / f"seed_{seed}"
+
+
+@contextlib.contextmanager
+def claimed(directory):
+    """True while this process holds the packing's lock, False if another process does;
+    the lock goes with the process, however it ends."""
+    directory.mkdir(parents=True, exist_ok=True)
+    with open(directory / LOCK, "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            yield False
+            return
+        try:
+            yield True
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
+    """The pipeline of every packing of `seeds` that no other process is running and
+    that is not finished, one after the other; then the ensemble of all finished ones
+    (aggregate), which it returns."""
+    out = Path(out)
+    if not seeds:
+        raise ParameterError("seeds: at least one")
+    for seed in seeds:
+        directory = seed_directory(out, seed)
+        with claimed(directory) as mine:
+            if not mine:
+                log.warning("seed %d: another process is running its pipeline; left to it", seed)
+                continue
+            run_paper(directory, plan, scene_path, _with(overrides or {}, "grains", seed=seed), quiet)
+    return aggregate(out)
+
+
+def mean_and_error(values):
+    """(mean, standard error of the mean) over axis 0 of a (K, ...) array of K packings'
+    values; the error is NaN for one packing (no spread to estimate)."""
+    values = np.asarray(values, dtype=float)
+    count = len(values)
+    if count == 0:
+        raise ValueError("mean_and_error: no values")
+    error = values.std(axis=0, ddof=1) / np.sqrt(count) if count > 1 else np.full(values.shape[1:], np.nan)
+    return values.mean(axis=0), error
+
+
+def sign_gaps(measured, amplitudes, mode="compression", state="static"):
+    """(c(+p_a) - c(-p_a)) / c0(+p_a) at each |p_a| of `amplitudes`: a state's speed
+    asymmetry in units of the undeformed packing's speed (c0 from the compression run's
+    undeformed sweep), from one packing's measurements.json as read."""
+    speeds, c0 = measured[mode][state], measured["compression"]["undeformed"]
+    return np.array([(speeds[f"{a:+.3e}"][0] - speeds[f"{-a:+.3e}"][0]) / c0[f"{a:+.3e}"][0] for a in amplitudes])
+
+
+def _speed_keys(measured):
+    """(mode, state, p_a key) of every pulse speed in one packing's measurements.json."""
+    return [(mode, state, a) for mode, states in measured.items() for state, by_a in states.items() for a in by_a]
+
+
+def finished_seeds(out):
+    """{seed: directory} of the packings under `out` whose pipeline finished."""
+    found = {}
+    for directory in sorted(Path(out).glob("seed_*")):
+        if directory.name[5:].isdigit() and (directory / SUMMARY).exists():
+            found[int(directory.name[5:])] = directory
+    return dict(sorted(found.items()))
+
+
+def aggregate(out):
+    """Mean and standard error over the finished packings of `out` of every pulse speed
+    (each mode, state and p_a), Tables 2 and 5, and each state's sign gap at every
+    amplitude of the plan; writes DIR/ensemble.json and DIR/tables/*_ensemble.md and
+    returns the dictionary. The packings must share one plan."""
+    out = Path(out)
+    seeds = finished_seeds(out)
+    if not seeds:
+        raise ParameterError(f"out = {out}: no packing has finished its pipeline yet (no seed_*/{SUMMARY})")
+    plans = {seed: json.loads((d / PLAN).read_text()) for seed, d in seeds.items()}
+    plan = plans[next(iter(seeds))]
+    if any({**p, "workers": 0} != {**plan, "workers": 0} for p in plans.values()):
+        raise ParameterError(f"out = {out}: the packings were run with different plans; aggregate each plan apart")
+    summaries = [json.loads((d / SUMMARY).read_text()) for d in seeds.values()]
+    measured = [json.loads((d / MEASUREMENTS).read_text()) for d in seeds.values()]
+
+    def over_packings(values):
+        mean, error = mean_and_error(values)
+        return {"mean": mean.tolist(), "error": error.tolist(), "packings": np.asarray(values).tolist()}
+
+    # every (mode, state, p_a) that each packing measured
+    keys = set.intersection(*(set(_speed_keys(m)) for m in measured))
+    speeds = {}
+    for mode, state, a in sorted(keys):
+        speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings([m[mode][state][a][0] for m in measured])
+    states = sorted({s for mode, s, _ in keys if mode == "compression" and s != "undeformed"})
+    gaps = {
+        f"{mode} {state}": over_packings([sign_gaps(m, plan["amplitudes"], mode, state) for m in measured])
+        for mode in MODES
+        for state in states
+        if all(state in m.get(mode, {}) for m in measured)
+    }
+    result = {
+        "seeds": list(seeds),
+        "packings": len(seeds),
+        "grains": plan["grains"],
+        "amplitudes": plan["amplitudes"],
+        "table_amplitude": plan["table_amplitude"],
+        "table2": {
+            mode: {row: over_packings([s["table2"][mode][row] for s in summaries]) for row in rows}
+            for mode, rows in summaries[0]["table2"].items()
+        },
+        "table5": {e: over_packings([s["table5"][e] for s in summaries]) for e in EXPERIMENTS},
+        "sign_gap": gaps,
+        "pulse_speeds": speeds,
+    }
+    (out / ENSEMBLE).write_text(json.dumps(result, indent=1))
+    write_ensemble_tables(out / "tables", result)
+    return result
+
+
+def _cell(entry, k):
+    mean, error = entry["mean"][k], entry["error"][k]
+    return f"{mean:+.3f}" if np.isnan(error) else f"{mean:+.3f} ± {error:.3f}"
+
+
+def write_ensemble_tables(directory, result):
+    """Tables 2 and 5 and the sign gaps as Markdown, mean ± standard error over the packings."""
+    directory.mkdir(parents=True, exist_ok=True)
+    note = f"mean ± standard error over {result['packings']} packings (seeds {result['seeds']})\n\n"
+    header2 = ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"]
+    rows2 = [
+        [row] + [_cell(result["table2"][mode][row], k) for mode in MODES for k in (0, 1)]
+        for row in result["table2"]["compression"]
+    ]
+    rows5 = [[e] + [_cell(result["table5"][e], k) for k in (0, 1)] for e in EXPERIMENTS]
+    amplitudes = result["amplitudes"]
+    rows_gap = [[name] + [_cell(gap, k) for k in range(len(amplitudes))] for name, gap in result["sign_gap"].items()]
+    for name, header, rows in (
+        ("table2_ensemble", header2, rows2),
+        ("table5_ensemble", ["experiment", "p_a<0", "p_a>0"], rows5),
+        ("sign_gap_ensemble", ["state"] + [f"±{a:g}" for a in amplitudes], rows_gap),
+    ):
+        (directory / f"{name}.md").write_text(note + _markdown(header, rows))

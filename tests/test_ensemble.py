@@ -1,0 +1,141 @@
+"""The paper over several packings: seeds, the statistics over packings, resuming and
+sharing a directory between processes."""
+
+import json
+import logging
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from granacoustics.errors import ParameterError
+from granacoustics.paper.ensemble import (
+    ENSEMBLE,
+    aggregate,
+    claimed,
+    mean_and_error,
+    parse_seeds,
+    run_ensemble,
+    seed_directory,
+    sign_gaps,
+)
+from granacoustics.paper.pipeline import Plan
+from test_paper import FAST, TINY
+
+PLAN = Plan(**{**TINY, "stiffness": 0.0})  # the second stiffness is not part of the tables
+# 64 grains: seeds whose timestep is below the replays' record interval, 0.005 t_a (not 2 or 3)
+SEEDS = (1, 4)
+
+
+@pytest.fixture(scope="module")
+def ensemble(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ensemble")
+    return out, run_ensemble(out, PLAN, SEEDS, overrides=FAST, quiet=True)
+
+
+@pytest.mark.parametrize(
+    "text, seeds", [("1-4", (1, 2, 3, 4)), ("2-3,9", (2, 3, 9)), ("5", (5,)), ("3,1,3", (3, 1)), (" 0 - 1 ", (0, 1))]
+)
+def test_seeds_are_read_from_ranges_and_lists(text, seeds):
+    assert parse_seeds(text) == seeds
+
+
+@pytest.mark.parametrize("text", ["", "a", "4-1", "1-", "-2", "1;2"])
+def test_bad_seeds_are_refused_naming_them(text):
+    with pytest.raises(ParameterError, match="seeds"):
+        parse_seeds(text)
+
+
+def test_the_standard_error_is_the_spread_over_the_root_of_the_count():
+    mean, error = mean_and_error([[1.0, 10.0], [2.0, 10.0], [3.0, 10.0]])
+    assert np.allclose(mean, [2.0, 10.0]) and np.allclose(error, [1.0 / np.sqrt(3.0), 0.0])
+    assert np.isnan(mean_and_error([[4.0]])[1]).all()  # one packing: no spread to estimate
+
+
+def test_a_timestep_above_the_record_interval_is_refused_before_any_run(tmp_path):
+    with pytest.raises(ParameterError, match="grains = 64: the timestep is 0.005094 t_a"):
+        run_ensemble(tmp_path, PLAN, (2,), overrides=FAST, quiet=True)
+    assert not (seed_directory(tmp_path, 2) / "packing").exists()
+
+
+def test_the_sign_gap_is_in_units_of_the_undeformed_speed():
+    measured = {
+        "compression": {
+            "undeformed": {"+1.000e-09": [0.8, 0.01], "-1.000e-09": [0.8, 0.01]},
+            "static": {"+1.000e-09": [0.6, 0.01], "-1.000e-09": [0.5, 0.01]},
+        }
+    }
+    assert sign_gaps(measured, [1e-9]) == pytest.approx([0.125])
+
+
+def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensemble):
+    out, result = ensemble
+    assert result["seeds"] == list(SEEDS) and result["packings"] == 2
+    positions = [json.loads((seed_directory(out, s) / "packing" / "packing.json").read_text()) for s in SEEDS]
+    assert positions[0] != positions[1]  # two packings, not one twice
+    summaries = [json.loads((seed_directory(out, s) / "summary.json").read_text()) for s in SEEDS]
+    for mode, rows in result["table2"].items():
+        for row, entry in rows.items():
+            values = np.array([s["table2"][mode][row] for s in summaries])
+            assert np.allclose(entry["mean"], values.mean(axis=0))
+            assert np.allclose(entry["error"], np.abs(values[0] - values[1]) / 2.0)  # two packings
+        # the three processes add up to the total, packing by packing and so in the mean
+        parts = sum(np.array(rows[k]["mean"]) for k in ("loss_of_contacts", "sliding_contacts", "strain_rate"))
+        assert np.allclose(parts, rows["total"]["mean"])
+    assert set(result["sign_gap"]) >= {"compression static", "extension static", "compression deforming"}
+    assert json.loads((out / ENSEMBLE).read_text())["table5"] == result["table5"]
+    assert "± " in (out / "tables" / "table2_ensemble.md").read_text()
+
+
+def test_a_packing_held_by_another_process_is_left_to_it(ensemble, caplog):
+    out, result = ensemble
+    with claimed(seed_directory(out, 3)) as mine, caplog.at_level(logging.WARNING):
+        assert mine
+        again = run_ensemble(out, PLAN, (3,), overrides=FAST, quiet=True)
+    assert "seed 3: another process" in caplog.text
+    assert again["seeds"] == list(SEEDS) and again["table2"] == result["table2"]
+
+
+def test_finished_packings_are_not_run_again(ensemble):
+    out, result = ensemble
+    timings = [(seed_directory(out, s) / "timings.json").read_text() for s in SEEDS]
+    logging.disable(logging.WARNING)
+    try:
+        again = run_ensemble(out, PLAN, SEEDS, overrides=FAST, quiet=True)
+    finally:
+        logging.disable(logging.NOTSET)
+    assert again["table2"] == result["table2"]
+    for s, before in zip(SEEDS, timings):  # each stage ran again in well under a second: nothing to do
+        now, then = (json.loads(t) for t in ((seed_directory(out, s) / "timings.json").read_text(), before))
+        assert now["deform"] - then["deform"] < 1.0 and now["states"] - then["states"] < 1.0
+
+
+def test_packings_of_different_plans_are_not_averaged(ensemble, tmp_path):
+    out, _ = ensemble
+    for seed in SEEDS:
+        shutil.copytree(seed_directory(out, seed), seed_directory(tmp_path, seed))
+    plan = seed_directory(tmp_path, SEEDS[1]) / "plan.json"
+    plan.write_text(json.dumps({**json.loads(plan.read_text()), "strain": 0.02}))
+    with pytest.raises(ParameterError, match="different plans"):
+        aggregate(tmp_path)
+    with pytest.raises(ParameterError, match="no packing has finished"):
+        aggregate(tmp_path / "empty")
+
+
+def test_the_paper_command_takes_seeds(ensemble, tmp_path):
+    out, result = ensemble
+    plan = tmp_path / "plan.toml"
+    fields = {**TINY, "stiffness": 0.0}
+    plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in fields.items()) + "\n")
+    scene = tmp_path / "scene.toml"
+    scene.write_text((seed_directory(out, 1) / "scene.toml").read_text())
+    command = [sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene, "--out", out]
+    seeds = ",".join(map(str, SEEDS))
+    done = subprocess.run([*command, "--seeds", seeds, "--quiet"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    printed = json.loads(done.stdout)
+    assert printed["seeds"] == list(SEEDS) and printed["table2"] == result["table2"]
+    bad = subprocess.run([*command, "--seeds", "2-1"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode != 0 and "seeds = '2-1'" in bad.stderr and "Traceback" not in bad.stderr
