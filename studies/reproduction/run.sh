@@ -1,0 +1,27 @@
+#!/bin/bash
+# The reproduction study: each model's packings at 32 x 32 (and the paper's model at
+# 64 x 64), in the order they are wanted, each a `granacoustics paper --seeds` ensemble.
+# Resumable: run it again after any stop and it goes on where it stopped (finished
+# packings are skipped, an unfinished one resumes at its last stage).
+#
+#   studies/reproduction/run.sh [RUNS]     RUNS: where the runs go (../runs/reproduction
+#                                          beside the checkout by default)
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+runs=${1:-$(dirname "$root")/runs/reproduction}
+mkdir -p "$runs"
+
+study() {    # NAME SCENE GRAINS SEEDS
+    echo "$(date -u +%FT%TZ) $1 at $3 grains, seeds $4" >&2
+    "$root/.venv/bin/granacoustics" paper --scene "$2" --plan "$here/plan.toml" --grains "$3" --seeds "$4" \
+        --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json"
+}
+
+study paper "$root/scenes/paper.toml" 1024 1-4
+study defaults "$here/scenes/defaults.toml" 1024 1-4
+study paper_rolling_0.01 "$here/scenes/paper_rolling_0.01.toml" 1024 1-4
+study paper_rolling_0.05 "$here/scenes/paper_rolling_0.05.toml" 1024 1-4
+study paper_dt_tc20 "$here/scenes/paper_dt_tc20.toml" 1024 1-4
+study paper "$root/scenes/paper.toml" 4096 1-2
+echo "$(date -u +%FT%TZ) done" >&2
