@@ -13,8 +13,10 @@ import pytest
 from granacoustics.errors import ParameterError
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
+    FABRIC,
     aggregate,
     claimed,
+    fabric_of,
     mean_and_error,
     parse_seeds,
     run_ensemble,
@@ -87,6 +89,22 @@ def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensem
     assert set(result["sign_gap"]) >= {"compression static", "extension static", "compression deforming"}
     assert json.loads((out / ENSEMBLE).read_text())["table5"] == result["table5"]
     assert "± " in (out / "tables" / "table2_ensemble.md").read_text()
+
+
+def test_the_sliding_contacts_of_each_packing_are_counted_once(ensemble):
+    out, result = ensemble
+    assert set(result["sliding"]) == {f"{m} {s}" for m in ("compression", "extension") for s in ("deforming", "static")}
+    for seed in SEEDS:
+        path = seed_directory(out, seed) / FABRIC
+        fabric, written = json.loads(path.read_text()), path.stat().st_mtime_ns
+        for entry in fabric.values():
+            sliding = entry["sliding_per_grain"] * PLAN.grains
+            assert sliding == pytest.approx(round(sliding), abs=1e-9)  # whole contacts
+            fractions = np.array(entry["near"] + entry["bins"])
+            assert np.all((fractions[~np.isnan(fractions)] >= 0.0) & (fractions[~np.isnan(fractions)] <= 1.0))
+        assert fabric_of(seed_directory(out, seed)) == fabric and path.stat().st_mtime_ns == written
+    deforming = result["sliding"]["compression deforming"]
+    assert deforming["sliding_per_grain"]["mean"] > 0.0  # a deforming packing has sliding contacts
 
 
 def test_a_packing_held_by_another_process_is_left_to_it(ensemble, caplog):

@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
-from granacoustics.measure.fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_mask
+from granacoustics.measure.fabric import (
+    contact_angles,
+    orientation_histogram,
+    sliding_fraction,
+    sliding_fraction_near,
+    sliding_mask,
+)
 from granacoustics.runs.network import contact_network
 from granacoustics.runs.verify import triangular_lattice
 
@@ -73,6 +79,24 @@ def test_sliding_fraction_by_hand():
     assert centres == pytest.approx(np.radians([-60.0, 0.0, 60.0]))
     assert fraction[:2] == pytest.approx([1.0 / 3.0, 3.0 / 4.0])
     assert np.isnan(fraction[2])  # no contacts
+
+
+def test_sliding_fraction_near_an_orientation_by_hand():
+    # near 0: -10, 5 (one slides); near 45: 40 (slides); near 90 = -90: 85 and -88 (one slides)
+    angles = np.radians([-88.0, -10.0, 5.0, 40.0, 62.0, 85.0])
+    sliding = [True, False, True, True, True, False]
+    centres = np.radians([0.0, 45.0, -45.0, 90.0, -90.0])
+    fraction = sliding_fraction_near(angles, sliding, centres, half_width=math.radians(11.25))
+    assert fraction[:2] == pytest.approx([0.5, 1.0]) and np.isnan(fraction[2])
+    assert fraction[3] == fraction[4] == pytest.approx(0.5)  # a contact has no direction
+    # centred on the bins of sliding_fraction with their half width (no angle on an edge): the same
+    bins = np.linspace(-90.0, 90.0, 7)[:-1] + 15.0
+    _, by_bins = sliding_fraction(angles, sliding, bins=6)
+    assert np.allclose(
+        sliding_fraction_near(angles, sliding, np.radians(bins), math.radians(15.0)), by_bins, equal_nan=True
+    )
+    with pytest.raises(ParameterError, match="half_width"):
+        sliding_fraction_near(angles, sliding, [0.0], half_width=0.0)
 
 
 def test_histograms_reject_bad_input():

@@ -67,3 +67,26 @@ def sliding_fraction(angles, sliding, bins=18):
     slides, _ = np.histogram(angles[sliding], edges)
     fraction = np.divide(slides, counts, out=np.full(len(counts), np.nan), where=counts > 0)
     return 0.5 * (edges[:-1] + edges[1:]), fraction
+
+
+def sliding_fraction_near(angles, sliding, centres, half_width=math.pi / 16):
+    """Fraction of the contacts within `half_width` of each orientation of `centres`
+    that slide (the paper's statements of Sec. 4.5 are of this kind: about half near
+    theta = 0): an array like `centres`, NaN where no contact lies. Orientations are
+    taken modulo pi (a contact has no direction), so pi/2 and -pi/2 are one.
+
+    angles: (n,) from contact_angles; sliding: (n,) booleans; centres: (m,) radians.
+    """
+    angles, _ = _bins(angles, 1)
+    sliding = np.asarray(sliding, dtype=bool)
+    if sliding.shape != angles.shape:
+        raise ParameterError(f"sliding {sliding.shape} and angles {angles.shape}: must have the same shape")
+    half_width = check_number("half_width", half_width, low=0.0, low_open=True, high=0.5 * math.pi)
+    centres = np.asarray(centres, dtype=float)
+    # the distance of each angle to each centre on the circle of period pi: (m, n)
+    offset = np.abs((angles[None, :] - centres.ravel()[:, None] + 0.5 * math.pi) % math.pi - 0.5 * math.pi)
+    near = offset <= half_width
+    counts = near.sum(axis=1)
+    slides = (near & sliding[None, :]).sum(axis=1)
+    fraction = np.divide(slides, counts, out=np.full(len(counts), np.nan), where=counts > 0)
+    return fraction.reshape(centres.shape)

@@ -1,29 +1,38 @@
 """The paper over several packings (`granacoustics paper --seeds 1-4 --out DIR`): each
 packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its own;
-over the packings that have finished, every pulse speed, every entry of Tables 2 and 5
-and the static state's sign gap get their mean and standard error (DIR/ensemble.json,
-DIR/tables/). Several processes may work on one DIR at once: each takes the packings
-no other process holds (a lock per packing), so a study can run as two commands on two
-cores, or be stopped and resumed packing by packing.
+over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
+each state's sign gap and its sliding contacts (per grain, by orientation) get their
+mean and standard error (DIR/ensemble.json, DIR/tables/). Several processes may work
+on one DIR at once: each takes the packings no other process holds (a lock per
+packing), so a study can run as two commands on two cores, or be stopped and resumed
+packing by packing.
 """
 
 import contextlib
 import fcntl
 import json
 import logging
+import math
 import re
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ParameterError
+from ..measure.fabric import contact_angles, sliding_fraction, sliding_fraction_near
 from ..model.params import check_count
-from .figures import MEASUREMENTS, PLAN
+from ..runs.network import contact_network
+from ..storage.recording import read_recording
+from .figures import MEASUREMENTS, PLAN, sweep_files
 from .pipeline import EXPERIMENTS, MODES, _markdown, _with, run_paper
 
 ENSEMBLE = "ensemble.json"
 SUMMARY = "summary.json"
+FABRIC = "fabric.json"  # a packing's sliding contacts (fabric_of), kept beside its summary
 LOCK = ".pipeline.lock"
+# where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
+ORIENTATIONS = (0.0, 0.25 * math.pi, -0.25 * math.pi, 0.5 * math.pi)
+ORIENTATION_BINS = 18  # as Fig. 12
 log = logging.getLogger(__name__)
 
 
@@ -105,6 +114,33 @@ def _speed_keys(measured):
     return [(mode, state, a) for mode, states in measured.items() for state, by_a in states.items() for a in by_a]
 
 
+def fabric_of(directory):
+    """A finished packing's sliding contacts in the deforming packing (the checkpoint its
+    sweeps start from) and in the static state, in each mode: M_s per grain, the fraction
+    of contacts that slide, that fraction near ORIENTATIONS (within pi/16) and in
+    ORIENTATION_BINS bins (Fig. 12). Computed once (one step per state) into
+    DIR/fabric.json."""
+    path = Path(directory) / FABRIC
+    if path.exists():
+        return json.loads(path.read_text())
+    plan = json.loads((Path(directory) / PLAN).read_text())
+    fabric = {}
+    for mode in MODES:
+        deformed = read_recording(sweep_files(directory, mode, "deforming")[0.0])[1]["checkpoint"]
+        starts = {"deforming": dict(checkpoint=deformed), "static": dict(state=f"stop_{max(plan['stop_times']):g}")}
+        for state, start in starts.items():
+            network = contact_network(Path(directory) / mode, **start)
+            angles, sliding = contact_angles(network["dx"], network["dy"]), network["sliding"]
+            fabric[f"{mode} {state}"] = {
+                "sliding_per_grain": float(sliding.sum() / network["n_grains"]),
+                "sliding_fraction": float(sliding.mean()),
+                "near": sliding_fraction_near(angles, sliding, ORIENTATIONS).tolist(),
+                "bins": sliding_fraction(angles, sliding, ORIENTATION_BINS)[1].tolist(),
+            }
+    path.write_text(json.dumps(fabric, indent=1))
+    return fabric
+
+
 def finished_seeds(out):
     """{seed: directory} of the packings under `out` whose pipeline finished."""
     found = {}
@@ -146,6 +182,10 @@ def aggregate(out):
         for state in states
         if all(state in m.get(mode, {}) for m in measured)
     }
+    fabrics = [fabric_of(d) for d in seeds.values()]
+    fabric = {
+        name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
+    }
     result = {
         "seeds": list(seeds),
         "packings": len(seeds),
@@ -158,6 +198,8 @@ def aggregate(out):
         },
         "table5": {e: over_packings([s["table5"][e] for s in summaries]) for e in EXPERIMENTS},
         "sign_gap": gaps,
+        "sliding": fabric,
+        "orientations": list(ORIENTATIONS),
         "pulse_speeds": speeds,
     }
     (out / ENSEMBLE).write_text(json.dumps(result, indent=1))
@@ -166,7 +208,8 @@ def aggregate(out):
 
 
 def _cell(entry, k):
-    mean, error = entry["mean"][k], entry["error"][k]
+    """mean ± error of element k of an entry (of the entry itself with k = None)."""
+    mean, error = (entry["mean"], entry["error"]) if k is None else (entry["mean"][k], entry["error"][k])
     return f"{mean:+.3f}" if np.isnan(error) else f"{mean:+.3f} ± {error:.3f}"
 
 
@@ -182,8 +225,17 @@ def write_ensemble_tables(directory, result):
     rows5 = [[e] + [_cell(result["table5"][e], k) for k in (0, 1)] for e in EXPERIMENTS]
     amplitudes = result["amplitudes"]
     rows_gap = [[name] + [_cell(gap, k) for k in range(len(amplitudes))] for name, gap in result["sign_gap"].items()]
+    rows_sliding = [
+        [name, _cell(entry["sliding_per_grain"], None), _cell(entry["sliding_fraction"], None)]
+        + [_cell(entry["near"], k) for k in range(len(ORIENTATIONS))]
+        for name, entry in result["sliding"].items()
+    ]
+    header_sliding = ["state", "M_s per grain", "sliding fraction"] + [
+        f"sliding near {t / math.pi:+.2g} pi" for t in ORIENTATIONS
+    ]
     for name, header, rows in (
         ("table2_ensemble", header2, rows2),
+        ("sliding_ensemble", header_sliding, rows_sliding),
         ("table5_ensemble", ["experiment", "p_a<0", "p_a>0"], rows5),
         ("sign_gap_ensemble", ["state"] + [f"±{a:g}" for a in amplitudes], rows_gap),
     ):
