@@ -18,7 +18,7 @@ DEMO ?= demo
 
 # a 24 x 24 packing compressed to 0.2 % (scenes/demo.toml); its last checkpoint replayed
 # with a delta pulse on the right wall and without (the reference); the pulse's arrival
-# map and speed, the stress-strain curve and the sliding contacts
+# map and speed, the stress-strain curve and the sliding contacts, and the pulse's movie
 DEMO_RUN = $(DEMO)/biaxial_compression
 DEMO_REPLAY = --run $(DEMO_RUN) --strain 0.002 --duration 4
 demo: $(INSTALLED)
@@ -31,6 +31,7 @@ demo: $(INSTALLED)
 	$(PY) analysis/pulse.py --replay $(DEMO)/pulse.h5 --reference $(DEMO)/reference.h5 --out $(DEMO)
 	$(PY) analysis/fig01_stress_strain.py --run compression=$(DEMO_RUN) --out $(DEMO)/fig1_stress_strain.png
 	$(PY) analysis/fig03_sliding_contacts.py --run compression=$(DEMO_RUN) --out $(DEMO)/fig3_sliding_contacts.png
+	$(VENV)/bin/granacoustics movie $(DEMO)/pulse.h5 --reference $(DEMO)/reference.h5 --every 8 --out $(DEMO)/pulse.gif --quiet
 	@echo "demo: packing, run, replays and figures in $(DEMO)/"
 
 test: $(INSTALLED) lint

@@ -16,11 +16,12 @@ ALLOWED = {
     "storage": {"errors", "model"},
     "measure": {"errors", "model"},
     "runs": {"errors", "model", "engine", "storage", "measure"},
+    "view": {"errors", "model", "storage", "measure"},
     "paper": {"errors", "model", "engine", "storage", "measure", "runs"},
-    "cli": {"errors", "model", "engine", "storage", "measure", "runs", "paper"},
+    "cli": {"errors", "model", "engine", "storage", "measure", "runs", "paper", "view"},
     "__init__": {"_lazy"},
 }
-WITHOUT_LAMMPS = ("model", "storage", "measure")
+WITHOUT_LAMMPS = ("model", "storage", "measure", "view")
 
 
 def imports(path):

@@ -226,6 +226,49 @@ def _paper(args):
     return 0
 
 
+def _movie(args):
+    from .runs.progress import Progress
+    from .storage.recording import RecordingFrames
+    from .view import MovieOptions, panel_of, write_movie
+
+    count = len(args.recordings)
+    for name, given in (("--reference", args.reference), ("--panel", args.panel)):
+        if given and len(given) != count:
+            raise ParameterError(f"{name}: give it once per recording ({count}), or not at all")
+    options = MovieOptions(every=args.every, fps=args.fps, decades=args.decades, dpi=args.dpi)
+    references, labels = args.reference or [None] * count, args.panel or [None] * count
+    panels = [panel_of(r, ref, label) for r, ref, label in zip(args.recordings, references, labels)]
+    with RecordingFrames(panels[0].recording) as first:
+        progress = Progress(len(range(0, first.frames, options.every)), "frames", "movie", args.quiet)
+    print(write_movie(panels, args.out, options, args.overwrite, progress.update))
+    progress.close()
+    return 0
+
+
+def _export(args):
+    from .model.params import check_count
+    from .runs.progress import Progress
+    from .storage.export import export_recording
+    from .storage.recording import RecordingFrames, find_reference
+
+    if args.source.suffix == ".restart":
+        if args.reference is not None or args.every != 1:
+            raise ParameterError("--reference, --every: only for a recording, not for a checkpoint")
+        from .runs.snapshot import export_checkpoint
+
+        print(export_checkpoint(args.source, args.out, args.format, args.overwrite))
+        return 0
+    if not args.source.is_file():
+        raise ParameterError(f"source = {args.source}: no such file")
+    every = check_count("every", args.every, low=1)
+    reference = args.reference or find_reference(args.source)
+    with RecordingFrames(args.source) as frames:
+        progress = Progress(len(range(0, frames.frames, every)), "frames", "export", args.quiet)
+    print(export_recording(args.source, args.out, args.format, reference, every, args.overwrite, progress.update))
+    progress.close()
+    return 0
+
+
 def _replay_arguments(parser):
     """What a replay and a sweep of replays both need: the run, the signal (its kind and
     width; the amplitude is the replay's own) and the ReplayOptions."""
@@ -325,6 +368,31 @@ def main(argv=None):
     paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
     paper.add_argument("--quiet", action="store_true", help="plain log lines, no progress bars")
     paper.set_defaults(run=_paper)
+
+    movie = commands.add_parser("movie", help="a movie of the perturbed velocity of every grain (GIF or MP4)")
+    movie.add_argument("recordings", nargs="+", type=Path, metavar="RECORDING", help="replays, side by side")
+    movie.add_argument(
+        "--reference", type=Path, action="append", help="once per recording; default the amplitude-0 one beside it"
+    )
+    movie.add_argument("--panel", action="append", help="once per recording: its label (default mode, start, p_a)")
+    movie.add_argument("--out", type=Path, required=True, help="FILE.gif or FILE.mp4 (mp4: ffmpeg)")
+    movie.add_argument("--every", type=int, default=1, help="every k-th recorded frame")
+    movie.add_argument("--fps", type=int, default=20, help="movie frames per second")
+    movie.add_argument("--decades", type=float, default=4.0, help="of |v| the colour scale spans, below its largest")
+    movie.add_argument("--dpi", type=int, default=100)
+    movie.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
+    movie.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
+    movie.set_defaults(run=_movie)
+
+    export = commands.add_parser("export", help="a recording or checkpoint as a LAMMPS dump or extended XYZ")
+    export.add_argument("source", type=Path, metavar="RECORDING|CHECKPOINT", help="a replay (.h5) or a .restart")
+    export.add_argument("--format", choices=("dump", "xyz"), required=True, help="LAMMPS text dump or extended XYZ")
+    export.add_argument("--out", type=Path, required=True, help="the file to write")
+    export.add_argument("--reference", type=Path, help="adds the perturbation; default the amplitude-0 one beside it")
+    export.add_argument("--every", type=int, default=1, help="every k-th recorded frame")
+    export.add_argument("--overwrite", action="store_true", help="replace an existing file")
+    export.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
+    export.set_defaults(run=_export)
 
     args = parser.parse_args(argv)
     failures = _Failures()

@@ -1,10 +1,11 @@
 """What runs leave on disk: the catalog of checkpoints and states (catalog), the
 time series of a biaxial run (series), the velocity recordings of replays
-(recording) and the frames each MPI rank writes of them (frames). No LAMMPS."""
+(recording) and the frames each MPI rank writes of them (frames), and recordings
+written for other viewers (export: LAMMPS dumps, extended XYZ). No LAMMPS."""
 
 from .catalog import CATALOG, STATES, Catalog, sha256, write_atomically
 from .frames import exchange_frames, frames_in_id_order, id_range
-from .recording import FrameWriter, Recording, perturbed_velocity, read_recording
+from .recording import FrameWriter, Recording, RecordingFrames, find_reference, perturbed_velocity, read_recording
 from .series import Series, read_attributes, read_series
 
 __all__ = [
@@ -18,6 +19,8 @@ __all__ = [
     "id_range",
     "FrameWriter",
     "Recording",
+    "RecordingFrames",
+    "find_reference",
     "perturbed_velocity",
     "read_recording",
     "Series",

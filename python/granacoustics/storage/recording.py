@@ -13,6 +13,7 @@ its own grains (FrameWriter), straight into the dataset's bytes.
 import json
 import os
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -202,6 +203,53 @@ def read_recording(path):
         data["velocity"] = f["velocity"][: len(data["time"])].astype("f8")
         attributes = dict(f.attrs)
     return data, attributes
+
+
+class RecordingFrames:
+    """A recording read one frame at a time (a movie or an export of a large packing
+    holds one frame, not all of them): positions (N, 2) and diameters (N,) at the
+    replay's start, time (frames,) in t*, attributes; velocity(k) is frame k's (N, 2).
+    A context manager: the file is open inside `with`."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.file = h5py.File(self.path, "r")
+        self.attributes = dict(self.file.attrs)
+        self.time = self.file["time"][:]
+        self.positions = self.file["initial_positions"][:]
+        self.diameters = self.file["diameters"][:]
+        self.frames = len(self.time)
+
+    def velocity(self, k):
+        return self.file["velocity"][k].astype("f8")
+
+    def close(self):
+        self.file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def find_reference(path):
+    """The reference of a replay's recording: the complete recording beside it made with
+    the same options and signal kind at amplitude 0 (a sweep's `*_+0.0.h5`); None if
+    there is none."""
+    path = Path(path)
+    request = completed_request(path)
+    if not request:
+        return None
+    mine = json.loads(request)
+    for other in sorted(path.parent.glob("*.h5")):
+        theirs = completed_request(other)
+        if other == path or not theirs:
+            continue
+        theirs = json.loads(theirs)
+        if theirs["options"] == mine["options"] and theirs["signal"] == {**mine["signal"], "amplitude": 0.0}:
+            return other
+    return None
 
 
 def perturbed_velocity(replay, reference):
