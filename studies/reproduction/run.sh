@@ -4,12 +4,16 @@
 # Resumable: run it again after any stop and it goes on where it stopped (finished
 # packings are skipped, an unfinished one resumes at its last stage).
 #
-#   studies/reproduction/run.sh [RUNS]     RUNS: where the runs go (../runs/reproduction
-#                                          beside the checkout by default)
+#   studies/reproduction/run.sh [RUNS] [SIZE]   RUNS: where the runs go (../runs/reproduction
+#                                               beside the checkout by default); SIZE: 1024
+#                                               (the five models), 4096 (the paper's at
+#                                               64 x 64) or all (the default, in that order)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/reproduction}
+size=${2:-all}
+case $size in 1024 | 4096 | all) ;; *) echo "SIZE = $size: must be 1024, 4096 or all" >&2; exit 2 ;; esac
 mkdir -p "$runs"
 
 study() {    # NAME SCENE GRAINS SEEDS
@@ -18,10 +22,14 @@ study() {    # NAME SCENE GRAINS SEEDS
         --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json"
 }
 
-study paper "$root/scenes/paper.toml" 1024 1-4
-study defaults "$here/scenes/defaults.toml" 1024 1-4
-study paper_rolling_0.01 "$here/scenes/paper_rolling_0.01.toml" 1024 1-4
-study paper_rolling_0.05 "$here/scenes/paper_rolling_0.05.toml" 1024 1-4
-study paper_dt_tc20 "$here/scenes/paper_dt_tc20.toml" 1024 1-4
-study paper "$root/scenes/paper.toml" 4096 1-2
+if [ "$size" != 4096 ]; then
+    study paper "$root/scenes/paper.toml" 1024 1-4
+    study defaults "$here/scenes/defaults.toml" 1024 1-4
+    study paper_rolling_0.01 "$here/scenes/paper_rolling_0.01.toml" 1024 1-4
+    study paper_rolling_0.05 "$here/scenes/paper_rolling_0.05.toml" 1024 1-4
+    study paper_dt_tc20 "$here/scenes/paper_dt_tc20.toml" 1024 1-4
+fi
+if [ "$size" != 1024 ]; then
+    study paper "$root/scenes/paper.toml" 4096 1-2
+fi
 echo "$(date -u +%FT%TZ) done" >&2

@@ -1,0 +1,12 @@
+#!/bin/bash
+# Every study in the order its results are wanted: the reproduction at 32 x 32, the
+# slip-activation sweep, then the reproduction's 64 x 64 packings (the dearest). Each stage
+# resumes where it stopped; start this again after any interruption.
+#
+#   studies/queue.sh [RUNS]    RUNS: ../runs beside the checkout by default
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+runs=${1:-$(dirname "$(dirname "$here")")/runs}
+"$here/reproduction/run.sh" "$runs/reproduction" 1024
+"$here/slip_activation/run.sh" "$runs/slip_activation"
+"$here/reproduction/run.sh" "$runs/reproduction" 4096
