@@ -6,6 +6,7 @@ import logging
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,10 +19,12 @@ from granacoustics.paper.ensemble import (
     claimed,
     fabric_of,
     mean_and_error,
+    paired_difference,
     parse_seeds,
     run_ensemble,
     seed_directory,
     sign_gaps,
+    verdicts,
 )
 from granacoustics.paper.pipeline import Plan
 from test_paper import FAST, TINY
@@ -60,6 +63,21 @@ def test_a_timestep_above_the_record_interval_is_refused_before_any_run(tmp_path
     with pytest.raises(ParameterError, match="grains = 64: the timestep is 0.005094 t_a"):
         run_ensemble(tmp_path, PLAN, (2,), overrides=FAST, quiet=True)
     assert not (seed_directory(tmp_path, 2) / "packing").exists()
+
+
+def test_a_verdict_is_two_standard_errors():
+    judged = verdicts([0.10, 0.10, 0.10], [0.01, 0.01, np.nan], [0.119, 0.121, 0.10])
+    assert list(judged) == ["agrees", "differs", "one packing"]
+
+
+def test_models_are_compared_packing_by_packing():
+    # the same packings under two models: packing-to-packing spread cancels in the difference
+    baseline = np.array([1.0, 2.0, 3.0, 4.0])
+    variant = baseline[[2, 0, 3]] + np.array([0.1, 0.3, 0.2])  # seeds 3, 1, 4
+    mean, error, shared = paired_difference(variant, [3, 1, 4], baseline, [1, 2, 3, 4])
+    assert shared == [3, 1, 4] and mean == pytest.approx(0.2) and error == pytest.approx(0.1 / np.sqrt(3.0))
+    with pytest.raises(ParameterError, match="no packing in common"):
+        paired_difference([1.0], [7], baseline, [1, 2, 3, 4])
 
 
 def test_the_sign_gap_is_in_units_of_the_undeformed_speed():
@@ -157,3 +175,27 @@ def test_the_paper_command_takes_seeds(ensemble, tmp_path):
     assert printed["seeds"] == list(SEEDS) and printed["table2"] == result["table2"]
     bad = subprocess.run([*command, "--seeds", "2-1"], capture_output=True, text=True, timeout=60)
     assert bad.returncode != 0 and "seeds = '2-1'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
+    out, result = ensemble
+    runs = tmp_path / "runs"
+    for model in ("paper_64", "variant_64"):
+        shutil.copytree(out, runs / model)
+    page = tmp_path / "ensemble.md"
+    script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
+    done = subprocess.run(
+        [sys.executable, script, "--runs", runs, "--out", page, "--baseline", "paper_64"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    text = page.read_text()
+    total = result["table2"]["compression"]["total"]
+    mean, error = total["mean"][0], total["error"][0]
+    verdict = "agrees" if abs(mean + 0.527) <= 2 * error else "differs"
+    assert f"| total, compression p_a<0 | -0.527 | {mean:+.3f} ± {error:.3f} ({verdict}) |" in text
+    # the same packings under the same model: no change, none flagged
+    sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | 2 |"))
+    assert "moves" not in sensitivity and "+0.000 ± 0.000" in sensitivity

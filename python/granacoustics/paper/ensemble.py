@@ -101,6 +101,29 @@ def mean_and_error(values):
     return values.mean(axis=0), error
 
 
+def verdicts(mean, error, reference, sigmas=2.0):
+    """For each value: "agrees" if |mean - reference| <= sigmas x its standard error,
+    "differs" if not, "one packing" where the error is NaN (no spread to judge by).
+    Arrays of one shape in, an array of strings out."""
+    mean, error, reference = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (mean, error, reference)))
+    agrees = np.abs(mean - reference) <= sigmas * error
+    return np.where(np.isnan(error), "one packing", np.where(agrees, "agrees", "differs"))
+
+
+def paired_difference(values, seeds, baseline, baseline_seeds):
+    """(mean, standard error, seeds) of values - baseline over the packings both have: the
+    same grain seed under two models is one packing twice, so the difference is taken
+    packing by packing (its spread is the models', not the packings'). values: (K, ...),
+    seeds: (K,), and the same for the baseline."""
+    shared = [s for s in seeds if s in baseline_seeds]
+    if not shared:
+        raise ParameterError(f"seeds {list(seeds)} and {list(baseline_seeds)}: no packing in common")
+    mine = np.asarray(values, dtype=float)[[list(seeds).index(s) for s in shared]]
+    theirs = np.asarray(baseline, dtype=float)[[list(baseline_seeds).index(s) for s in shared]]
+    mean, error = mean_and_error(mine - theirs)
+    return mean, error, shared
+
+
 def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     """(c(+p_a) - c(-p_a)) / c0(+p_a) at each |p_a| of `amplitudes`: a state's speed
     asymmetry in units of the undeformed packing's speed (c0 from the compression run's

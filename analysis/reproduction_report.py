@@ -1,0 +1,211 @@
+"""The reproduction study beside the paper: every model's ensemble, with verdicts.
+
+    python analysis/reproduction_report.py --runs ../runs/reproduction --out docs/reproduction/ensemble.md
+        [--baseline paper_1024]
+
+RUNS holds one `granacoustics paper --seeds` directory per model and size
+(studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json). Written: each
+model's choices and packings; Tables 2 and 5 with the paper's value, each model's
+mean +- standard error over its packings and the verdict (agrees within two standard
+errors, or differs); the static states' sign gap at every amplitude; the sliding
+contacts beside the paper's statements of Sec. 4.5; each model's change of every
+Table 2 entry from the baseline, packing by packing (the same seeds); the compute
+each packing took.
+"""
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from granacoustics.model.scene import load_scene
+from granacoustics.paper.ensemble import ENSEMBLE, finished_seeds, paired_difference, verdicts
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES
+from report import PAPER_TABLE2, PAPER_TABLE5
+
+SIGNS = ("p_a<0", "p_a>0")
+# Sec. 4.5, the compression: about half the contacts near theta = 0 slide, a third to a half
+# at +-pi/4, about 14 % at +-pi/2
+PAPER_SLIDING = ("about 0.5", "1/3 to 1/2", "1/3 to 1/2", "about 0.14")
+
+
+def table(header, rows):
+    return "\n".join(
+        ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + ["| " + " | ".join(r) + " |" for r in rows]
+    )
+
+
+def cell(mean, error, verdict=None):
+    text = f"{mean:+.3f}" if np.isnan(error) else f"{mean:+.3f} ± {error:.3f}"
+    return text if verdict is None else f"{text} ({verdict})"
+
+
+def choices(directory):
+    """A model's choices, from the scene its first packing was run with."""
+    scene = load_scene(next(iter(finished_seeds(directory).values())) / "scene.toml")
+    rolling = f"mu_r = {scene.rolling.mu:g}" if scene.rolling.enabled else "off"
+    return (
+        f"slip {scene.contact.slip_rule}"
+        + (f" (tau = {scene.contact.slip_time:g} t_a)" if scene.contact.slip_time else ""),
+        "absorbing " + ", ".join(scene.walls.absorbing),
+        f"rolling {rolling}",
+        f"dt = t_c / {1.0 / scene.contact.timestep_fraction:g}",
+    )
+
+
+def entries(ensemble, name):
+    """(labels, mean, error, per-packing values (K, n)) of Table 2 ("table2") or Table 5 ("table5")."""
+    labels, means, errors, values = [], [], [], []
+    if name == "table2":
+        items = [(f"{row}, {mode}", ensemble["table2"][mode][row]) for row in PAPER_TABLE2 for mode in MODES]
+    else:
+        items = [(e, ensemble["table5"][e]) for e in EXPERIMENTS]
+    for label, entry in items:
+        for k, sign in enumerate(SIGNS):
+            labels.append(f"{label} {sign}")
+            means.append(entry["mean"][k])
+            errors.append(entry["error"][k])
+            values.append(np.asarray(entry["packings"])[:, k])
+    return labels, np.array(means), np.array(errors), np.array(values).T
+
+
+def paper_values(name):
+    if name == "table2":
+        return np.array([PAPER_TABLE2[row][2 * m + k] for row in PAPER_TABLE2 for m in range(2) for k in range(2)])
+    return np.array([v for e in EXPERIMENTS for v in PAPER_TABLE5[e]])
+
+
+def cost_hours(directory):
+    """Median wall hours of a packing's whole pipeline (timings.json, stages added up)."""
+    hours = [
+        sum(json.loads((d / "timings.json").read_text()).values()) / 3600 for d in finished_seeds(directory).values()
+    ]
+    return float(np.median(hours))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--runs", type=Path, required=True)
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--baseline", default="paper_1024", help="the model the others are compared with")
+    args = parser.parse_args()
+    models = {
+        d.name: json.loads((d / ENSEMBLE).read_text()) for d in sorted(args.runs.iterdir()) if (d / ENSEMBLE).exists()
+    }
+    if args.baseline not in models:
+        parser.error(f"--baseline {args.baseline}: no {ENSEMBLE} in {args.runs / args.baseline}")
+    names = [args.baseline] + [n for n in models if n != args.baseline]
+    lines = [
+        "# The reproduction study, model by model",
+        "",
+        f"Made by `python analysis/reproduction_report.py --runs {args.runs} --out {args.out}` from the runs of",
+        "`studies/reproduction/run.sh`. Each entry: mean ± standard error of the mean over the packings (grain",
+        "seeds); a verdict against the paper: agrees within two standard errors, or differs.",
+        "",
+        "## Models",
+        "",
+        table(
+            ["model", "grains", "packings (seeds)", "choices", "hours per packing (both cores)"],
+            [
+                [
+                    n,
+                    str(models[n]["grains"]),
+                    f"{models[n]['packings']} ({models[n]['seeds']})",
+                    "; ".join(choices(args.runs / n)),
+                    f"{cost_hours(args.runs / n):.2f}",
+                ]
+                for n in names
+            ],
+        ),
+    ]
+    for name, title in (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy")):
+        reference = paper_values(name)
+        columns = {n: entries(models[n], name) for n in names}
+        labels = columns[names[0]][0]
+        rows = []
+        for i, label in enumerate(labels):
+            row = [label, f"{reference[i]:+.3f}"]
+            for n in names:
+                _, mean, error, _ = columns[n]
+                row.append(cell(mean[i], error[i], verdicts(mean[i], error[i], reference[i]).item()))
+            rows.append(row)
+        lines += [
+            "",
+            f"## {title} (p_a = ±{models[names[0]]['table_amplitude']:g})",
+            "",
+            table(["entry", "paper", *names], rows),
+        ]
+        if name == "table2":
+            rows = []
+            for n in names[1:]:
+                _, _, _, values = columns[n]
+                _, _, _, base = columns[args.baseline]
+                mean, error, shared = paired_difference(
+                    values, models[n]["seeds"], base, models[args.baseline]["seeds"]
+                )
+                rows.append(
+                    [n, str(len(shared))]
+                    + [cell(m, e, "moves" if abs(m) > 2 * e else None) for m, e in zip(mean, error)]
+                )
+            if rows:
+                lines += [
+                    "",
+                    f"### Sensitivity: each model minus {args.baseline}, packing by packing",
+                    "",
+                    "(moves: the change exceeds two standard errors)",
+                    "",
+                    table(["model", "packings", *labels], rows),
+                ]
+    amplitudes = models[names[0]]["amplitudes"]
+    rows = [
+        [f"{n}: {state}"]
+        + [cell(m, e) for m, e in zip(models[n]["sign_gap"][state]["mean"], models[n]["sign_gap"][state]["error"])]
+        for n in names
+        for state in ("compression static", "extension static")
+        if state in models[n]["sign_gap"]
+    ]
+    gap = {
+        mode: PAPER_TABLE2["sliding_contacts"][2 * m + 1] - PAPER_TABLE2["sliding_contacts"][2 * m]
+        for m, mode in enumerate(MODES)
+    }
+    lines += [
+        "",
+        "## The static state's sign gap (c(+p_a) - c(-p_a)) / c0",
+        "",
+        f"The paper's Table 2 implies {gap['compression']:+.3f} (compression) and {gap['extension']:+.3f} "
+        "(extension) at p_a = ±1e-9.",
+        "",
+        table(["model: state", *[f"±{a:g}" for a in amplitudes]], rows),
+    ]
+    rows = []
+    for n in names:
+        for state, entry in models[n]["sliding"].items():
+            rows.append(
+                [
+                    f"{n}: {state}",
+                    cell(entry["sliding_per_grain"]["mean"], entry["sliding_per_grain"]["error"]),
+                    cell(entry["sliding_fraction"]["mean"], entry["sliding_fraction"]["error"]),
+                ]
+                + [cell(m, e) for m, e in zip(entry["near"]["mean"], entry["near"]["error"])]
+            )
+    lines += [
+        "",
+        "## Sliding contacts (Fig. 12, Sec. 4.5)",
+        "",
+        "Fraction of the contacts within pi/16 of each orientation that slide; the paper's (compression): "
+        + ", ".join(f"{t}: {v}" for t, v in zip(("0", "pi/4", "-pi/4", "pi/2"), PAPER_SLIDING))
+        + ".",
+        "",
+        table(
+            ["model: state", "M_s per grain", "sliding fraction", "near 0", "near pi/4", "near -pi/4", "near pi/2"],
+            rows,
+        ),
+    ]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text("\n".join(lines) + "\n")
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
