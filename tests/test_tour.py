@@ -1,6 +1,6 @@
 """The README's five-minute tour runs as written, by the command line and by Python, on a
-small scene in the place of scenes/demo.toml, and finds a pulse speed near the undeformed
-packing's (about 0.6-0.8 v_a)."""
+small scene in the place of scenes/demo.toml, finds a pulse speed near the undeformed
+packing's (about 0.6-0.8 v_a) and ends with the pulse's movie."""
 
 import os
 import re
@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from PIL import Image
 
 ROOT = Path(__file__).parent.parent
 SMALL_SCENE = """[grains]
@@ -49,10 +50,12 @@ def speed_in(output):
 
 def test_the_tour_by_the_command_line(directory):
     lines = [line for line in tour_block("sh").splitlines() if line.strip()]
-    assert len(lines) == 5
+    assert len(lines) == 6 and lines[-1].startswith("granacoustics movie")
     outputs = [run(line, directory, shell=True) for line in lines]
     assert (directory / "demo" / "pulse_arrivals.png").is_file() and (directory / "demo" / "pulse_speed.png").is_file()
-    assert 0.4 < speed_in(outputs[-1]) < 1.0
+    assert 0.4 < speed_in(outputs[-2]) < 1.0
+    with Image.open(directory / "demo" / "pulse.gif") as movie:  # the tour ends with the pulse's movie
+        assert movie.n_frames > 10
 
 
 def test_the_tour_by_python(directory):
