@@ -199,3 +199,14 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     # the same packings under the same model: no change, none flagged
     sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | 2 |"))
     assert "moves" not in sensitivity and "+0.000 ± 0.000" in sensitivity
+
+
+def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
+    out, result = ensemble
+    for mode in ("compression", "extension"):
+        curves = result["curves"][mode]
+        assert curves["strain"][0] == 0.0 and curves["strain"][-1] == pytest.approx(PLAN.strain)
+        ratio = np.array(curves["stress_ratio"]["packings"])
+        assert ratio.shape == (2, len(curves["strain"]))
+        assert ratio[:, 0] == pytest.approx(0.0, abs=0.05)  # the packing starts isotropic
+        assert np.nanmax(ratio) > 0.01  # and the deviator grows with strain

@@ -10,7 +10,7 @@ from .fabric import contact_angles, orientation_histogram, sliding_fraction, sli
 from .random_walk import fence_walk
 from .signals import front_speed, peak_times
 from .speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strip_arrivals, strips_across
-from .strain import strain_increment
+from .strain import on_strain_grid, strain_increment, stress_ratio
 
 __all__ = [
     "PlateauBand",
@@ -36,4 +36,6 @@ __all__ = [
     "strip_arrivals",
     "strips_across",
     "strain_increment",
+    "stress_ratio",
+    "on_strain_grid",
 ]

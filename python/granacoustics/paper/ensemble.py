@@ -1,11 +1,11 @@
 """The paper over several packings (`granacoustics paper --seeds 1-4 --out DIR`): each
 packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its own;
 over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
-each state's sign gap and its sliding contacts (per grain, by orientation) get their
-mean and standard error (DIR/ensemble.json, DIR/tables/). Several processes may work
-on one DIR at once: each takes the packings no other process holds (a lock per
-packing), so a study can run as two commands on two cores, or be stopped and resumed
-packing by packing.
+each state's sign gap and its sliding contacts (per grain, by orientation), and the
+stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
+(DIR/ensemble.json, DIR/tables/). Several processes may work on one DIR at once: each
+takes the packings no other process holds (a lock per packing), so a study can run as
+two commands on two cores, or be stopped and resumed packing by packing.
 """
 
 import contextlib
@@ -20,9 +20,12 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..measure.fabric import contact_angles, sliding_fraction, sliding_fraction_near
+from ..measure.strain import on_strain_grid, stress_ratio
 from ..model.params import check_count
+from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
 from ..storage.recording import read_recording
+from ..storage.series import read_series
 from .figures import MEASUREMENTS, PLAN, sweep_files
 from .pipeline import EXPERIMENTS, MODES, _markdown, _with, run_paper
 
@@ -33,6 +36,7 @@ LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
 ORIENTATIONS = (0.0, 0.25 * math.pi, -0.25 * math.pi, 0.5 * math.pi)
 ORIENTATION_BINS = 18  # as Fig. 12
+CURVE_POINTS = 101  # strains from 0 to the plan's at which the packings' curves are averaged
 log = logging.getLogger(__name__)
 
 
@@ -164,6 +168,21 @@ def fabric_of(directory):
     return fabric
 
 
+def curves_of(directory, strain):
+    """A packing's stress ratio (Fig. 1) and M_s (Fig. 3) in each mode at CURVE_POINTS
+    strains from 0 to `strain`: {mode: {"stress_ratio": (m,), "sliding_contacts": (m,)}}."""
+    grid = np.linspace(0.0, strain, CURVE_POINTS)
+    curves = {}
+    for mode in MODES:
+        series = read_series(Path(directory) / mode / SERIES)[0]
+        ratio = stress_ratio(series["stress_xx_walls"], series["stress_yy_walls"])
+        curves[mode] = {
+            "stress_ratio": on_strain_grid(series["strain_yy"], ratio, grid),
+            "sliding_contacts": on_strain_grid(series["strain_yy"], series["sliding_contacts"], grid),
+        }
+    return grid, curves
+
+
 def finished_seeds(out):
     """{seed: directory} of the packings under `out` whose pipeline finished."""
     found = {}
@@ -209,6 +228,17 @@ def aggregate(out):
     fabric = {
         name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
     }
+    grid, packing_curves = None, []
+    for d in seeds.values():
+        grid, curves = curves_of(d, plan["strain"])
+        packing_curves.append(curves)
+    curves = {
+        mode: {
+            "strain": grid.tolist(),
+            **{key: over_packings([c[mode][key] for c in packing_curves]) for key in packing_curves[0][mode]},
+        }
+        for mode in MODES
+    }
     result = {
         "seeds": list(seeds),
         "packings": len(seeds),
@@ -222,6 +252,7 @@ def aggregate(out):
         "table5": {e: over_packings([s["table5"][e] for s in summaries]) for e in EXPERIMENTS},
         "sign_gap": gaps,
         "sliding": fabric,
+        "curves": curves,
         "orientations": list(ORIENTATIONS),
         "pulse_speeds": speeds,
     }

@@ -10,11 +10,7 @@ matplotlib.use("Agg")  # figures go to files; no screen needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def principal_stresses(series):
-    """sigma_1 >= sigma_2 from the walls' normal stresses (the walls carry no shear)."""
-    s_xx, s_yy = series["stress_xx_walls"], series["stress_yy_walls"]
-    return np.maximum(s_xx, s_yy), np.minimum(s_xx, s_yy)
+from ..measure.strain import stress_ratio  # noqa: E402
 
 
 def stress_strain_figure(runs):
@@ -24,8 +20,8 @@ def stress_strain_figure(runs):
     """
     fig, ax = plt.subplots(figsize=(5, 3.6), layout="constrained")
     for label, series in runs.items():
-        s1, s2 = principal_stresses(series)
-        ax.plot(100 * np.abs(series["strain_yy"]), (s1 - s2) / (s1 + s2), label=label)
+        ratio = stress_ratio(series["stress_xx_walls"], series["stress_yy_walls"])
+        ax.plot(100 * np.abs(series["strain_yy"]), ratio, label=label)
     ax.set_xlabel(r"$|\varepsilon_{yy}|$ (%)")
     ax.set_ylabel(r"$(\sigma_1 - \sigma_2)/(\sigma_1 + \sigma_2)$")
     ax.set_xlim(left=0)
