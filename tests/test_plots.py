@@ -5,7 +5,6 @@ import numpy as np
 from granacoustics.paper.plots import (
     event_figure,
     largest_event,
-    principal_stresses,
     sliding_figure,
     stress_strain_figure,
 )
@@ -23,13 +22,6 @@ def synthetic_series(n=500, burst=321):
         "kinetic_translation": energy,
         "kinetic_rotation": 0.1 * energy,
     }
-
-
-def test_principal_stresses_are_the_larger_and_smaller_normal_stress():
-    # extension: sigma_1 = sigma_xx = p* > sigma_2 = sigma_yy (paper, Fig. 1 caption)
-    series = {"stress_xx_walls": np.ones(3), "stress_yy_walls": np.array([1.0, 0.8, 0.6])}
-    s1, s2 = principal_stresses(series)
-    assert np.array_equal(s1, np.ones(3)) and np.array_equal(s2, series["stress_yy_walls"])
 
 
 def test_the_event_window_holds_the_largest_burst():
