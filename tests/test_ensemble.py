@@ -210,3 +210,22 @@ def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
         assert ratio.shape == (2, len(curves["strain"]))
         assert ratio[:, 0] == pytest.approx(0.0, abs=0.05)  # the packing starts isotropic
         assert np.nanmax(ratio) > 0.01  # and the deviator grows with strain
+
+
+def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ensemble, tmp_path):
+    out, result = ensemble
+    runs = tmp_path / "runs"
+    shutil.copytree(out, runs / "tau_10_64")  # the same packings again: nothing departs
+    script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
+    done = subprocess.run(
+        [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "page"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    for figure in ("stress_ratio.png", "sliding_contacts.png", "sound.png"):
+        assert (tmp_path / "page" / figure).stat().st_size > 0
+    rows = [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 0 ")]
+    rows += [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 10 ")]
+    assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)

@@ -1,0 +1,140 @@
+"""The slip-activation study (Eq. 13, Sec. 5.2): stress, sliding and sound against tau.
+
+    python analysis/slip_activation_report.py --runs ../runs/slip_activation \
+        --tau0 ../runs/reproduction/paper_1024 --out docs/slip_activation
+
+RUNS holds the ensembles of studies/slip_activation/run.sh (tau_T_GRAINS/ensemble.json,
+T in t_a); --tau0 is the paper's slip rule on the same packings (tau = 0). Written to
+OUT: stress_ratio.png and sliding_contacts.png (the compression's curves, mean and
+spread over the packings, one per tau), sound.png (the static state's sign gap at the
+smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's speed
+against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
+stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
+standard errors).
+"""
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from granacoustics.paper.ensemble import ENSEMBLE  # noqa: E402
+
+
+def load(runs, tau0):
+    """{tau: ensemble} with tau = 0 from tau0, the rest from RUNS/tau_T_*."""
+    found = {0.0: json.loads((tau0 / ENSEMBLE).read_text())}
+    for directory in runs.iterdir():
+        match = re.fullmatch(r"tau_([0-9.e+-]+)_\d+", directory.name)
+        if match and (directory / ENSEMBLE).exists():
+            found[float(match[1])] = json.loads((directory / ENSEMBLE).read_text())
+    return dict(sorted(found.items()))
+
+
+def curve_departure(curve, reference):
+    """Largest |mean - reference mean| over the strain grid, in units of the spread (the
+    packings' standard deviation, sqrt(K) x the standard error) of both, added in quadrature."""
+    spread = np.hypot(np.asarray(curve["error"]), np.asarray(reference["error"])) * np.sqrt(len(curve["packings"]))
+    difference = np.abs(np.asarray(curve["mean"]) - np.asarray(reference["mean"]))
+    finite = np.isfinite(difference) & (spread > 0)
+    return float(np.max(difference[finite] / spread[finite])) if finite.any() else float("nan")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--runs", type=Path, required=True)
+    parser.add_argument("--tau0", type=Path, required=True, help="the ensemble of the paper's slip rule")
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--mode", default="compression", choices=("compression", "extension"))
+    args = parser.parse_args()
+    if not (args.tau0 / ENSEMBLE).exists():
+        parser.error(f"--tau0 {args.tau0}: no {ENSEMBLE}")
+    ensembles = load(args.runs, args.tau0)
+    args.out.mkdir(parents=True, exist_ok=True)
+    taus = list(ensembles)
+    reference = ensembles[0.0]
+    mode, amplitudes = args.mode, reference["amplitudes"]
+    smallest = amplitudes[: max(1, len(amplitudes) // 2)]  # the small-amplitude half
+
+    for key, label, name in (
+        ("stress_ratio", r"$(\sigma_1 - \sigma_2)/(\sigma_1 + \sigma_2)$", "stress_ratio.png"),
+        ("sliding_contacts", r"sliding contacts $M_s$ ($|D_t| \geq D_c$)", "sliding_contacts.png"),
+    ):
+        fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+        for k, (tau, ensemble) in enumerate(ensembles.items()):
+            curves = ensemble["curves"][mode]
+            strain = 100 * np.asarray(curves["strain"])
+            mean, error = np.asarray(curves[key]["mean"]), np.asarray(curves[key]["error"])
+            spread = error * np.sqrt(ensemble["packings"])
+            colour = plt.cm.viridis(k / max(1, len(ensembles) - 1))
+            ax.plot(strain, mean, color=colour, label=f"tau = {tau:g} t_a", lw=1)
+            ax.fill_between(strain, mean - spread, mean + spread, color=colour, alpha=0.2, lw=0)
+        ax.set_xlabel(r"$|\varepsilon_{yy}|$ (%)")
+        ax.set_ylabel(label)
+        ax.set_title(f"{mode}: mean and spread over the packings")
+        ax.legend(fontsize=7)
+        fig.savefig(args.out / name, dpi=120)
+        plt.close(fig)
+
+    x = np.array([t if t > 0 else min(t for t in taus if t > 0) / 10 for t in taus])  # tau = 0 drawn a decade left
+    state, rows = f"{mode} static", []
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), layout="constrained")
+    gaps = np.array([[e["sign_gap"][state]["mean"][k] for k in range(len(smallest))] for e in ensembles.values()])
+    gap_errors = np.array(
+        [[e["sign_gap"][state]["error"][k] for k in range(len(smallest))] for e in ensembles.values()]
+    )
+    for k, a in enumerate(smallest):
+        axes[0].errorbar(x, gaps[:, k], 2 * gap_errors[:, k], marker="o", capsize=2, label=f"p_a = ±{a:g}")
+    axes[0].set_ylabel("static sign gap (c(+) - c(-)) / c0")
+    sliding = [e["table2"][mode]["sliding_contacts"] for e in ensembles.values()]
+    for k, sign in enumerate(("p_a < 0", "p_a > 0")):
+        axes[1].errorbar(
+            x, [s["mean"][k] for s in sliding], [2 * s["error"][k] for s in sliding], marker="o", capsize=2, label=sign
+        )
+    axes[1].set_ylabel("Table 2: sliding contacts")
+    amplitude = f"{reference['table_amplitude']:+.3e}"
+    deforming = [e["pulse_speeds"][mode]["deforming"][amplitude] for e in ensembles.values()]
+    axes[2].errorbar(x, [d["mean"] for d in deforming], [2 * d["error"] for d in deforming], marker="o", capsize=2)
+    axes[2].set_ylabel(f"deforming packing's speed (v_a), p_a = {amplitude}")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("tau (t_a); tau = 0 drawn a decade left")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    fig.suptitle(f"{mode}: error bars two standard errors")
+    fig.savefig(args.out / "sound.png", dpi=120)
+    plt.close(fig)
+
+    for i, (tau, ensemble) in enumerate(ensembles.items()):
+        departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
+        present = np.abs(gaps[i]) > 2 * gap_errors[i]
+        rows.append(
+            f"| {tau:g} | {ensemble['packings']} | {departure:.2f} | "
+            + " | ".join(f"{g:+.4f} ± {e:.4f}" for g, e in zip(gaps[i], gap_errors[i]))
+            + f" | {'kept' if departure <= 1.0 else 'departs'} | {'present' if present.any() else 'gone'} |"
+        )
+    header = ["tau (t_a)", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
+    header += [f"sign gap ±{a:g}" for a in smallest] + ["stress curve", "sign gap"]
+    text = [
+        f"# Slip activation: the {mode}'s numbers against tau",
+        "",
+        f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}`.",
+        "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
+        "sign gap present: beyond two standard errors at one of the small amplitudes at least.",
+        "",
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+        *rows,
+    ]
+    (args.out / "numbers.md").write_text("\n".join(text) + "\n")
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
