@@ -27,7 +27,7 @@ from ..runs.network import contact_network
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PLAN, sweep_files
-from .pipeline import EXPERIMENTS, MODES, _markdown, _with, run_paper
+from .pipeline import EXPERIMENTS, MODES, markdown_table, run_paper, with_overrides
 
 ENSEMBLE = "ensemble.json"
 SUMMARY = "summary.json"
@@ -36,7 +36,7 @@ LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
 ORIENTATIONS = (0.0, 0.25 * math.pi, -0.25 * math.pi, 0.5 * math.pi)
 ORIENTATION_BINS = 18  # as Fig. 12
-CURVE_POINTS = 101  # strains from 0 to the plan's at which the packings' curves are averaged
+CURVE_POINTS = 101  # strains from 0 to the plan's, where the packings' curves are averaged
 log = logging.getLogger(__name__)
 
 
@@ -90,7 +90,7 @@ def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False)
             if not mine:
                 log.warning("seed %d: another process is running its pipeline; left to it", seed)
                 continue
-            run_paper(directory, plan, scene_path, _with(overrides or {}, "grains", seed=seed), quiet)
+            run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
     return aggregate(out)
 
 
@@ -168,10 +168,9 @@ def fabric_of(directory):
     return fabric
 
 
-def curves_of(directory, strain):
-    """A packing's stress ratio (Fig. 1) and M_s (Fig. 3) in each mode at CURVE_POINTS
-    strains from 0 to `strain`: {mode: {"stress_ratio": (m,), "sliding_contacts": (m,)}}."""
-    grid = np.linspace(0.0, strain, CURVE_POINTS)
+def curves_of(directory, grid):
+    """A packing's stress ratio (Fig. 1) and M_s (Fig. 3) in each mode at the strains of
+    `grid` (m,): {mode: {"stress_ratio": (m,), "sliding_contacts": (m,)}}."""
     curves = {}
     for mode in MODES:
         series = read_series(Path(directory) / mode / SERIES)[0]
@@ -180,7 +179,7 @@ def curves_of(directory, strain):
             "stress_ratio": on_strain_grid(series["strain_yy"], ratio, grid),
             "sliding_contacts": on_strain_grid(series["strain_yy"], series["sliding_contacts"], grid),
         }
-    return grid, curves
+    return curves
 
 
 def finished_seeds(out):
@@ -194,9 +193,10 @@ def finished_seeds(out):
 
 def aggregate(out):
     """Mean and standard error over the finished packings of `out` of every pulse speed
-    (each mode, state and p_a), Tables 2 and 5, and each state's sign gap at every
-    amplitude of the plan; writes DIR/ensemble.json and DIR/tables/*_ensemble.md and
-    returns the dictionary. The packings must share one plan."""
+    (each mode, state and p_a), Tables 2 and 5, each state's sign gap at every amplitude
+    of the plan, the sliding contacts (fabric_of) and the curves against strain
+    (curves_of); writes DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the
+    dictionary. The packings must share one plan."""
     out = Path(out)
     seeds = finished_seeds(out)
     if not seeds:
@@ -228,10 +228,8 @@ def aggregate(out):
     fabric = {
         name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
     }
-    grid, packing_curves = None, []
-    for d in seeds.values():
-        grid, curves = curves_of(d, plan["strain"])
-        packing_curves.append(curves)
+    grid = np.linspace(0.0, plan["strain"], CURVE_POINTS)
+    packing_curves = [curves_of(d, grid) for d in seeds.values()]
     curves = {
         mode: {
             "strain": grid.tolist(),
@@ -268,7 +266,8 @@ def _cell(entry, k):
 
 
 def write_ensemble_tables(directory, result):
-    """Tables 2 and 5 and the sign gaps as Markdown, mean ± standard error over the packings."""
+    """Tables 2 and 5, the sign gaps and the sliding contacts as Markdown, mean ±
+    standard error over the packings."""
     directory.mkdir(parents=True, exist_ok=True)
     note = f"mean ± standard error over {result['packings']} packings (seeds {result['seeds']})\n\n"
     header2 = ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"]
@@ -293,4 +292,4 @@ def write_ensemble_tables(directory, result):
         ("table5_ensemble", ["experiment", "p_a<0", "p_a>0"], rows5),
         ("sign_gap_ensemble", ["state"] + [f"±{a:g}" for a in amplitudes], rows_gap),
     ):
-        (directory / f"{name}.md").write_text(note + _markdown(header, rows))
+        (directory / f"{name}.md").write_text(note + markdown_table(header, rows))

@@ -270,7 +270,8 @@ def tables(speeds, amplitude):
     return table2, table5
 
 
-def _markdown(header, rows):
+def markdown_table(header, rows):
+    """A Markdown table of a header and rows of cells."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
@@ -284,10 +285,11 @@ def write_tables(directory, table2, table5):
     rows5 = [[e] + [f"{v:+.3f}" for v in table5[e]] for e in EXPERIMENTS]
     for name, header, rows in (("table2", header2, rows2), ("table5", header5, rows5)):
         (directory / f"{name}.csv").write_text("\n".join(",".join(map(str, r)) for r in [header] + rows) + "\n")
-        (directory / f"{name}.md").write_text(_markdown(header, rows))
+        (directory / f"{name}.md").write_text(markdown_table(header, rows))
 
 
-def _with(overrides, section, **values):
+def with_overrides(overrides, section, **values):
+    """Scene overrides ({section: {field: value}}) with `values` set in `section`."""
     return {**overrides, section: {**overrides.get(section, {}), **values}}
 
 
@@ -332,7 +334,7 @@ class _Stages:
 def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     """Every stage of the pipeline not done yet; returns the summary."""
     out = Path(out)
-    overrides = _with(overrides or {}, "grains", n_grains=plan.grains)
+    overrides = with_overrides(overrides or {}, "grains", n_grains=plan.grains)
     scene = load_scene(scene_path, overrides=overrides)
     _check_record_interval(scene)
     _keep_choices(out, plan, scene)
@@ -348,7 +350,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
             parallel(_state, wave, plan.workers)
         sweeps = sweep_plan(plan, runs)
         if plan.stiffness:
-            stiff_scene = load_scene(scene_path, _with(overrides, "contact", kn_over_p=plan.stiffness))
+            stiff_scene = load_scene(scene_path, with_overrides(overrides, "contact", kn_over_p=plan.stiffness))
             stiff = stiff_branch(plan, stiff_scene, out / "stiff", quiet)
             pulses = dict(amplitudes=plan.pulse_amplitudes, duration=plan.duration, state=plan.static)
             sweeps.append(("stiff", "static", stiff, pulses))
