@@ -164,7 +164,11 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
             raise ParameterError(f"recording = {panels[0].recording}: the perturbation is zero in every frame")
         norm = LogNorm(vmin=largest * 10.0**-options.decades, vmax=largest, clip=True)
         figure, axes = plt.subplots(
-            1, len(panels), figsize=(options.panel_size * len(panels) + 1.2, options.panel_size + 0.6), squeeze=False
+            1,
+            len(panels),
+            figsize=(options.panel_size * len(panels) + 1.2, options.panel_size + 0.6),
+            squeeze=False,
+            layout="constrained",
         )
         collections = []
         for ax, (replay, _), panel in zip(axes[0], opened, panels):
@@ -186,7 +190,7 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
             ax.set_title(panel.label, fontsize=9)
             collections.append(disks)
         figure.colorbar(collections[0], ax=axes[0].tolist(), label="|v - v_ref| / v_a", shrink=0.8)
-        clock = figure.text(0.02, 0.96, "", fontsize=10, va="top")
+        clock = figure.suptitle(" ", fontsize=10)  # the time, above the panels
         t_a = opened[0][0].attributes["t_a"]
         # drawn under another name and renamed when done: a stopped movie leaves no half file
         partial = out.with_name(f"{out.stem}.partial{out.suffix}")
