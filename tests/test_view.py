@@ -94,6 +94,7 @@ def test_the_movie_shows_the_pulse_arrive(pulse, tmp_path):
     out = write_movie([panel_of(replay)], tmp_path / "pulse.gif", options)
     frames = gif_frames(out)
     assert len(frames) == len(range(0, len(read_recording(replay)[0]["time"]), 5))
+    frames = [f[f.shape[0] // 6 :] for f in frames]  # below the title, which is the time
     # at the start nothing is perturbed (every disk has the scale's lowest colour); the
     # front enters from the right wall and crosses the packing in about t_a: the disks it
     # has reached change colour, few in the first frames, most by the end
