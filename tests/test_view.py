@@ -95,14 +95,17 @@ def test_the_movie_shows_the_pulse_arrive(pulse, tmp_path):
     frames = gif_frames(out)
     assert len(frames) == len(range(0, len(read_recording(replay)[0]["time"]), 5))
     frames = [f[f.shape[0] // 6 :] for f in frames]  # below the title, which is the time
+
     # at the start nothing is perturbed (every disk has the scale's lowest colour); the
     # front enters from the right wall and crosses the packing in about t_a: the disks it
     # has reached change colour, few in the first frames, most by the end
-    changed = [np.any(f != frames[0], axis=2).mean() for f in frames]
+    def recoloured(frame):  # beyond the few levels each frame's own 256-colour palette moves a pixel
+        return np.abs(frame.astype(int) - frames[0].astype(int)).sum(axis=2) > 60
+
+    changed = [recoloured(f).mean() for f in frames]
     assert changed[1] < 0.5 * changed[-1] and changed[-1] > 0.1
-    columns = np.flatnonzero(np.any(frames[2] != frames[0], axis=(0, 2)))
-    late = np.flatnonzero(np.any(frames[-1] != frames[0], axis=(0, 2)))
-    assert columns.mean() > late.mean()  # first on the right
+    early, late = (np.flatnonzero(recoloured(frames[k]).any(axis=0)) for k in (2, -1))
+    assert early.mean() > late.mean()  # first on the right
 
 
 def test_panels_sit_side_by_side(pulse, tmp_path):

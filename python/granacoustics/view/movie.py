@@ -3,10 +3,10 @@ place, coloured by |v| / v_a of its perturbed velocity (the replay minus its
 reference) on a logarithmic scale; one movie frame per recorded frame (or every k-th),
 the time in t_a on each; several recordings side by side, each with its label."""
 
-import io
 import json
 import os
 import shutil
+import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,40 +70,53 @@ def perturbed_speed(velocity, reference, t_a):
     return np.hypot(*(velocity - reference).T) * t_a
 
 
-def _palette_gif_writer(fps):
-    """A GIF writer (Pillow) that keeps each frame in 256 colours, a quarter of the RGBA
-    frame matplotlib's PillowWriter keeps: a GIF is written at the end, from all frames."""
-    from matplotlib import animation
-    from PIL import Image
+class GifFrames:
+    """Frames into a GIF (Pillow): each kept in 256 colours (a quarter of its RGBA bytes)
+    until `close` writes them all, as a GIF is written."""
 
-    class PaletteGifWriter(animation.AbstractMovieWriter):
-        def setup(self, fig, outfile, dpi=None):
-            super().setup(fig, outfile, dpi=dpi)
-            self.images = []
+    def __init__(self, out, fps):
+        self.out, self.fps, self.images = out, fps, []
 
-        def grab_frame(self, **savefig_kwargs):
-            buffer = io.BytesIO()
-            self.fig.savefig(buffer, **{**savefig_kwargs, "format": "rgba", "dpi": self.dpi})
-            image = Image.frombuffer("RGBA", self.frame_size, buffer.getbuffer(), "raw", "RGBA", 0, 1)
-            self.images.append(image.convert("RGB").quantize(colors=256))
+    def add(self, rgba):
+        from PIL import Image
 
-        def finish(self):
-            first, *rest = self.images
-            first.save(self.outfile, save_all=True, append_images=rest, duration=round(1000 / self.fps), loop=0)
+        image = Image.fromarray(np.asarray(rgba)[..., :3])
+        self.images.append(image.quantize(colors=256, method=Image.Quantize.FASTOCTREE))
 
-    return PaletteGifWriter(fps=fps)
+    def close(self):
+        first, *rest = self.images
+        first.save(self.out, save_all=True, append_images=rest, duration=round(1000 / self.fps), loop=0)
+
+    def abandon(self):
+        self.images.clear()
 
 
-def movie_writer(out, fps):
-    """A matplotlib movie writer for the file's extension: Pillow for .gif, ffmpeg for
-    .mp4 (on the PATH, or imageio-ffmpeg's); refused with one line if ffmpeg is missing."""
-    from matplotlib import animation, rcParams
+class Mp4Frames:
+    """Frames streamed to ffmpeg (H.264, yuv420p, sizes padded to even), one at a time."""
 
-    suffix = Path(out).suffix.lower()
-    if suffix not in WRITERS:
-        raise ParameterError(f"out = {out}: must end in {' or '.join(WRITERS)}")
-    if suffix == ".gif":
-        return _palette_gif_writer(fps)
+    def __init__(self, out, fps, size, ffmpeg):
+        width, height = size
+        command = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", f"{width}x{height}"]
+        command += ["-r", str(fps), "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264"]
+        command += ["-pix_fmt", "yuv420p", "-f", "mp4", str(out)]
+        self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+
+    def add(self, rgba):
+        self.process.stdin.write(memoryview(rgba).cast("B"))
+
+    def close(self):
+        self.process.stdin.close()
+        errors = self.process.stderr.read().decode()
+        if self.process.wait() != 0:
+            raise RuntimeError(f"ffmpeg failed: {errors[-2000:]}")
+
+    def abandon(self):
+        self.process.kill()
+        self.process.wait()
+
+
+def find_ffmpeg(out):
+    """ffmpeg on the PATH, or imageio-ffmpeg's; refused with one line if there is neither."""
     ffmpeg = shutil.which("ffmpeg")
     if ffmpeg is None:
         try:
@@ -115,8 +128,7 @@ def movie_writer(out, fps):
                 f"out = {out}: an .mp4 needs ffmpeg, which is not installed (nor imageio-ffmpeg: pip install "
                 "imageio-ffmpeg); or write a .gif"
             ) from None
-    rcParams["animation.ffmpeg_path"] = ffmpeg
-    return animation.FFMpegWriter(fps=fps, codec="h264", extra_args=["-pix_fmt", "yuv420p"])
+    return ffmpeg
 
 
 def _largest_speed(panels):
@@ -146,9 +158,11 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
     out = Path(out)
     if not panels:
         raise ParameterError("panels: at least one recording")
+    if out.suffix.lower() not in WRITERS:
+        raise ParameterError(f"out = {out}: must end in {' or '.join(WRITERS)}")
     if out.exists() and not overwrite:
         raise ParameterError(f"out = {out}: exists; give another name, or --overwrite to replace it")
-    writer = movie_writer(out, options.fps)
+    ffmpeg = find_ffmpeg(out) if out.suffix.lower() == ".mp4" else None
     opened = [(RecordingFrames(p.recording), RecordingFrames(p.reference)) for p in panels]
     try:
         frames = opened[0][0].frames
@@ -167,6 +181,7 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
             1,
             len(panels),
             figsize=(options.panel_size * len(panels) + 1.2, options.panel_size + 0.6),
+            dpi=options.dpi,
             squeeze=False,
             layout="constrained",
         )
@@ -181,6 +196,7 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
                 offset_transform=ax.transData,
                 cmap="inferno",
                 norm=norm,
+                animated=True,  # drawn at every frame over the still background
             )
             ax.add_collection(disks)
             low, high = replay.positions.min(axis=0), replay.positions.max(axis=0)
@@ -190,19 +206,35 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
             ax.set_title(panel.label, fontsize=9)
             collections.append(disks)
         figure.colorbar(collections[0], ax=axes[0].tolist(), label="|v - v_ref| / v_a", shrink=0.8)
-        clock = figure.suptitle(" ", fontsize=10)  # the time, above the panels
-        t_a = opened[0][0].attributes["t_a"]
+        clock = figure.suptitle("t = 0.000 t_a", fontsize=10, animated=True)  # the time, above the panels
+        # layout and background once; a frame draws only the disks and the time over them
+        canvas = figure.canvas
+        canvas.draw()
+        figure.set_layout_engine("none")
+        background = canvas.copy_from_bbox(figure.bbox)
+        size = canvas.get_width_height()
         # drawn under another name and renamed when done: a stopped movie leaves no half file
         partial = out.with_name(f"{out.stem}.partial{out.suffix}")
-        with writer.saving(figure, partial, options.dpi):
+        sink = GifFrames(partial, options.fps) if ffmpeg is None else Mp4Frames(partial, options.fps, size, ffmpeg)
+        t_a = opened[0][0].attributes["t_a"]
+        try:
             for done, k in enumerate(range(0, frames, options.every)):
-                for disks, (replay, base) in zip(collections, opened):
+                canvas.restore_region(background)
+                for ax, disks, (replay, base) in zip(axes[0], collections, opened):
                     disks.set_array(perturbed_speed(replay.velocity(k), base.velocity(k), t_a))
+                    ax.draw_artist(disks)
                 clock.set_text(f"t = {opened[0][0].time[k] / t_a:.3f} t_a")
-                writer.grab_frame()
+                figure.draw_artist(clock)
+                sink.add(canvas.buffer_rgba())
                 if progress is not None:
                     progress(done + 1)
-        plt.close(figure)
+        except BaseException:
+            sink.abandon()
+            partial.unlink(missing_ok=True)
+            raise
+        finally:
+            plt.close(figure)
+        sink.close()
         os.replace(partial, out)
     finally:
         for replay, base in opened:
