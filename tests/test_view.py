@@ -188,3 +188,18 @@ def test_the_movie_benchmark_runs_and_refuses_bad_options(pulse):
     assert "100 grains" in done.stdout and "gif:" in done.stdout
     bad = subprocess.run([*script, "--recording", replay, "--formats", "avi"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--formats among gif, mp4" in bad.stderr
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_a_movie_at_the_edges_of_its_options(pulse, tmp_path, suffix):
+    # the smallest picture, the widest colour scale, one frame, one frame a second
+    reference, replay = pulse
+    frames = len(read_recording(replay)[0]["time"])
+    options = MovieOptions(every=frames, fps=1, decades=16.0, dpi=10, panel_size=0.5)
+    out = write_movie([panel_of(replay)], tmp_path / f"edge{suffix}", options)
+    assert out.stat().st_size > 0
+    if suffix == ".gif":
+        assert len(gif_frames(out)) == 1
+    for bad in (dict(decades=16.5), dict(dpi=9), dict(panel_size=0.4), dict(fps=0)):
+        with pytest.raises(ParameterError, match=next(iter(bad))):
+            MovieOptions(**bad)
