@@ -140,6 +140,9 @@ def test_movies_refuse_what_they_cannot_draw(pulse, tmp_path):
         write_movie([panel_of(reference, reference)], tmp_path / "zero.gif")
     with pytest.raises(ParameterError, match="every"):
         MovieOptions(every=0)
+    (tmp_path / "text.h5").write_text("not HDF5")
+    with pytest.raises(ParameterError, match="not a readable recording"):
+        write_movie([panel_of(replay, tmp_path / "text.h5")], tmp_path / "text.gif")
     (tmp_path / "taken.gif").write_text("a user's file")
     with pytest.raises(ParameterError, match="exists"):
         write_movie([panel_of(replay)], tmp_path / "taken.gif")

@@ -18,6 +18,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..errors import ParameterError
+
 PRECISIONS = {"float64": "f8", "float32": "f4"}
 SCALARS = ("time", "kinetic_energy", "right_wall_position", "right_wall_velocity", "right_wall_force")
 # counted less often than the frames are taken (a count costs a pass over all contacts)
@@ -213,15 +215,23 @@ class RecordingFrames:
 
     def __init__(self, path):
         self.path = Path(path)
-        self.file = h5py.File(self.path, "r")
-        self.attributes = dict(self.file.attrs)
-        self.time = self.file["time"][:]
-        self.positions = self.file["initial_positions"][:]
-        self.diameters = self.file["diameters"][:]
+        try:
+            self.file = h5py.File(self.path, "r")
+        except OSError as error:
+            raise ParameterError(f"recording = {self.path}: not a readable recording (HDF5): {error}") from None
+        try:
+            self.attributes = dict(self.file.attrs)
+            self.time = self.file["time"][:]
+            self.positions = self.file["initial_positions"][:]
+            self.diameters = self.file["diameters"][:]
+            self.velocities = self.file["velocity"]
+        except KeyError as error:
+            self.file.close()
+            raise ParameterError(f"recording = {self.path}: not a replay's recording ({error})") from None
         self.frames = len(self.time)
 
     def velocity(self, k):
-        return self.file["velocity"][k].astype("f8")
+        return self.velocities[k].astype("f8")
 
     def close(self):
         self.file.close()
