@@ -8,7 +8,7 @@ prepare --grains 16384`, the issue's size). Each round runs the same compression
 (start-up, checkpoints and records included, as a user runs it) with
 `mpiexec -n R` for every R of --ranks, alternately, so that the machine's drift
 falls on all of them alike. Printed: each rank count's wall times, their median,
-ns per atom-step, and the speed-up of each against the first (goal >= 1.5 for 2
+ns per atom-step, and the speed-up of each against the first (goal >= 1.8 for 2
 against 1 at 16384 grains). Nothing else may run on the cores meanwhile: an MPICH
 rank that shares its core with other work slows down many times over.
 """
