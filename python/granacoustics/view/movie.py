@@ -3,6 +3,7 @@ place, coloured by |v| / v_a of its perturbed velocity (the replay minus its
 reference) on a logarithmic scale; one movie frame per recorded frame (or every k-th),
 the time in t_a on each; several recordings side by side, each with its label."""
 
+import contextlib
 import json
 import os
 import shutil
@@ -16,7 +17,7 @@ from ..errors import ParameterError
 from ..model.params import check_count, check_number
 from ..storage.recording import RecordingFrames, find_reference
 
-WRITERS = (".gif", ".mp4")
+SUFFIXES = (".gif", ".mp4")
 
 
 @dataclass(frozen=True)
@@ -143,31 +144,73 @@ def _largest_speed(panels):
     return largest
 
 
-def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=None):
-    """The movie of `panels` (Panel, side by side) into `out` (.gif or .mp4); returns its
-    path. An existing `out` is replaced only with `overwrite`. Frames are read and drawn
-    one at a time (a GIF keeps its drawn frames, in 256 colours, until it is written; an
-    MP4 streams them). progress: called with the frames drawn so far."""
+def _still_figure(opened, panels, norm, options):
+    """The figure without what changes: one axes per panel with its disks (drawn at each
+    frame, `animated`), the colour bar, the time as the title (also drawn at each frame).
+    (figure, [(axes, disks)], title)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import EllipseCollection
+
+    figure, axes = plt.subplots(
+        1,
+        len(panels),
+        figsize=(options.panel_size * len(panels) + 1.2, options.panel_size + 0.6),
+        dpi=options.dpi,
+        squeeze=False,
+        layout="constrained",
+    )
+    drawn = []
+    for ax, (replay, _), panel in zip(axes[0], opened, panels):
+        disks = EllipseCollection(
+            replay.diameters,
+            replay.diameters,
+            np.zeros(len(replay.diameters)),
+            units="xy",
+            offsets=replay.positions,
+            offset_transform=ax.transData,
+            cmap="inferno",
+            norm=norm,
+            animated=True,
+        )
+        ax.add_collection(disks)
+        low, high = replay.positions.min(axis=0), replay.positions.max(axis=0)
+        pad = replay.diameters.max()
+        ax.set(xlim=(low[0] - pad, high[0] + pad), ylim=(low[1] - pad, high[1] + pad), aspect="equal")
+        ax.set_xticks([]), ax.set_yticks([])
+        ax.set_title(panel.label, fontsize=9)
+        drawn.append((ax, disks))
+    figure.colorbar(drawn[0][1], ax=axes[0].tolist(), label="|v - v_ref| / v_a", shrink=0.8)
+    title = figure.suptitle("t = 0.000 t_a", fontsize=10, animated=True)
+    return figure, drawn, title
+
+
+def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=None):
+    """The movie of `panels` (Panel, side by side) into `out` (.gif or .mp4); returns its
+    path. An existing `out` is replaced only with `overwrite`. Frames are read and drawn
+    one at a time (a GIF keeps its drawn frames, in 256 colours, until it is written; an
+    MP4 streams them). progress: called with the frames drawn so far."""
+    import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
 
     out = Path(out)
     if not panels:
         raise ParameterError("panels: at least one recording")
-    if out.suffix.lower() not in WRITERS:
-        raise ParameterError(f"out = {out}: must end in {' or '.join(WRITERS)}")
+    if out.suffix.lower() not in SUFFIXES:
+        raise ParameterError(f"out = {out}: must end in {' or '.join(SUFFIXES)}")
     if out.exists() and not overwrite:
         raise ParameterError(f"out = {out}: exists; give another name, or --overwrite to replace it")
     ffmpeg = find_ffmpeg(out) if out.suffix.lower() == ".mp4" else None
-    opened = [(RecordingFrames(p.recording), RecordingFrames(p.reference)) for p in panels]
-    try:
-        frames = opened[0][0].frames
+    with contextlib.ExitStack() as files:
+        opened = [
+            (files.enter_context(RecordingFrames(p.recording)), files.enter_context(RecordingFrames(p.reference)))
+            for p in panels
+        ]
+        first = opened[0][0]
         for (replay, base), panel in zip(opened, panels):
-            for name, other in (("reference", base), ("recording", opened[0][0])):
+            for name, other in (("reference", base), ("recording", first)):
                 if other.frames != replay.frames or len(other.diameters) != len(replay.diameters):
                     raise ParameterError(
                         f"{name} of {panel.recording}: {other.frames} frames of {len(other.diameters)} grains, "
@@ -177,54 +220,27 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
         if not largest > 0.0:
             raise ParameterError(f"recording = {panels[0].recording}: the perturbation is zero in every frame")
         norm = LogNorm(vmin=largest * 10.0**-options.decades, vmax=largest, clip=True)
-        figure, axes = plt.subplots(
-            1,
-            len(panels),
-            figsize=(options.panel_size * len(panels) + 1.2, options.panel_size + 0.6),
-            dpi=options.dpi,
-            squeeze=False,
-            layout="constrained",
-        )
-        collections = []
-        for ax, (replay, _), panel in zip(axes[0], opened, panels):
-            disks = EllipseCollection(
-                replay.diameters,
-                replay.diameters,
-                np.zeros(len(replay.diameters)),
-                units="xy",
-                offsets=replay.positions,
-                offset_transform=ax.transData,
-                cmap="inferno",
-                norm=norm,
-                animated=True,  # drawn at every frame over the still background
-            )
-            ax.add_collection(disks)
-            low, high = replay.positions.min(axis=0), replay.positions.max(axis=0)
-            pad = replay.diameters.max()
-            ax.set(xlim=(low[0] - pad, high[0] + pad), ylim=(low[1] - pad, high[1] + pad), aspect="equal")
-            ax.set_xticks([]), ax.set_yticks([])
-            ax.set_title(panel.label, fontsize=9)
-            collections.append(disks)
-        figure.colorbar(collections[0], ax=axes[0].tolist(), label="|v - v_ref| / v_a", shrink=0.8)
-        clock = figure.suptitle("t = 0.000 t_a", fontsize=10, animated=True)  # the time, above the panels
+        figure, drawn, title = _still_figure(opened, panels, norm, options)
         # layout and background once; a frame draws only the disks and the time over them
         canvas = figure.canvas
         canvas.draw()
         figure.set_layout_engine("none")
         background = canvas.copy_from_bbox(figure.bbox)
-        size = canvas.get_width_height()
         # drawn under another name and renamed when done: a stopped movie leaves no half file
         partial = out.with_name(f"{out.stem}.partial{out.suffix}")
-        sink = GifFrames(partial, options.fps) if ffmpeg is None else Mp4Frames(partial, options.fps, size, ffmpeg)
-        t_a = opened[0][0].attributes["t_a"]
+        if ffmpeg is None:
+            sink = GifFrames(partial, options.fps)
+        else:
+            sink = Mp4Frames(partial, options.fps, canvas.get_width_height(), ffmpeg)
+        t_a = first.attributes["t_a"]
         try:
-            for done, k in enumerate(range(0, frames, options.every)):
+            for done, k in enumerate(range(0, first.frames, options.every)):
                 canvas.restore_region(background)
-                for ax, disks, (replay, base) in zip(axes[0], collections, opened):
+                for (ax, disks), (replay, base) in zip(drawn, opened):
                     disks.set_array(perturbed_speed(replay.velocity(k), base.velocity(k), t_a))
                     ax.draw_artist(disks)
-                clock.set_text(f"t = {opened[0][0].time[k] / t_a:.3f} t_a")
-                figure.draw_artist(clock)
+                title.set_text(f"t = {first.time[k] / t_a:.3f} t_a")
+                figure.draw_artist(title)
                 sink.add(canvas.buffer_rgba())
                 if progress is not None:
                     progress(done + 1)
@@ -236,8 +252,4 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
             plt.close(figure)
         sink.close()
         os.replace(partial, out)
-    finally:
-        for replay, base in opened:
-            replay.close()
-            base.close()
     return out
