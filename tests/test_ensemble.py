@@ -229,3 +229,11 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     rows = [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 0 ")]
     rows += [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 10 ")]
     assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
+
+
+def test_the_paper_under_mpiexec_is_refused_before_anything_runs(tmp_path):
+    mpiexec = Path(sys.executable).parent / "mpiexec"
+    command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--grains", "64", "--seeds"]
+    done = subprocess.run([*command, "1-2", "--out", tmp_path / "out"], capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and "paper under mpiexec (2 ranks)" in done.stderr
+    assert not (tmp_path / "out").exists()

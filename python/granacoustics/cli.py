@@ -212,8 +212,17 @@ def _sweep(args):
 
 
 def _paper(args):
+    from mpi4py import MPI
+
     from .paper.pipeline import load_plan, run_paper
 
+    ranks = MPI.COMM_WORLD.Get_size()
+    if ranks > 1:
+        # its stages run in worker processes of their own, which an MPI job's ranks cannot start
+        raise ParameterError(
+            f"paper under mpiexec ({ranks} ranks): it runs its own worker processes (--workers); start it "
+            "without mpiexec, or several times on one --out with --seeds (each takes packings no other holds)"
+        )
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
     if args.seeds is not None:
         from .paper.ensemble import parse_seeds, run_ensemble
