@@ -1,7 +1,8 @@
-"""What the biaxial scene's step costs with each neighbour skin, and with rolling resistance.
+"""What the biaxial scene's step costs with each neighbour skin, with rolling resistance,
+and with its M_s count.
 
     .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
-        [--rolling] [--steps 3000] [--strain-rate R] [--repeats 3]
+        [--rolling | --count] [--steps 3000] [--strain-rate R] [--repeats 3]
 
 DIR is a prepared packing (granacoustics prepare). Each variant sets the biaxial
 compression up from the packing as `granacoustics biaxial` does and runs --steps
@@ -17,6 +18,9 @@ beside it) and the list builds in the window.
   every 1 check yes), so no skin misses a contact (tests/test_biaxial.py).
 - --rolling: the default skin without and with the scene's rolling resistance
   (`[rolling]`, enabled), and the ratio of the two (the goal: at most 1.15).
+- --count: the scene as it runs, M_s counted at its records (fix sliding/contacts), and
+  the same without that fix: what the count costs when the scene asks for it at its
+  records, against a deck that has none.
 """
 
 import argparse
@@ -34,8 +38,11 @@ from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import NEIGHBOR_SKIN, setup_variables
 
+# the M_s count taken out of the set-up: nothing refers to it then
+WITHOUT_COUNT = (("thermo_style", "custom", "step"), ("unfix", "sliding"))
 
-def one_window(packing, scene, skin, steps, log):
+
+def one_window(packing, scene, skin, steps, log, commands=()):
     """(LAMMPS timing totals, list builds) of `steps` steps of the compression set up with
     `skin` (mean grain diameters)."""
     summary = json.loads((packing / "packing.json").read_text())
@@ -44,6 +51,7 @@ def one_window(packing, scene, skin, steps, log):
     with lammps_timing(log):
         with Session() as session:
             session.include(deck_path("biaxial_setup.lmp"), **variables)
+            session.commands(*commands)
             session.run(0)
             session.run(steps, pre=False)
     return timing_breakdown(log), list_builds(log)
@@ -59,7 +67,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--packing", type=Path, required=True)
     parser.add_argument("--skins", default="0.05,0.1,0.2,0.3", help="mean grain diameters, comma-separated")
-    parser.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
+    kind = parser.add_mutually_exclusive_group()
+    kind.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
+    kind.add_argument("--count", action="store_true", help="with and without the M_s count, not the skins")
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--strain-rate", type=float, default=None, help="per t* (default the scene's)")
     parser.add_argument("--repeats", type=int, default=3)
@@ -82,15 +92,18 @@ def main():
 
     rolling_on = dataclasses.replace(scene, rolling=dataclasses.replace(scene.rolling, enabled=True))
     if args.rolling:
-        variants = {"without rolling": (scene, NEIGHBOR_SKIN), "with rolling": (rolling_on, NEIGHBOR_SKIN)}
+        variants = {"without rolling": (scene, NEIGHBOR_SKIN, ()), "with rolling": (rolling_on, NEIGHBOR_SKIN, ())}
+    elif args.count:
+        variants = {"with the M_s count": (scene, NEIGHBOR_SKIN, ()), "without": (scene, NEIGHBOR_SKIN, WITHOUT_COUNT)}
     else:
-        variants = {f"skin {skin:g} d": (scene, skin) for skin in skins}
+        variants = {f"skin {skin:g} d": (scene, skin, ()) for skin in skins}
     times = {name: [] for name in variants}
     builds = {}
     with tempfile.TemporaryDirectory() as scratch:
         for _ in range(args.repeats):
-            for name, (variant, skin) in variants.items():
-                totals, builds[name] = one_window(args.packing, variant, skin, args.steps, Path(scratch) / "log")
+            for name, (variant, skin, commands) in variants.items():
+                log = Path(scratch) / "log"
+                totals, builds[name] = one_window(args.packing, variant, skin, args.steps, log, commands)
                 per_atom_step = 1e9 / (totals["steps"] * scene.grains.n_grains)
                 times[name].append({k: totals[k] * per_atom_step for k in ("Loop", "Pair", "Modify")})
 
@@ -98,18 +111,21 @@ def main():
     height = scene.diameters.mean() * scene.grains.n_grains**0.5
     rate = scene.biaxial.strain_rate
     print(f"{scene.grains.n_grains} grains, {args.steps} steps at {rate:g} / t*, median of {args.repeats}")
-    for name, (_, skin) in variants.items():
+    for name, (_, skin, _) in variants.items():
         median = {k: statistics.median(t[k] for t in times[name]) for k in ("Loop", "Pair", "Modify")}
         line = (
             f"  {name}: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
             f"Modify {median['Modify']:.1f}), {builds[name]} list builds in the window"
         )
-        if not args.rolling:
+        if not (args.rolling or args.count):
             line += f", about {0.01 * height / (0.5 * skin * scene.diameters.mean()):.0f} in a run to 1 % strain"
         print(line)
     if args.rolling:
         ratios = [on["Loop"] / off["Loop"] for off, on in zip(times["without rolling"], times["with rolling"])]
         print(f"  with / without rolling: {statistics.median(ratios):.2f} (median of the rounds' ratios; goal <= 1.15)")
+    if args.count:
+        ratios = [on["Loop"] / off["Loop"] for on, off in zip(times["with the M_s count"], times["without"])]
+        print(f"  with / without the M_s count: {statistics.median(ratios):.3f} (median of the rounds' ratios)")
 
 
 if __name__ == "__main__":

@@ -48,7 +48,9 @@ def test_a_missing_packing_is_one_line(tmp_path):
     assert run.stderr.strip() == f"--packing {tmp_path / 'none'}: no packing.restart (granacoustics prepare makes one)"
 
 
-@pytest.mark.parametrize("variant", [("--skins", "0.05,1"), ("--rolling",)], ids=["skins", "rolling"])
+@pytest.mark.parametrize(
+    "variant", [("--skins", "0.05,1"), ("--rolling",), ("--count",)], ids=["skins", "rolling", "count"]
+)
 def test_a_window_runs_and_reports_each_variant(packing, variant):
     run = step_cost("--packing", packing, "--steps", 1, "--repeats", 1, *variant)
     assert run.returncode == 0, run.stderr[-2000:]
@@ -57,5 +59,8 @@ def test_a_window_runs_and_reports_each_variant(packing, variant):
     if variant[0] == "--rolling":
         assert lines[1].startswith("  without rolling: ") and lines[2].startswith("  with rolling: ")
         assert lines[3].startswith("  with / without rolling: ")
+    elif variant[0] == "--count":
+        assert lines[1].startswith("  with the M_s count: ") and lines[2].startswith("  without: ")
+        assert lines[3].startswith("  with / without the M_s count: ")
     else:
         assert lines[1].startswith("  skin 0.05 d: ") and lines[2].startswith("  skin 1 d: ")
