@@ -106,7 +106,13 @@ def main():
         "## Models",
         "",
         table(
-            ["model", "grains", "packings (seeds)", "choices", "hours per packing (both cores)"],
+            [
+                "model",
+                "grains",
+                "packings (seeds)",
+                "choices",
+                "hours per packing (both cores; a resumed stage from its resumption)",
+            ],
             [
                 [
                     n,

@@ -66,8 +66,8 @@ def test_a_timestep_above_the_record_interval_is_refused_before_any_run(tmp_path
 
 
 def test_a_verdict_is_two_standard_errors():
-    judged = verdicts([0.10, 0.10, 0.10], [0.01, 0.01, np.nan], [0.119, 0.121, 0.10])
-    assert list(judged) == ["agrees", "differs", "one packing"]
+    judged = verdicts([0.10, 0.10, 0.10, 0.0], [0.01, 0.01, np.nan, 0.0], [0.119, 0.121, 0.10, 0.002])
+    assert list(judged) == ["agrees", "differs", "one packing", "no spread"]
 
 
 def test_models_are_compared_packing_by_packing():

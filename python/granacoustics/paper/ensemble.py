@@ -107,11 +107,13 @@ def mean_and_error(values):
 
 def verdicts(mean, error, reference, sigmas=2.0):
     """For each value: "agrees" if |mean - reference| <= sigmas x its standard error,
-    "differs" if not, "one packing" where the error is NaN (no spread to judge by).
-    Arrays of one shape in, an array of strings out."""
+    "differs" if not; "one packing" where the error is NaN and "no spread" where it is 0
+    (every packing gives the same value, e.g. Table 5 before deformation, where both tests
+    share one packing): no spread to judge by. Arrays of one shape in, strings out."""
     mean, error, reference = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (mean, error, reference)))
     agrees = np.abs(mean - reference) <= sigmas * error
-    return np.where(np.isnan(error), "one packing", np.where(agrees, "agrees", "differs"))
+    judged = np.where(agrees, "agrees", "differs")
+    return np.where(np.isnan(error), "one packing", np.where(error == 0.0, "no spread", judged))
 
 
 def paired_difference(values, seeds, baseline, baseline_seeds):
