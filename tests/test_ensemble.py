@@ -23,6 +23,7 @@ from granacoustics.paper.ensemble import (
     parse_seeds,
     run_ensemble,
     seed_directory,
+    seed_status,
     sign_gaps,
     verdicts,
 )
@@ -132,6 +133,29 @@ def test_a_packing_held_by_another_process_is_left_to_it(ensemble, caplog):
         again = run_ensemble(out, PLAN, (3,), overrides=FAST, quiet=True)
     assert "seed 3: another process" in caplog.text
     assert again["seeds"] == list(SEEDS) and again["table2"] == result["table2"]
+
+
+def test_the_status_says_where_each_packing_is(ensemble, tmp_path):
+    out, _ = ensemble
+    shutil.copytree(seed_directory(out, SEEDS[0]), seed_directory(tmp_path, 1))
+    stopped = seed_directory(tmp_path, 2)
+    shutil.copytree(seed_directory(out, SEEDS[0]), stopped)
+    (stopped / "summary.json").unlink()  # stopped after its stages, before it summed up
+    shutil.copytree(stopped, seed_directory(tmp_path, 3))
+    with claimed(seed_directory(tmp_path, 3)):  # held: another process runs it
+        status = seed_status(tmp_path, (1, 2, 3, 4))
+    assert [(seed, state) for seed, state, _ in status] == [
+        (1, "finished"),
+        (2, "stopped"),
+        (3, "running"),
+        (4, "not started"),
+    ]
+    assert status[1][2][:3] == ["prepare", "deform", "states"]
+    script = [sys.executable, "-m", "granacoustics.cli", "paper", "--out", tmp_path, "--status"]
+    done = subprocess.run([*script, "--seeds", "1-2"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and done.stdout.splitlines()[0] == "seed 1: finished"
+    assert done.stdout.splitlines()[1].startswith("seed 2: stopped (stages done: prepare, deform")
+    assert "--status: give the --seeds" in subprocess.run(script, capture_output=True, text=True, timeout=120).stderr
 
 
 def test_finished_packings_are_not_run_again(ensemble):

@@ -223,6 +223,15 @@ def _paper(args):
             f"paper under mpiexec ({ranks} ranks): it runs its own worker processes (--workers); start it "
             "without mpiexec, or several times on one --out with --seeds (each takes packings no other holds)"
         )
+    if args.status:
+        from .paper.ensemble import parse_seeds, seed_status
+
+        if args.seeds is None:
+            raise ParameterError("--status: give the --seeds to report on")
+        for seed, state, done in seed_status(args.out, parse_seeds(args.seeds)):
+            stages = f" (stages done: {', '.join(done)})" if done and state != "finished" else ""
+            print(f"seed {seed}: {state}{stages}")
+        return 0
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
     if args.seeds is not None:
         from .paper.ensemble import parse_seeds, run_ensemble
@@ -374,6 +383,7 @@ def main(argv=None):
         help="packings (grain seeds), e.g. 1-4: each in OUT/seed_S, then mean and standard error over the "
         "finished ones; processes started on one OUT share the packings out",
     )
+    paper.add_argument("--status", action="store_true", help="with --seeds: where each packing is; runs nothing")
     paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
     paper.add_argument("--quiet", action="store_true", help="plain log lines, no progress bars")
     paper.set_defaults(run=_paper)

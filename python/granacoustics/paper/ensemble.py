@@ -27,7 +27,7 @@ from ..runs.network import contact_network
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PLAN, sweep_files
-from .pipeline import EXPERIMENTS, MODES, markdown_table, run_paper, with_overrides
+from .pipeline import EXPERIMENTS, MODES, STAGES, TIMINGS, markdown_table, run_paper, with_overrides
 
 ENSEMBLE = "ensemble.json"
 SUMMARY = "summary.json"
@@ -75,6 +75,37 @@ def claimed(directory):
             yield True
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def held_by_another(directory):
+    """True if another process holds the packing's lock (is running its pipeline)."""
+    if not (Path(directory) / LOCK).exists():
+        return False
+    with open(Path(directory) / LOCK) as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(lock, fcntl.LOCK_UN)
+        return False
+
+
+def seed_status(out, seeds):
+    """[(seed, state, stages done)] of each packing: "finished", "running" (another process
+    holds it), "stopped" (begun, not held: a run resumes it) or "not started"."""
+    rows = []
+    for seed in seeds:
+        directory = seed_directory(out, seed)
+        timings = directory / TIMINGS
+        done = [s for s in STAGES if s in json.loads(timings.read_text())] if timings.exists() else []
+        if (directory / SUMMARY).exists():
+            state = "finished"
+        elif held_by_another(directory):
+            state = "running"
+        else:
+            state = "stopped" if directory.exists() else "not started"
+        rows.append((seed, state, done))
+    return rows
 
 
 def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
