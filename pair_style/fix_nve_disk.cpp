@@ -36,6 +36,9 @@ FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg),
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix nve/disk requires atom style sphere");
   time_integrate = 1;
+  scalar_flag = 1;
+  global_freq = 1;
+  extscalar = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -179,4 +182,29 @@ template <bool DRIFT> void FixNVEDisk::kick()
     if ((a.mask[i] & groupbit) && !(std::isfinite(a.x[3 * i]) && std::isfinite(a.x[3 * i + 1])))
       error->one(FLERR, "Fix nve/disk: atom {} has a non-finite position (a force or velocity not a number)",
                  atom->tag[i]);
+}
+
+/* ----------------------------------------------------------------------
+   sum of m (vx^2 + vy^2) / 2 + (m r^2 / 2) omega_z^2 / 2 over the group: the kinetic
+   energy of the disks in one pass (compute ke and erotate/sphere take two, and the
+   latter the inertia of a sphere)
+------------------------------------------------------------------------- */
+
+double FixNVEDisk::compute_scalar()
+{
+  const double *v = atom->v[0];
+  const double *omega = atom->omega[0];
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  double mine = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double spin = omega[3 * i + 2] * radius[i];
+    mine += rmass[i] * (v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + 0.5 * spin * spin);
+  }
+  // every rank's share, summed on all ranks
+  double total = 0.0;
+  MPI_Allreduce(&mine, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return 0.5 * total;
 }

@@ -15,6 +15,7 @@ namespace LAMMPS_NS {
 // Velocity Verlet for disks in the plane: x, y, vx, vy and omega_z, with a disk's moment of
 // inertia m r^2 / 2; the same arithmetic as nve/sphere disc, whose trajectory with enforce2d
 // it gives bitwise, without the components a 2D packing never has (no enforce2d needed).
+// Its scalar is the group's kinetic energy, translation and rotation with that inertia.
 class FixNVEDisk : public Fix {
  public:
   FixNVEDisk(class LAMMPS *, int, char **);
@@ -24,6 +25,7 @@ class FixNVEDisk : public Fix {
   void setup(int) override;
   void initial_integrate(int) override;
   void final_integrate() override;
+  double compute_scalar() override;
 
  private:
   double dtv, dtf;

@@ -2,7 +2,10 @@
 
 import numpy as np
 import pytest
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR
 
+from granacoustics.engine.disks import integrate_commands
+from granacoustics.engine.walls import wall_fix_command
 from granacoustics.errors import LammpsError
 from test_pair_disk import DISK, FINISH, LOAD, STEPPING, run_deck, start  # noqa: F401
 from test_walls import confined_scene
@@ -27,3 +30,29 @@ def test_moves_a_squeezed_spinning_gas_as_nve_sphere_disc_with_enforce2d(start, 
 def test_refuses_arguments(arguments, message):
     with confined_scene()[0] as session, pytest.raises(LammpsError, match=message):
         session.command("fix", "integrate", "all", "nve/disk", *arguments)
+
+
+def test_its_scalar_is_the_kinetic_energy_of_disks(tmp_path):
+    # a confined gas, moving and spinning: translation plus rotation with I = m r^2 / 2,
+    # against the arrays themselves and against LAMMPS's computes (erotate/sphere takes a
+    # sphere's inertia, 2/5 m r^2: a disk's is 5/4 of it)
+    scene, walls, _ = confined_scene()
+    with scene as session:
+        session.commands(
+            *integrate_commands(),
+            wall_fix_command("walls", "all", walls),
+            ("velocity", "all", "create", 0.5, 7, "dist", "gaussian"),
+            ("set", "group", "all", "omega", 0.0, 0.0, 3.0),
+            ("compute", "translation", "all", "ke"),
+            ("compute", "rotation", "all", "erotate/sphere"),
+            ("thermo_style", "custom", "step", "c_translation", "c_rotation", "f_integrate"),
+        )
+        session.run(200)
+        v, omega = session.gather("v", 3), session.gather("omega", 3)
+        radius, mass = session.gather("radius", 1)[:, 0], session.gather("rmass", 1)[:, 0]
+        energy = session.lmp.extract_fix("integrate", LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
+        computes = session.compute_scalar("translation") + 1.25 * session.compute_scalar("rotation")
+    expected = 0.5 * np.sum(mass * (v[:, 0] ** 2 + v[:, 1] ** 2)) + 0.25 * np.sum(mass * radius**2 * omega[:, 2] ** 2)
+    assert np.abs(omega[:, 2]).max() > 0.1 and energy > 0.0
+    assert energy == pytest.approx(expected, rel=1e-12)
+    assert energy == pytest.approx(computes, rel=1e-12)

@@ -34,7 +34,9 @@ FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at m
 # writes a block while LAMMPS runs the next; one 200-frame block would be written at the end
 BLOCK_BYTES = 8 * 2**20
 # the scalar series, one row per frame (fix record/scalars): in the order Recording reads them
-SCALAR_SOURCES = ("v_kinetic_energy", *(wall_reference("walls", "right", q) for q in ("position", "velocity", "force")))
+# the kinetic energy from the integrator of lammps_inputs/integrate.lmp (fix integrate nve/disk:
+# translation and rotation with a disk's inertia, one pass over the grains)
+SCALAR_SOURCES = ("f_integrate", *(wall_reference("walls", "right", q) for q in ("position", "velocity", "force")))
 COUNT_SOURCES = tuple(sliding_reference("sliding", q) for q in ("sliding_contacts", "contacts"))
 
 
@@ -166,7 +168,7 @@ class Replay:
         # no thermo output: its pair virial would be computed at every count
         session.commands(
             ("thermo", 0),
-            ("variable", "kinetic_energy", "equal", Expression("c_ke+v_erot")),
+            ("variable", "kinetic_energy", "equal", Expression("f_integrate")),
             ("fix", "frames", "all", "record/velocities", self.every, self.block),
             ("fix", "scalars", "all", "record/scalars", self.every, self.block, *SCALAR_SOURCES),
             ("fix", "counts", "all", "record/scalars", self.count_every, self.count_rows, *COUNT_SOURCES),
