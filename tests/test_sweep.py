@@ -63,6 +63,8 @@ def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
     # amplifies (2e-9 of the largest velocity by the last frame, zero in the first)
     assert np.abs(two["velocity"] - one["velocity"]).max() <= 1e-7 * np.abs(one["velocity"]).max()
     assert np.allclose(two["sliding_contacts"], one["sliding_contacts"])
+    # the kinetic energy (fix nve/disk's scalar) sums every rank's grains
+    assert np.allclose(two["kinetic_energy"], one["kinetic_energy"], rtol=1e-6, atol=0.0)
 
 
 def test_a_replay_that_fails_in_a_parallel_sweep_fails_the_sweep(run, tmp_path):
