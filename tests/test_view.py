@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import ase.io
+import h5py
 import numpy as np
 import pytest
 from PIL import Image
@@ -128,6 +129,34 @@ def test_an_mp4_needs_ffmpeg_and_says_so(pulse, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)
     with pytest.raises(ParameterError, match="needs ffmpeg, which is not installed"):
         write_movie([panel_of(replay)], tmp_path / "again.mp4")
+
+
+def cut_recording(source, out, frames=None, grains=None):
+    """A copy of a recording with its first `frames` frames or its first `grains` grains."""
+    with h5py.File(source) as f, h5py.File(out, "w") as copy:
+        for name in f:
+            data = f[name][:]
+            if frames is not None and name in ("time", "velocity", "kinetic_energy"):
+                data = data[:frames]
+            if grains is not None and name in ("initial_positions", "diameters"):
+                data = data[:grains]
+            if grains is not None and name == "velocity":
+                data = data[:, :grains]
+            copy[name] = data
+        copy.attrs.update(f.attrs)
+    return out
+
+
+def test_panels_of_other_packings_sit_side_by_side(pulse, tmp_path):
+    # another grain count is drawn beside (its own disks); fewer frames are refused
+    reference, replay = pulse
+    small = cut_recording(replay, tmp_path / "small.h5", grains=50)
+    small_reference = cut_recording(reference, tmp_path / "small_reference.h5", grains=50)
+    both = [panel_of(replay), panel_of(small, small_reference, "50 grains")]
+    assert write_movie(both, tmp_path / "both.gif", MovieOptions(every=50, dpi=30)).exists()
+    short = cut_recording(replay, tmp_path / "short.h5", frames=10)
+    with pytest.raises(ParameterError, match="10 frames, the first panel's"):
+        write_movie([panel_of(replay), panel_of(short, short, "short")], tmp_path / "x.gif")
 
 
 def test_movies_refuse_what_they_cannot_draw(pulse, tmp_path):

@@ -210,12 +210,17 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
         ]
         first = opened[0][0]
         for (replay, base), panel in zip(opened, panels):
-            for name, other in (("reference", base), ("recording", first)):
-                if other.frames != replay.frames or len(other.diameters) != len(replay.diameters):
-                    raise ParameterError(
-                        f"{name} of {panel.recording}: {other.frames} frames of {len(other.diameters)} grains, "
-                        f"not {replay.frames} of {len(replay.diameters)}"
-                    )
+            if base.frames != replay.frames or len(base.diameters) != len(replay.diameters):
+                raise ParameterError(
+                    f"reference of {panel.recording}: {base.frames} frames of {len(base.diameters)} grains, "
+                    f"not {replay.frames} of {len(replay.diameters)}"
+                )
+            # panels may be packings of other sizes; their frames must be as many (each
+            # recording's interval is in its own t_a, so frame k is at one time in t_a)
+            if replay.frames != first.frames:
+                raise ParameterError(
+                    f"recording = {panel.recording}: {replay.frames} frames, the first panel's {first.frames}"
+                )
         largest = _largest_speed(panels)
         if not largest > 0.0:
             raise ParameterError(f"recording = {panels[0].recording}: the perturbation is zero in every frame")
