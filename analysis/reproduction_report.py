@@ -10,7 +10,7 @@ mean +- standard error over its packings and the verdict (agrees within two stan
 errors, or differs); the static states' sign gap at every amplitude; the sliding
 contacts beside the paper's statements of Sec. 4.5; each model's change of every
 Table 2 entry from the baseline, packing by packing (the same seeds); the compute
-each packing took.
+each packing took; and OUT_curves.png, each model's stress ratio and M_s against strain.
 """
 
 import argparse
@@ -82,6 +82,34 @@ def cost_hours(directory):
         sum(json.loads((d / "timings.json").read_text()).values()) / 3600 for d in finished_seeds(directory).values()
     ]
     return float(np.median(hours))
+
+
+def curves_figure(models, names):
+    """Each model's stress ratio and M_s against |eps_yy| in both modes: the mean over its
+    packings and a band of one spread (the packings' standard deviation)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(2, 2, figsize=(10, 7), layout="constrained", sharex=True)
+    for k, name in enumerate(names):
+        for column, mode in enumerate(MODES):
+            curves = models[name]["curves"][mode]
+            strain = 100 * np.asarray(curves["strain"])
+            for row, key in enumerate(("stress_ratio", "sliding_contacts")):
+                mean, error = np.asarray(curves[key]["mean"]), np.asarray(curves[key]["error"])
+                spread = error * np.sqrt(models[name]["packings"])
+                ax = axes[row, column]
+                ax.plot(strain, mean, color=f"C{k}", lw=1, label=name)
+                ax.fill_between(strain, mean - spread, mean + spread, color=f"C{k}", alpha=0.2, lw=0)
+                ax.set_title(mode)
+    axes[0, 0].set_ylabel(r"$(\sigma_1 - \sigma_2)/(\sigma_1 + \sigma_2)$")
+    axes[1, 0].set_ylabel(r"sliding contacts $M_s$")
+    for ax in axes[1]:
+        ax.set_xlabel(r"$|\varepsilon_{yy}|$ (%)")
+    axes[0, 0].legend(fontsize=7)
+    return figure
 
 
 def main():
@@ -209,6 +237,14 @@ def main():
         ),
     ]
     args.out.parent.mkdir(parents=True, exist_ok=True)
+    figure = args.out.with_name(args.out.stem + "_curves.png")
+    curves_figure(models, names).savefig(figure, dpi=110)
+    lines += [
+        "",
+        "## Stress ratio and sliding contacts against strain (Figs. 1 and 3)",
+        "",
+        f"![curves]({figure.name})",
+    ]
     args.out.write_text("\n".join(lines) + "\n")
     print(args.out)
 

@@ -223,6 +223,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     # the same packings under the same model: no change, none flagged
     sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | 2 |"))
     assert "moves" not in sensitivity and "+0.000 ± 0.000" in sensitivity
+    assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
 
 
 def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
