@@ -7,6 +7,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 runs=${1:-$(dirname "$(dirname "$here")")/runs}
-"$here/reproduction/run.sh" "$runs/reproduction" 1024
-"$here/slip_activation/run.sh" "$runs/slip_activation"
+# each stage goes on past a refused packing of the one before (it says so in the log)
+"$here/reproduction/run.sh" "$runs/reproduction" 1024 || echo "reproduction at 32 x 32: a packing was refused" >&2
+"$here/slip_activation/run.sh" "$runs/slip_activation" || echo "slip activation: a packing was refused" >&2
 "$here/reproduction/run.sh" "$runs/reproduction" 4096

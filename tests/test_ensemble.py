@@ -81,6 +81,16 @@ def test_models_are_compared_packing_by_packing():
         paired_difference([1.0], [7], baseline, [1, 2, 3, 4])
 
 
+def test_a_refused_packing_leaves_the_others_their_ensemble(ensemble, tmp_path):
+    out, _ = ensemble
+    shutil.copytree(seed_directory(out, SEEDS[0]), seed_directory(tmp_path, SEEDS[0]))
+    # seed 2 of 64 grains is refused (its timestep exceeds the record interval); the other is finished
+    stopped = r"seeds \[2\] stopped \(the finished packings are in .*: seed 2: grains = 64"
+    with pytest.raises(ParameterError, match=stopped):
+        run_ensemble(tmp_path, PLAN, (2, SEEDS[0]), overrides=FAST, quiet=True)
+    assert json.loads((tmp_path / ENSEMBLE).read_text())["seeds"] == [SEEDS[0]]
+
+
 def test_the_sign_gap_is_in_units_of_the_undeformed_speed():
     measured = {
         "compression": {

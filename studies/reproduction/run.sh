@@ -16,10 +16,11 @@ size=${2:-all}
 case $size in 1024 | 4096 | all) ;; *) echo "SIZE = $size: must be 1024, 4096 or all" >&2; exit 2 ;; esac
 mkdir -p "$runs"
 
-study() {    # NAME SCENE GRAINS SEEDS
+status=0
+study() {    # NAME SCENE GRAINS SEEDS; a model with a refused packing does not stop the others
     echo "$(date -u +%FT%TZ) $1 at $3 grains, seeds $4" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$2" --plan "$here/plan.toml" --grains "$3" --seeds "$4" \
-        --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json"
+        --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json" || status=1
 }
 
 if [ "$size" != 4096 ]; then
@@ -32,4 +33,5 @@ fi
 if [ "$size" != 1024 ]; then
     study paper "$root/scenes/paper.toml" 4096 1-2
 fi
-echo "$(date -u +%FT%TZ) done" >&2
+echo "$(date -u +%FT%TZ) done (status $status)" >&2
+exit $status

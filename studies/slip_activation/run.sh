@@ -11,9 +11,11 @@ root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/slip_activation}
 mkdir -p "$runs"
 
-for tau in 0.01 0.1 1 10 100 1000 10000; do
+status=0
+for tau in 0.01 0.1 1 10 100 1000 10000; do    # a refused packing does not stop the other taus
     echo "$(date -u +%FT%TZ) tau = $tau t_a, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
-        --grains 1024 --seeds 1-3 --out "$runs/tau_${tau}_1024" --quiet > "$runs/tau_${tau}_1024.json"
+        --grains 1024 --seeds 1-3 --out "$runs/tau_${tau}_1024" --quiet > "$runs/tau_${tau}_1024.json" || status=1
 done
-echo "$(date -u +%FT%TZ) done" >&2
+echo "$(date -u +%FT%TZ) done (status $status)" >&2
+exit $status

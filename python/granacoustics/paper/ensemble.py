@@ -111,18 +111,30 @@ def seed_status(out, seeds):
 def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
     """The pipeline of every packing of `seeds` that no other process is running and
     that is not finished, one after the other; then the ensemble of all finished ones
-    (aggregate), which it returns."""
+    (aggregate), which it returns. A packing the method refuses (a ParameterError: e.g.
+    a state whose added strain is not reached) does not stop the others: the ensemble is
+    made of the rest, and then the refusals are raised together."""
     out = Path(out)
     if not seeds:
         raise ParameterError("seeds: at least one")
+    refused = {}
     for seed in seeds:
         directory = seed_directory(out, seed)
         with claimed(directory) as mine:
             if not mine:
                 log.warning("seed %d: another process is running its pipeline; left to it", seed)
                 continue
-            run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
-    return aggregate(out)
+            try:
+                run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
+            except ParameterError as error:
+                log.error("seed %d stopped: %s", seed, error)
+                refused[seed] = str(error)
+    result = aggregate(out) if finished_seeds(out) or not refused else None
+    if refused:
+        stopped = "; ".join(f"seed {seed}: {message}" for seed, message in refused.items())
+        kept = f" (the finished packings are in {out / ENSEMBLE})" if result is not None else ""
+        raise ParameterError(f"seeds {list(refused)} stopped{kept}: {stopped}")
+    return result
 
 
 def mean_and_error(values):
