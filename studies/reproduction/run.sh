@@ -28,7 +28,7 @@ if [ "$size" != 4096 ]; then
     study defaults "$here/scenes/defaults.toml" 1024 1-4
     study paper_rolling_0.01 "$here/scenes/paper_rolling_0.01.toml" 1024 1-4
     study paper_rolling_0.05 "$here/scenes/paper_rolling_0.05.toml" 1024 1-4
-    study paper_dt_tc20 "$here/scenes/paper_dt_tc20.toml" 1024 1-4
+    study paper_dt_tc23 "$here/scenes/paper_dt_tc23.toml" 1024 1-4
 fi
 if [ "$size" != 1024 ]; then
     study paper "$root/scenes/paper.toml" 4096 1-2
