@@ -16,7 +16,7 @@ import shutil
 from pathlib import Path
 
 from granacoustics.model.scene import load_scene
-from granacoustics.paper.pipeline import EXPERIMENTS, MODES
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
 
 # the paper's Table 2 (p_a < 0, p_a > 0 for compression, then extension) and Table 5
 PAPER_TABLE2 = {
@@ -46,11 +46,6 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {memory:.0f} GiB, {platform.platform()}"
 
 
-def table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return "\n".join(lines + ["| " + " | ".join(map(str, row)) + " |" for row in rows])
-
-
 def numbers(directory):
     summary = json.loads((directory / "summary.json").read_text())
     plan = json.loads((directory / "plan.json").read_text())
@@ -72,7 +67,7 @@ def numbers(directory):
         + f"; total {sum(timings.values()) / 3600:.2f} h.",
         "## Table 2: relative loss of pulse speed, ours (paper)",
         f"At |p_a| = {plan['table_amplitude']:g}.",
-        table(
+        markdown_table(
             ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"],
             [
                 [process]
@@ -86,7 +81,7 @@ def numbers(directory):
             ],
         ),
         "## Table 5: anisotropy A = 2 (c1 - c2) / (c1 + c2), ours (paper)",
-        table(
+        markdown_table(
             ["experiment", "p_a<0", "p_a>0"],
             [
                 [e] + [f"{ours:+.3f} ({paper:+.3f})" for ours, paper in zip(summary["table5"][e], PAPER_TABLE5[e])]
@@ -94,7 +89,7 @@ def numbers(directory):
             ],
         ),
         f"## Pulse speeds at p_a = -{small} / +{small}, in v_a",
-        table(
+        markdown_table(
             ["sweep", "compression", "extension"],
             [
                 [name]
@@ -106,9 +101,9 @@ def numbers(directory):
             ],
         ),
         "## Sign asymmetry (c(+p_a) - c(-p_a)) / c(undeformed), Figs. 10 and 11",
-        table(["state"] + [f"p_a = ±{a:g}" for a in plan["amplitudes"]], asymmetry_rows(directory, plan)),
+        markdown_table(["state"] + [f"p_a = ±{a:g}" for a in plan["amplitudes"]], asymmetry_rows(directory, plan)),
         "## The front from the centre grain (Fig. 2): speeds along x and y, in v_a",
-        table(
+        markdown_table(
             ["state", "c_x", "c_y", "c_y / c_x"],
             [
                 [label, f"{v['c_x']:.3f}", f"{v['c_y']:.3f}", f"{v['c_y/c_x']:.3f}"]

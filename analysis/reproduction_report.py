@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from granacoustics.model.scene import load_scene
-from granacoustics.paper.ensemble import ENSEMBLE, finished_seeds, paired_difference, verdicts
-from granacoustics.paper.pipeline import EXPERIMENTS, MODES
+from granacoustics.paper.ensemble import ENSEMBLE, finished_seeds, mean_error_text, paired_difference, verdicts
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
 from report import PAPER_TABLE2, PAPER_TABLE5
 
 SIGNS = ("p_a<0", "p_a>0")
@@ -30,14 +30,8 @@ SIGNS = ("p_a<0", "p_a>0")
 PAPER_SLIDING = ("about 0.5", "1/3 to 1/2", "1/3 to 1/2", "about 0.14")
 
 
-def table(header, rows):
-    return "\n".join(
-        ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + ["| " + " | ".join(r) + " |" for r in rows]
-    )
-
-
 def cell(mean, error, verdict=None):
-    text = f"{mean:+.3f}" if np.isnan(error) else f"{mean:+.3f} ± {error:.3f}"
+    text = mean_error_text(mean, error)
     return text if verdict is None else f"{text} ({verdict})"
 
 
@@ -133,7 +127,7 @@ def main():
         "",
         "## Models",
         "",
-        table(
+        markdown_table(
             [
                 "model",
                 "grains",
@@ -168,7 +162,7 @@ def main():
             "",
             f"## {title} (p_a = ±{models[names[0]]['table_amplitude']:g})",
             "",
-            table(["entry", "paper", *names], rows),
+            markdown_table(["entry", "paper", *names], rows),
         ]
         if name == "table2":
             rows = []
@@ -189,7 +183,7 @@ def main():
                     "",
                     "(moves: the change exceeds two standard errors)",
                     "",
-                    table(["model", "packings", *labels], rows),
+                    markdown_table(["model", "packings", *labels], rows),
                 ]
     amplitudes = models[names[0]]["amplitudes"]
     rows = [
@@ -210,7 +204,7 @@ def main():
         f"The paper's Table 2 implies {gap['compression']:+.3f} (compression) and {gap['extension']:+.3f} "
         "(extension) at p_a = ±1e-9.",
         "",
-        table(["model: state", *[f"±{a:g}" for a in amplitudes]], rows),
+        markdown_table(["model: state", *[f"±{a:g}" for a in amplitudes]], rows),
     ]
     rows = []
     for n in names:
@@ -231,7 +225,7 @@ def main():
         + ", ".join(f"{t}: {v}" for t, v in zip(("0", "pi/4", "-pi/4", "pi/2"), PAPER_SLIDING))
         + ".",
         "",
-        table(
+        markdown_table(
             ["model: state", "M_s per grain", "sliding fraction", "near 0", "near pi/4", "near -pi/4", "near pi/2"],
             rows,
         ),

@@ -24,7 +24,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from granacoustics.paper.ensemble import ENSEMBLE  # noqa: E402
+from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text  # noqa: E402
+from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
 
 def load(runs, tau0):
@@ -115,9 +116,9 @@ def main():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
         present = np.abs(gaps[i]) > 2 * gap_errors[i]
         rows.append(
-            f"| {tau:g} | {ensemble['packings']} | {departure:.2f} | "
-            + " | ".join(f"{g:+.4f} ± {e:.4f}" for g, e in zip(gaps[i], gap_errors[i]))
-            + f" | {'kept' if departure <= 1.0 else 'departs'} | {'present' if present.any() else 'gone'} |"
+            [f"{tau:g}", ensemble["packings"], f"{departure:.2f}"]
+            + [mean_error_text(g, e, digits=4) for g, e in zip(gaps[i], gap_errors[i])]
+            + ["kept" if departure <= 1.0 else "departs", "present" if present.any() else "gone"]
         )
     header = ["tau (t_a)", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
     header += [f"sign gap ±{a:g}" for a in smallest] + ["stress curve", "sign gap"]
@@ -128,9 +129,7 @@ def main():
         "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
         "sign gap present: beyond two standard errors at one of the small amplitudes at least.",
         "",
-        "| " + " | ".join(header) + " |",
-        "|" + "---|" * len(header),
-        *rows,
+        markdown_table(header, rows),
     ]
     (args.out / "numbers.md").write_text("\n".join(text) + "\n")
     print(args.out)

@@ -304,10 +304,15 @@ def aggregate(out):
     return result
 
 
+def mean_error_text(mean, error, digits=3):
+    """ "mean ± error" for a table; the mean alone where the error is NaN (one packing)."""
+    return f"{mean:+.{digits}f}" if np.isnan(error) else f"{mean:+.{digits}f} ± {error:.{digits}f}"
+
+
 def _cell(entry, k):
     """mean ± error of element k of an entry (of the entry itself with k = None)."""
     mean, error = (entry["mean"], entry["error"]) if k is None else (entry["mean"][k], entry["error"][k])
-    return f"{mean:+.3f}" if np.isnan(error) else f"{mean:+.3f} ± {error:.3f}"
+    return mean_error_text(mean, error)
 
 
 def write_ensemble_tables(directory, result):
@@ -337,4 +342,4 @@ def write_ensemble_tables(directory, result):
         ("table5_ensemble", ["experiment", "p_a<0", "p_a>0"], rows5),
         ("sign_gap_ensemble", ["state"] + [f"±{a:g}" for a in amplitudes], rows_gap),
     ):
-        (directory / f"{name}.md").write_text(note + markdown_table(header, rows))
+        (directory / f"{name}.md").write_text(note + markdown_table(header, rows) + "\n")

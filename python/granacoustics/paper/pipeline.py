@@ -274,7 +274,7 @@ def markdown_table(header, rows):
     """A Markdown table of a header and rows of cells."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines)
 
 
 def write_tables(directory, table2, table5):
@@ -285,7 +285,7 @@ def write_tables(directory, table2, table5):
     rows5 = [[e] + [f"{v:+.3f}" for v in table5[e]] for e in EXPERIMENTS]
     for name, header, rows in (("table2", header2, rows2), ("table5", header5, rows5)):
         (directory / f"{name}.csv").write_text("\n".join(",".join(map(str, r)) for r in [header] + rows) + "\n")
-        (directory / f"{name}.md").write_text(markdown_table(header, rows))
+        (directory / f"{name}.md").write_text(markdown_table(header, rows) + "\n")
 
 
 def with_overrides(overrides, section, **values):
