@@ -25,6 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text  # noqa: E402
+from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
 
@@ -99,7 +100,7 @@ def main():
             x, [s["mean"][k] for s in sliding], [2 * s["error"][k] for s in sliding], marker="o", capsize=2, label=sign
         )
     axes[1].set_ylabel("Table 2: sliding contacts")
-    amplitude = f"{reference['table_amplitude']:+.3e}"
+    amplitude = amplitude_key(reference["table_amplitude"])
     deforming = [e["pulse_speeds"][mode]["deforming"][amplitude] for e in ensembles.values()]
     axes[2].errorbar(x, [d["mean"] for d in deforming], [2 * d["error"] for d in deforming], marker="o", capsize=2)
     axes[2].set_ylabel(f"deforming packing's speed (v_a), p_a = {amplitude}")

@@ -26,11 +26,10 @@ from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
 from ..storage.recording import read_recording
 from ..storage.series import read_series
-from .figures import MEASUREMENTS, PLAN, sweep_files
+from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
 from .pipeline import EXPERIMENTS, MODES, STAGES, TIMINGS, markdown_table, run_paper, with_overrides
 
 ENSEMBLE = "ensemble.json"
-SUMMARY = "summary.json"
 FABRIC = "fabric.json"  # a packing's sliding contacts (fabric_of), kept beside its summary
 LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
@@ -98,7 +97,7 @@ def seed_status(out, seeds):
         directory = seed_directory(out, seed)
         timings = directory / TIMINGS
         done = [s for s in STAGES if s in json.loads(timings.read_text())] if timings.exists() else []
-        if (directory / SUMMARY).exists():
+        if (directory / PAPER_SUMMARY).exists():
             state = "finished"
         elif held_by_another(directory):
             state = "running"
@@ -178,7 +177,8 @@ def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     asymmetry in units of the undeformed packing's speed (c0 from the compression run's
     undeformed sweep), from one packing's measurements.json as read."""
     speeds, c0 = measured[mode][state], measured["compression"]["undeformed"]
-    return np.array([(speeds[f"{a:+.3e}"][0] - speeds[f"{-a:+.3e}"][0]) / c0[f"{a:+.3e}"][0] for a in amplitudes])
+    keys = [(amplitude_key(a), amplitude_key(-a)) for a in amplitudes]
+    return np.array([(speeds[plus][0] - speeds[minus][0]) / c0[plus][0] for plus, minus in keys])
 
 
 def _speed_keys(measured):
@@ -231,7 +231,7 @@ def finished_seeds(out):
     """{seed: directory} of the packings under `out` whose pipeline finished."""
     found = {}
     for directory in sorted(Path(out).glob("seed_*")):
-        if directory.name[5:].isdigit() and (directory / SUMMARY).exists():
+        if directory.name[5:].isdigit() and (directory / PAPER_SUMMARY).exists():
             found[int(directory.name[5:])] = directory
     return dict(sorted(found.items()))
 
@@ -245,12 +245,12 @@ def aggregate(out):
     out = Path(out)
     seeds = finished_seeds(out)
     if not seeds:
-        raise ParameterError(f"out = {out}: no packing has finished its pipeline yet (no seed_*/{SUMMARY})")
+        raise ParameterError(f"out = {out}: no packing has finished its pipeline yet (no seed_*/{PAPER_SUMMARY})")
     plans = {seed: json.loads((d / PLAN).read_text()) for seed, d in seeds.items()}
     plan = plans[next(iter(seeds))]
     if any({**p, "workers": 0} != {**plan, "workers": 0} for p in plans.values()):
         raise ParameterError(f"out = {out}: the packings were run with different plans; aggregate each plan apart")
-    summaries = [json.loads((d / SUMMARY).read_text()) for d in seeds.values()]
+    summaries = [json.loads((d / PAPER_SUMMARY).read_text()) for d in seeds.values()]
     measured = [json.loads((d / MEASUREMENTS).read_text()) for d in seeds.values()]
 
     def over_packings(values):

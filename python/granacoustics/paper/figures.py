@@ -24,6 +24,12 @@ from .acoustic_plots import amplitude_label
 
 MEASUREMENTS = "measurements.json"
 PLAN = "plan.json"
+PAPER_SUMMARY = "summary.json"
+
+
+def amplitude_key(amplitude):
+    """How measurements.json names a p_a: +1.000e-09."""
+    return f"{amplitude:+.3e}"
 
 
 def _plan(out):

@@ -36,7 +36,7 @@ from ..runs.states import INITIAL, make_state, quiet_checkpoint
 from ..runs.sweep import sweep
 from ..storage.catalog import STATES, Catalog
 from ..storage.recording import perturbed_velocity, read_recording
-from .figures import MEASUREMENTS, PLAN, write_figures
+from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, write_figures
 
 MODES = ("compression", "extension")
 # Table 2's experiments (Sec. 4.4), in the order of the table
@@ -423,7 +423,7 @@ def measure(out, plan, recordings):
         if name not in ("centre", "centre_undeformed", "sliding"):
             speeds[mode][name] = sweep_speeds(paths, right_half=mode == "stiff")
     measured = {
-        mode: {name: {f"{a:+.3e}": s for a, s in values.items()} for name, values in by_name.items()}
+        mode: {name: {amplitude_key(a): s for a, s in values.items()} for name, values in by_name.items()}
         for mode, by_name in speeds.items()
     }
     (out / MEASUREMENTS).write_text(json.dumps(measured, indent=1))
@@ -447,5 +447,5 @@ def measure(out, plan, recordings):
             for cx, cy in [centre_speeds(paths)]
         },
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    (out / PAPER_SUMMARY).write_text(json.dumps(summary, indent=1))
     return summary
