@@ -59,15 +59,22 @@ def seed_directory(out, seed):
     return Path(out) / f"seed_{seed}"
 
 
+def _taken(lock):
+    """Take the packing's lock (an open file) without waiting; False if another process holds it."""
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return False
+    return True
+
+
 @contextlib.contextmanager
 def claimed(directory):
     """True while this process holds the packing's lock, False if another process does;
     the lock goes with the process, however it ends."""
     directory.mkdir(parents=True, exist_ok=True)
     with open(directory / LOCK, "w") as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+        if not _taken(lock):
             yield False
             return
         try:
@@ -81,9 +88,7 @@ def held_by_another(directory):
     if not (Path(directory) / LOCK).exists():
         return False
     with open(Path(directory) / LOCK) as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+        if not _taken(lock):
             return True
         fcntl.flock(lock, fcntl.LOCK_UN)
         return False
