@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
+from ..model.params import check_count
 from .recording import RecordingFrames
 
 FORMATS = ("dump", "xyz")
@@ -97,8 +98,7 @@ def export_recording(path, out, fmt="dump", reference=None, every=1, overwrite=F
     """Every `every`-th frame of a recording into `out` (FORMATS); with a reference
     recording, also the perturbation. progress: called with the frames written so far."""
     out = export_target(out, fmt, overwrite)
-    if not (isinstance(every, int) and every >= 1):
-        raise ParameterError(f"every = {every!r}: must be a whole number >= 1")
+    every = check_count("every", every, low=1)
     names = COLUMNS + (PERTURBATION if reference is not None else ())
     with RecordingFrames(path) as replay:
         base = RecordingFrames(reference) if reference is not None else None
