@@ -1,6 +1,7 @@
 """Seeing a pulse: movies of a recording, and exports read back by a reader that is not
 ours (ASE's extended XYZ and LAMMPS dump readers)."""
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -157,6 +158,25 @@ def test_panels_of_other_packings_sit_side_by_side(pulse, tmp_path):
     short = cut_recording(replay, tmp_path / "short.h5", frames=10)
     with pytest.raises(ParameterError, match="10 frames, the first panel's"):
         write_movie([panel_of(replay), panel_of(short, short, "short")], tmp_path / "x.gif")
+
+
+def test_a_place_that_cannot_be_written_is_refused_before_drawing(pulse, tmp_path):
+    reference, replay = pulse
+    for out in (tmp_path / "missing" / "m.gif", tmp_path / "missing" / "m.mp4"):
+        with pytest.raises(ParameterError, match="its directory .* does not exist"):
+            write_movie([panel_of(replay)], out)
+    with pytest.raises(ParameterError, match="its directory .* does not exist"):
+        export_recording(replay, tmp_path / "missing" / "e.xyz", "xyz")
+    with pytest.raises(ParameterError, match="is a directory"):
+        export_recording(replay, tmp_path, "dump")
+
+
+def test_an_ffmpeg_that_stops_is_reported_and_leaves_no_file(pulse, tmp_path, monkeypatch):
+    reference, replay = pulse
+    monkeypatch.setattr(movie_module, "find_ffmpeg", lambda out: shutil.which("false"))
+    with pytest.raises(RuntimeError, match="ffmpeg (stopped|failed)"):
+        write_movie([panel_of(replay)], tmp_path / "m.mp4", MovieOptions(dpi=30))
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_movies_refuse_what_they_cannot_draw(pulse, tmp_path):

@@ -72,16 +72,27 @@ def xyz_snapshot(time, box, rows, names):
     return head + "".join(f"X {line}\n" for line in text.getvalue().splitlines())
 
 
-def export_target(out, fmt, overwrite):
-    """`out` as a Path, once the format is known and nothing would be overwritten unasked."""
+def output_file(out, overwrite):
+    """`out` as a Path where a new file can go, checked before anything is computed: not a
+    directory, not an existing file unless `overwrite`, in a directory that exists and
+    that this process may write into."""
     out = Path(out)
-    if fmt not in FORMATS:
-        raise ParameterError(f"format = {fmt!r}: must be one of {', '.join(FORMATS)}")
     if out.is_dir():
         raise ParameterError(f"out = {out}: is a directory; give the file's name")
     if out.exists() and not overwrite:
         raise ParameterError(f"out = {out}: exists; give another name, or --overwrite to replace it")
+    if not out.parent.is_dir():
+        raise ParameterError(f"out = {out}: its directory {out.parent} does not exist")
+    if not os.access(out.parent, os.W_OK):
+        raise ParameterError(f"out = {out}: its directory {out.parent} is not writable")
     return out
+
+
+def export_target(out, fmt, overwrite):
+    """`out` as a Path (output_file), once the format is known."""
+    if fmt not in FORMATS:
+        raise ParameterError(f"format = {fmt!r}: must be one of {', '.join(FORMATS)}")
+    return output_file(out, overwrite)
 
 
 def write_snapshots(out, snapshots):

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model.params import check_count, check_number
+from ..storage.export import output_file
 from ..storage.recording import RecordingFrames, find_reference
 
 SUFFIXES = (".gif", ".mp4")
@@ -103,7 +104,11 @@ class Mp4Frames:
         self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
 
     def add(self, rgba):
-        self.process.stdin.write(memoryview(rgba).cast("B"))
+        try:
+            self.process.stdin.write(memoryview(rgba).cast("B"))
+        except BrokenPipeError:
+            # ffmpeg ended early: say why, rather than leave a broken pipe to the caller
+            raise RuntimeError(f"ffmpeg stopped: {self.process.stderr.read().decode()[-2000:]}") from None
 
     def close(self):
         self.process.stdin.close()
@@ -200,8 +205,7 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
         raise ParameterError("panels: at least one recording")
     if out.suffix.lower() not in SUFFIXES:
         raise ParameterError(f"out = {out}: must end in {' or '.join(SUFFIXES)}")
-    if out.exists() and not overwrite:
-        raise ParameterError(f"out = {out}: exists; give another name, or --overwrite to replace it")
+    output_file(out, overwrite)
     ffmpeg = find_ffmpeg(out) if out.suffix.lower() == ".mp4" else None
     with contextlib.ExitStack() as files:
         opened = [
@@ -249,12 +253,12 @@ def write_movie(panels, out, options=MovieOptions(), overwrite=False, progress=N
                 sink.add(canvas.buffer_rgba())
                 if progress is not None:
                     progress(done + 1)
+            sink.close()
         except BaseException:
             sink.abandon()
             partial.unlink(missing_ok=True)
             raise
         finally:
             plt.close(figure)
-        sink.close()
         os.replace(partial, out)
     return out
