@@ -112,6 +112,8 @@ def main():
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--baseline", default="paper_1024", help="the model the others are compared with")
     args = parser.parse_args()
+    if not args.runs.is_dir():
+        parser.error(f"--runs {args.runs}: no such directory")
     models = {
         d.name: json.loads((d / ENSEMBLE).read_text()) for d in sorted(args.runs.iterdir()) if (d / ENSEMBLE).exists()
     }

@@ -55,6 +55,8 @@ def main():
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--mode", default="compression", choices=("compression", "extension"))
     args = parser.parse_args()
+    if not args.runs.is_dir():
+        parser.error(f"--runs {args.runs}: no such directory")
     if not (args.tau0 / ENSEMBLE).exists():
         parser.error(f"--tau0 {args.tau0}: no {ENSEMBLE}")
     ensembles = load(args.runs, args.tau0)

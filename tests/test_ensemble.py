@@ -266,6 +266,17 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
 
 
+@pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])
+def test_a_report_without_its_runs_is_one_line(script, tmp_path):
+    path = Path(__file__).parent.parent / "analysis" / script
+    command = [sys.executable, path, "--runs", tmp_path / "none", "--tau0", tmp_path, "--out", tmp_path / "out"]
+    if script == "reproduction_report.py":
+        command = command[:4] + command[6:]  # no --tau0
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "--runs" in done.stderr and "no such directory" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
 def test_the_paper_under_mpiexec_is_refused_before_anything_runs(tmp_path):
     mpiexec = Path(sys.executable).parent / "mpiexec"
     command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--grains", "64", "--seeds"]
