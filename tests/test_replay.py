@@ -12,7 +12,7 @@ import pytest
 
 from granacoustics.errors import ParameterError
 from granacoustics.runs.biaxial import read_variables
-from granacoustics.runs.probes import Signal, wavelet
+from granacoustics.runs.probes import SOURCE_CONTACTS, Signal, centre_source_grain, wavelet
 from granacoustics.runs.replay import replay
 from granacoustics.storage.catalog import Catalog
 from granacoustics.storage.recording import SCALARS, FrameWriter, Recording, perturbed_velocity, read_recording
@@ -64,7 +64,44 @@ def test_a_pulse_reaches_the_right_wall_grains_first(run, tmp_path):
 def test_a_wavelet_and_a_radius_change_also_perturb(run, tmp_path):
     reference = recorded(run, tmp_path, Signal())[0]
     for signal in (Signal("wavelet", 1e-6, width=0.1, delay=3.0), Signal("radius", 1e-5)):
-        assert np.abs(perturbed_velocity(recorded(run, tmp_path, signal)[0], reference)).max() > 0.0
+        data, attributes = recorded(run, tmp_path, signal)
+        assert np.abs(perturbed_velocity(data, reference)).max() > 0.0
+    # the grown grain is the one that says so, and it touches others
+    source = attributes["source_grain"] - 1
+    grown = np.nonzero(data["diameters"] != reference["diameters"])[0]
+    assert list(grown) == [source]
+    separation = np.linalg.norm(reference["initial_positions"] - reference["initial_positions"][source], axis=1)
+    touching = separation < (reference["diameters"] + reference["diameters"][source]) / 2
+    assert np.count_nonzero(touching) - 1 >= SOURCE_CONTACTS
+
+
+def square_lattice(n, spacing=0.999):
+    """n x n disks of radius 0.5 on a square lattice, neighbours overlapping; its walls."""
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    positions = spacing * np.column_stack([i.ravel(), j.ravel()]).astype(float)
+    walls = {"left": -0.5, "right": spacing * (n - 1) + 0.5, "bottom": -0.5, "top": spacing * (n - 1) + 0.5}
+    return positions, np.full(n * n, 0.5), walls
+
+
+def test_the_centre_source_is_the_nearest_grain_held_by_contacts():
+    positions, radii, walls = square_lattice(9)
+    centre = 4 * 9 + 4
+    assert centre_source_grain(positions, radii, walls) == centre
+    # shrunk into a rattler (no contact), the centre grain is passed over for a lattice neighbour
+    radii[centre] = 0.2
+    chosen = centre_source_grain(positions, radii, walls)
+    assert chosen != centre and np.isclose(np.linalg.norm(positions[chosen] - positions[centre]), 0.999)
+    # one contact is not enough: a grain held by one neighbour carries no load
+    radii[:] = 0.5
+    positions[centre] = positions[centre] + [0.0, 0.3]  # off the lattice: touches only the grain above
+    assert np.count_nonzero(np.linalg.norm(positions - positions[centre], axis=1) < 1.0) - 1 == 1
+    assert centre_source_grain(positions, radii, walls) != centre
+
+
+def test_a_packing_without_contacts_near_the_centre_has_no_source():
+    positions, radii, walls = square_lattice(9, spacing=1.5)
+    with pytest.raises(ParameterError, match="signal radius: none of the"):
+        centre_source_grain(positions, radii, walls)
 
 
 def test_the_scalars_of_a_frame_are_those_of_its_velocities(run, tmp_path):

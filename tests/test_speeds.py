@@ -196,3 +196,9 @@ def test_a_front_from_the_centre_faster_along_y_than_along_x():
     (speed_x, error_x), (speed_y, error_y) = centre_front_speeds(positions, arrivals, band=0.02, strips=20)
     assert speed_x == pytest.approx(c_x, rel=0.02) and speed_y == pytest.approx(c_y, rel=0.02)
     assert error_x < 0.02 * c_x and error_y < 0.02 * c_y
+
+
+def test_a_front_that_reached_no_grain_is_refused_in_one_line():
+    positions = np.random.default_rng(4).uniform(-1.0, 1.0, (50, 2))
+    with pytest.raises(ParameterError, match="arrival_times: all NaN, no grain moved"):
+        centre_front_speeds(positions, np.full(50, np.nan), band=0.1, strips=5)

@@ -72,6 +72,8 @@ def centre_front_speeds(positions, arrival_times, band, strips, rank=3):
     Returns ((c_x, error), (c_y, error))."""
     positions = np.asarray(positions, dtype=float)
     arrival_times = np.asarray(arrival_times, dtype=float)
+    if np.all(np.isnan(arrival_times)):
+        raise ParameterError("arrival_times: all NaN, no grain moved: the disturbance reached no grain")
     source = positions[np.nanargmin(arrival_times)]
     distance_x, distance_y = np.abs(positions - source).T
     along_x, along_y = distance_y < band, distance_x < band

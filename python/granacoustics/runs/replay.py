@@ -26,7 +26,7 @@ from ..storage.series import read_series
 from .biaxial import SERIES, drop_last_step
 from .options import MAX_RUN_STEPS, ReplayOptions
 from .options import options_of as _options
-from .probes import Signal, pressure
+from .probes import Signal, centre_source_grain, pressure
 from .states import checkpoint_setup, override_friction
 
 FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
@@ -38,12 +38,6 @@ BLOCK_BYTES = 8 * 2**20
 # translation and rotation with a disk's inertia, one pass over the grains)
 SCALAR_SOURCES = ("f_integrate", *(wall_reference("walls", "right", q) for q in ("position", "velocity", "force")))
 COUNT_SOURCES = tuple(sliding_reference("sliding", q) for q in ("sliding_contacts", "contacts"))
-
-
-def nearest_to_centre(positions, walls):
-    """Index of the grain nearest the centre of the box of walls."""
-    centre = np.array([(walls["left"] + walls["right"]) / 2, (walls["bottom"] + walls["top"]) / 2])
-    return int(np.argmin(np.sum((positions - centre) ** 2, axis=1)))
 
 
 def open_frame_writer(session, recording, first):
@@ -157,9 +151,12 @@ class Replay:
             drop_last_step(session)
         session.command("reset_timestep", 0, "time", 0.0)
         self.positions = session.gather("x", 3)[:, :2]
+        self.source_grain = None  # the ID of the grain that grows (signal radius)
         if self.signal.kind == "radius" and self.signal.amplitude != 0.0:
-            grain = nearest_to_centre(self.positions, self.entry["walls"])
-            diameter, mass = session.gather("radius", 1)[grain, 0] * 2, session.gather("rmass", 1)[grain, 0]
+            radii = session.gather("radius", 1)[:, 0]
+            grain = centre_source_grain(self.positions, radii, self.entry["walls"])
+            self.source_grain = grain + 1
+            diameter, mass = radii[grain] * 2, session.gather("rmass", 1)[grain, 0]
             # only the size changes: the grain keeps its mass
             session.commands(
                 ("set", "atom", grain + 1, "diameter", diameter * (1.0 + self.signal.amplitude)),
@@ -192,6 +189,7 @@ class Replay:
             "mu": self.variables["mu"],
             "lammps_version": session.version,
             "request": self.request,
+            **({"source_grain": self.source_grain} if self.source_grain else {}),
         }
 
     @contextlib.contextmanager
