@@ -27,6 +27,7 @@ from granacoustics.paper.ensemble import (
     sign_gaps,
     verdicts,
 )
+from granacoustics.paper.figures import PAPER_SUMMARY
 from granacoustics.paper.pipeline import Plan
 from test_paper import FAST, TINY
 
@@ -89,6 +90,28 @@ def test_a_refused_packing_leaves_the_others_their_ensemble(ensemble, tmp_path):
     with pytest.raises(ParameterError, match=stopped):
         run_ensemble(tmp_path, PLAN, (2, SEEDS[0]), overrides=FAST, quiet=True)
     assert json.loads((tmp_path / ENSEMBLE).read_text())["seeds"] == [SEEDS[0]]
+
+
+def test_a_packing_that_fails_leaves_the_others_their_ensemble(ensemble, tmp_path, monkeypatch, caplog):
+    import granacoustics.paper.ensemble as ensemble_module
+
+    out, _ = ensemble
+    for seed in SEEDS:
+        shutil.copytree(seed_directory(out, seed), seed_directory(tmp_path, seed))
+    (seed_directory(tmp_path, SEEDS[1]) / PAPER_SUMMARY).unlink()  # unfinished: its pipeline runs
+    finished = ensemble_module.run_paper
+
+    def fails_for_the_second(directory, *args):
+        if directory == seed_directory(tmp_path, SEEDS[1]):
+            raise ValueError("All-NaN slice encountered")
+        return finished(directory, *args)
+
+    monkeypatch.setattr(ensemble_module, "run_paper", fails_for_the_second)
+    stopped = rf"seeds \[{SEEDS[1]}\] stopped \(the finished .*: seed {SEEDS[1]}: ValueError: All-NaN slice"
+    with caplog.at_level(logging.ERROR), pytest.raises(RuntimeError, match=stopped):
+        run_ensemble(tmp_path, PLAN, SEEDS, overrides=FAST, quiet=True)
+    assert json.loads((tmp_path / ENSEMBLE).read_text())["seeds"] == [SEEDS[0]]
+    assert "Traceback" in caplog.text and "All-NaN slice" in caplog.text
 
 
 def test_the_sign_gap_is_in_units_of_the_undeformed_speed():

@@ -115,13 +115,15 @@ def seed_status(out, seeds):
 def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
     """The pipeline of every packing of `seeds` that no other process is running and
     that is not finished, one after the other; then the ensemble of all finished ones
-    (aggregate), which it returns. A packing the method refuses (a ParameterError: e.g.
-    a state whose added strain is not reached) does not stop the others: the ensemble is
-    made of the rest, and then the refusals are raised together."""
+    (aggregate), which it returns. A packing that stops does not stop the others (a study
+    runs for days): the ensemble is made of the rest, and then the stops are raised
+    together, as a ParameterError if the method refused each of them (e.g. a state whose
+    added strain is not reached), else as a RuntimeError (a failure: its traceback is
+    logged when it happens). Its finished stages stay; a rerun resumes it."""
     out = Path(out)
     if not seeds:
         raise ParameterError("seeds: at least one")
-    refused = {}
+    stopped, failed = {}, False
     for seed in seeds:
         directory = seed_directory(out, seed)
         with claimed(directory) as mine:
@@ -132,12 +134,15 @@ def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False)
                 run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
             except ParameterError as error:
                 log.error("seed %d stopped: %s", seed, error)
-                refused[seed] = str(error)
-    result = aggregate(out) if finished_seeds(out) or not refused else None
-    if refused:
-        stopped = "; ".join(f"seed {seed}: {message}" for seed, message in refused.items())
+                stopped[seed] = str(error)
+            except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
+                log.exception("seed %d failed", seed)
+                stopped[seed], failed = f"{type(error).__name__}: {error}", True
+    result = aggregate(out) if finished_seeds(out) or not stopped else None
+    if stopped:
+        reasons = "; ".join(f"seed {seed}: {message}" for seed, message in stopped.items())
         kept = f" (the finished packings are in {out / ENSEMBLE})" if result is not None else ""
-        raise ParameterError(f"seeds {list(refused)} stopped{kept}: {stopped}")
+        raise (RuntimeError if failed else ParameterError)(f"seeds {list(stopped)} stopped{kept}: {reasons}")
     return result
 
 
