@@ -7,10 +7,13 @@ RUNS holds one `granacoustics paper --seeds` directory per model and size
 (studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json). Written: each
 model's choices and packings; Tables 2 and 5 with the paper's value, each model's
 mean +- standard error over its packings and the verdict (agrees within two standard
-errors, or differs); the static states' sign gap at every amplitude; the sliding
-contacts beside the paper's statements of Sec. 4.5; each model's change of every
-Table 2 entry from the baseline, packing by packing (the same seeds); the compute
-each packing took; and OUT_curves.png, each model's stress ratio and M_s against strain.
+errors, or differs); each model's change of every entry from the baseline, packing by
+packing where they share packings (the same seeds and size), else between independent
+packings (another size); the verdicts of the baseline entry by entry, with the models
+whose change moves a differing entry towards the paper's value beyond two standard
+errors (the measured causes); the static states' sign gap at every amplitude; the
+sliding contacts beside the paper's statements of Sec. 4.5; the compute each packing
+took; and OUT_curves.png, each model's stress ratio and M_s against strain.
 """
 
 import argparse
@@ -20,7 +23,14 @@ from pathlib import Path
 import numpy as np
 
 from granacoustics.model.scene import load_scene
-from granacoustics.paper.ensemble import ENSEMBLE, finished_seeds, mean_error_text, paired_difference, verdicts
+from granacoustics.paper.ensemble import (
+    ENSEMBLE,
+    finished_seeds,
+    independent_difference,
+    mean_error_text,
+    paired_difference,
+    verdicts,
+)
 from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
 from report import PAPER_TABLE2, PAPER_TABLE5
 
@@ -68,6 +78,30 @@ def paper_values(name):
     if name == "table2":
         return np.array([PAPER_TABLE2[row][2 * m + k] for row in PAPER_TABLE2 for m in range(2) for k in range(2)])
     return np.array([v for e in EXPERIMENTS for v in PAPER_TABLE5[e]])
+
+
+def difference(models, name, baseline, values, baseline_values):
+    """(mean, error, how) of a model's entries minus the baseline's: packing by packing if
+    both ran the same packings (one size, shared seeds), else between their ensembles."""
+    if models[name]["grains"] == models[baseline]["grains"]:
+        mean, error, shared = paired_difference(
+            values, models[name]["seeds"], baseline_values, models[baseline]["seeds"]
+        )
+        return mean, error, f"paired, {len(shared)} packings"
+    mean, error = independent_difference(values, baseline_values)
+    return mean, error, f"independent, {models[name]['packings']} and {models[baseline]['packings']} packings"
+
+
+def causes(gap, changes):
+    """The models whose change moves an entry towards the paper's value beyond two
+    standard errors, with the share of the gap (paper - ours) it closes. gap: a number;
+    changes: {model: (change, error)}."""
+    found = [
+        f"{n} {mean_error_text(m, e)} ({100 * m / gap:.0f} % of the gap)"
+        for n, (m, e) in changes.items()
+        if np.sign(m) == np.sign(gap) and abs(m) > 2 * e
+    ]
+    return "; ".join(found) if found else ("none of the models" if changes else "no other model yet")
 
 
 def cost_hours(directory):
@@ -149,15 +183,43 @@ def main():
             ],
         ),
     ]
-    for name, title in (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy")):
+    tables = (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy"))
+    columns = {name: {n: entries(models[n], name) for n in names} for name, _ in tables}
+    changes = {
+        name: {
+            n: difference(models, n, args.baseline, columns[name][n][3], columns[name][args.baseline][3])
+            for n in names[1:]
+        }
+        for name, _ in tables
+    }
+    rows, base = [], models[args.baseline]
+    for name, title in tables:
         reference = paper_values(name)
-        columns = {n: entries(models[n], name) for n in names}
-        labels = columns[names[0]][0]
+        labels, mean, error, _ = columns[name][args.baseline]
+        judged = verdicts(mean, error, reference)
+        for i, label in enumerate(labels):
+            moved = {n: (changes[name][n][0][i], changes[name][n][1][i]) for n in names[1:]}
+            cause = causes(reference[i] - mean[i], moved) if judged[i] == "differs" else ""
+            rows.append(
+                [f"{title.split(':')[0]}: {label}", f"{reference[i]:+.3f}", cell(mean[i], error[i]), judged[i], cause]
+            )
+    lines += [
+        "",
+        f"## Verdicts: {args.baseline} ({base['packings']} packings of {base['grains']} grains)",
+        "",
+        "Where the baseline differs from the paper, the models whose change (next sections) moves the entry towards",
+        "the paper's value by more than two standard errors, and the share of the gap each closes.",
+        "",
+        markdown_table(["entry", "paper", args.baseline, "verdict", "moved towards the paper by"], rows),
+    ]
+    for name, title in tables:
+        reference = paper_values(name)
+        labels = columns[name][args.baseline][0]
         rows = []
         for i, label in enumerate(labels):
             row = [label, f"{reference[i]:+.3f}"]
             for n in names:
-                _, mean, error, _ = columns[n]
+                _, mean, error, _ = columns[name][n]
                 row.append(cell(mean[i], error[i], verdicts(mean[i], error[i], reference[i]).item()))
             rows.append(row)
         lines += [
@@ -166,27 +228,19 @@ def main():
             "",
             markdown_table(["entry", "paper", *names], rows),
         ]
-        if name == "table2":
-            rows = []
-            for n in names[1:]:
-                _, _, _, values = columns[n]
-                _, _, _, base = columns[args.baseline]
-                mean, error, shared = paired_difference(
-                    values, models[n]["seeds"], base, models[args.baseline]["seeds"]
-                )
-                rows.append(
-                    [n, str(len(shared))]
-                    + [cell(m, e, "moves" if abs(m) > 2 * e else None) for m, e in zip(mean, error)]
-                )
-            if rows:
-                lines += [
-                    "",
-                    f"### Sensitivity: each model minus {args.baseline}, packing by packing",
-                    "",
-                    "(moves: the change exceeds two standard errors)",
-                    "",
-                    markdown_table(["model", "packings", *labels], rows),
-                ]
+        rows = [
+            [n, how] + [cell(m, e, "moves" if abs(m) > 2 * e else None) for m, e in zip(mean, error)]
+            for n, (mean, error, how) in changes[name].items()
+        ]
+        if rows:
+            lines += [
+                "",
+                f"### Sensitivity: each model minus {args.baseline}",
+                "",
+                "(moves: the change exceeds two standard errors)",
+                "",
+                markdown_table(["model", "packings", *labels], rows),
+            ]
     amplitudes = models[names[0]]["amplitudes"]
     rows = [
         [f"{n}: {state}"]

@@ -18,6 +18,7 @@ from granacoustics.paper.ensemble import (
     aggregate,
     claimed,
     fabric_of,
+    independent_difference,
     mean_and_error,
     paired_difference,
     parse_seeds,
@@ -80,6 +81,13 @@ def test_models_are_compared_packing_by_packing():
     assert shared == [3, 1, 4] and mean == pytest.approx(0.2) and error == pytest.approx(0.1 / np.sqrt(3.0))
     with pytest.raises(ParameterError, match="no packing in common"):
         paired_difference([1.0], [7], baseline, [1, 2, 3, 4])
+
+
+def test_ensembles_of_other_packings_are_compared_by_their_means():
+    # two sizes: no packing is shared, the two standard errors add in quadrature
+    mean, error = independent_difference([1.0, 3.0], [0.0, 0.5, 1.0])
+    assert mean == pytest.approx(1.5) and error == pytest.approx(np.hypot(1.0, 0.5 / np.sqrt(3.0)))
+    assert np.isnan(independent_difference([1.0], [0.0, 1.0])[1])  # one packing: no spread to judge by
 
 
 def test_a_refused_packing_leaves_the_others_their_ensemble(ensemble, tmp_path):
@@ -237,8 +245,16 @@ def test_the_paper_command_takes_seeds(ensemble, tmp_path):
 def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     out, result = ensemble
     runs = tmp_path / "runs"
-    for model in ("paper_64", "variant_64"):
+    for model in ("paper_64", "variant_64", "shifted_64", "larger_128"):
         shutil.copytree(out, runs / model)
+    # a model that moves every packing's compression total at p_a < 0 halfway to the paper's -0.527
+    shifted = json.loads((runs / "shifted_64" / ENSEMBLE).read_text())
+    total = shifted["table2"]["compression"]["total"]
+    total["packings"] = [[v + (-0.527 - total["mean"][0]) / 2, w] for v, w in total["packings"]]
+    (runs / "shifted_64" / ENSEMBLE).write_text(json.dumps(shifted))
+    # another size: its packings are not the baseline's, so the difference is between ensembles
+    larger = json.loads((runs / "larger_128" / ENSEMBLE).read_text())
+    (runs / "larger_128" / ENSEMBLE).write_text(json.dumps({**larger, "grains": 128}))
     page = tmp_path / "ensemble.md"
     script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
     done = subprocess.run(
@@ -254,8 +270,17 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     verdict = "agrees" if abs(mean + 0.527) <= 2 * error else "differs"
     assert f"| total, compression p_a<0 | -0.527 | {mean:+.3f} ± {error:.3f} ({verdict}) |" in text
     # the same packings under the same model: no change, none flagged
-    sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | 2 |"))
+    sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | paired, 2 packings |"))
     assert "moves" not in sensitivity and "+0.000 ± 0.000" in sensitivity
+    # between sizes: no change, and the error of two independent ensembles
+    larger = next(
+        line for line in text.splitlines() if line.startswith("| larger_128 | independent, 2 and 2 packings |")
+    )
+    assert f"+0.000 ± {np.hypot(error, error):.3f}" in larger
+    # the verdict names the model that moves a differing entry towards the paper, and how far
+    assert verdict == "differs"
+    row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
+    assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
     assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
 
 

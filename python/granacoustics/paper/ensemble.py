@@ -182,6 +182,15 @@ def paired_difference(values, seeds, baseline, baseline_seeds):
     return mean, error, shared
 
 
+def independent_difference(values, baseline):
+    """(mean, standard error) of mean(values) - mean(baseline) over packings that are not
+    the same (e.g. two sizes): the two standard errors added in quadrature. values: (K, ...),
+    baseline: (K', ...); the error is NaN if either has one packing."""
+    mine, mine_error = mean_and_error(values)
+    theirs, theirs_error = mean_and_error(baseline)
+    return mine - theirs, np.hypot(mine_error, theirs_error)
+
+
 def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     """(c(+p_a) - c(-p_a)) / c0(+p_a) at each |p_a| of `amplitudes`: a state's speed
     asymmetry in units of the undeformed packing's speed (c0 from the compression run's
