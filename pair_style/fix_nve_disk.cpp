@@ -37,8 +37,11 @@ FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg),
     error->all(FLERR, "Fix nve/disk requires atom style sphere");
   time_integrate = 1;
   scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 2;
   global_freq = 1;
   extscalar = 1;
+  extvector = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -185,12 +188,11 @@ template <bool DRIFT> void FixNVEDisk::kick()
 }
 
 /* ----------------------------------------------------------------------
-   sum of m (vx^2 + vy^2) / 2 + (m r^2 / 2) omega_z^2 / 2 over the group: the kinetic
-   energy of the disks in one pass (compute ke and erotate/sphere take two, and the
-   latter the inertia of a sphere)
+   the group's kinetic energy of translation, sum of m (vx^2 + vy^2) / 2, and of
+   rotation, sum of (m r^2 / 2) omega_z^2 / 2, over every rank
 ------------------------------------------------------------------------- */
 
-double FixNVEDisk::compute_scalar()
+template <bool TRANSLATION, bool ROTATION> double FixNVEDisk::kinetic_energy() const
 {
   const double *v = atom->v[0];
   const double *omega = atom->omega[0];
@@ -201,10 +203,29 @@ double FixNVEDisk::compute_scalar()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double spin = omega[3 * i + 2] * radius[i];
-    mine += rmass[i] * (v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + 0.5 * spin * spin);
+    const double twice = (TRANSLATION ? v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] : 0.0) +
+        (ROTATION ? INERTIA * spin * spin : 0.0);
+    mine += rmass[i] * twice;
   }
   // every rank's share, summed on all ranks
   double total = 0.0;
   MPI_Allreduce(&mine, &total, 1, MPI_DOUBLE, MPI_SUM, world);
   return 0.5 * total;
+}
+
+/* ----------------------------------------------------------------------
+   the whole kinetic energy in one pass (compute ke and erotate/sphere take two,
+   and the latter the inertia of a sphere)
+------------------------------------------------------------------------- */
+
+double FixNVEDisk::compute_scalar()
+{
+  return kinetic_energy<true, true>();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixNVEDisk::compute_vector(int n)
+{
+  return n == 0 ? kinetic_energy<true, false>() : kinetic_energy<false, true>();
 }

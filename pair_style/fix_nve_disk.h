@@ -15,7 +15,8 @@ namespace LAMMPS_NS {
 // Velocity Verlet for disks in the plane: x, y, vx, vy and omega_z, with a disk's moment of
 // inertia m r^2 / 2; the same arithmetic as nve/sphere disc, whose trajectory with enforce2d
 // it gives bitwise, without the components a 2D packing never has (no enforce2d needed).
-// Its scalar is the group's kinetic energy, translation and rotation with that inertia.
+// Its scalar is the group's kinetic energy, translation and rotation with that inertia; its
+// vector the two apart.
 class FixNVEDisk : public Fix {
  public:
   FixNVEDisk(class LAMMPS *, int, char **);
@@ -26,6 +27,7 @@ class FixNVEDisk : public Fix {
   void initial_integrate(int) override;
   void final_integrate() override;
   double compute_scalar() override;
+  double compute_vector(int) override;
 
  private:
   double dtv, dtf;
@@ -35,6 +37,7 @@ class FixNVEDisk : public Fix {
   void set_steps();
   void make_kicks();
   template <bool DRIFT> void kick();
+  template <bool TRANSLATION, bool ROTATION> double kinetic_energy() const;
 };
 
 }    // namespace LAMMPS_NS

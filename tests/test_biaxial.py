@@ -138,7 +138,8 @@ def test_walls_and_contacts_give_the_same_stress_in_a_static_packing(scene, pack
         # the rotational energy the series records is a disk's, 1/2 (m r^2 / 2) omega^2
         session.commands(("set", "atom", 1, "omega", 0.0, 0.0, 3.0), ("run", 0))
         mass, radius = session.gather("rmass", 1)[0, 0], session.gather("radius", 1)[0, 0]
-        assert session.lmp.extract_variable("erot") == pytest.approx(0.25 * mass * radius**2 * 9.0, rel=1e-12)
+        row, _, _ = record(session, x, np.zeros(2))
+        assert row["kinetic_rotation"] == pytest.approx(0.25 * mass * radius**2 * 9.0, rel=1e-12)
 
 
 def test_the_plain_deck_gives_the_same_curve(compression, tmp_path):

@@ -51,8 +51,11 @@ def test_its_scalar_is_the_kinetic_energy_of_disks(tmp_path):
         v, omega = session.gather("v", 3), session.gather("omega", 3)
         radius, mass = session.gather("radius", 1)[:, 0], session.gather("rmass", 1)[:, 0]
         energy = session.lmp.extract_fix("integrate", LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
-        computes = session.compute_scalar("translation") + 1.25 * session.compute_scalar("rotation")
+        parts = [session.fix_value("integrate", k) for k in range(2)]
+        translation, rotation = session.compute_scalar("translation"), session.compute_scalar("rotation")
+        computes = translation + 1.25 * rotation
     expected = 0.5 * np.sum(mass * (v[:, 0] ** 2 + v[:, 1] ** 2)) + 0.25 * np.sum(mass * radius**2 * omega[:, 2] ** 2)
     assert np.abs(omega[:, 2]).max() > 0.1 and energy > 0.0
     assert energy == pytest.approx(expected, rel=1e-12)
     assert energy == pytest.approx(computes, rel=1e-12)
+    assert parts == pytest.approx([translation, 1.25 * rotation], rel=1e-12) and sum(parts) == pytest.approx(energy)

@@ -189,8 +189,8 @@ def record(session, reference, strain):
         "stress_yy_contacts": (virial[1] + walls["bottom"]["lever"] + walls["top"]["lever"]) / area,
         "stress_xy_contacts": virial[2] / area,
         **sliding_counts(session, "sliding"),
-        "kinetic_translation": session.compute_scalar("ke"),
-        "kinetic_rotation": session.lmp.extract_variable("erot"),
+        "kinetic_translation": session.fix_value("integrate", 0),
+        "kinetic_rotation": session.fix_value("integrate", 1),
         "width": width,
         "height": height,
     }
