@@ -325,9 +325,40 @@ def test_a_report_without_its_runs_is_one_line(script, tmp_path):
     assert "Traceback" not in done.stderr
 
 
-def test_the_paper_under_mpiexec_is_refused_before_anything_runs(tmp_path):
+def test_one_packing_under_mpiexec_is_refused_before_anything_runs(tmp_path):
     mpiexec = Path(sys.executable).parent / "mpiexec"
-    command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--grains", "64", "--seeds"]
-    done = subprocess.run([*command, "1-2", "--out", tmp_path / "out"], capture_output=True, text=True, timeout=120)
-    assert done.returncode != 0 and "paper under mpiexec (2 ranks)" in done.stderr
+    command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--grains", "64"]
+    done = subprocess.run([*command, "--out", tmp_path / "out"], capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and "paper under mpiexec (2 ranks)" in done.stderr and "give --seeds" in done.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_an_mpi_job_runs_a_share_of_the_packings_on_each_rank(ensemble, tmp_path):
+    # two ranks, one packing each, in a LAMMPS of its own rank: the ensemble of one process
+    out, result = ensemble
+    plan = tmp_path / "plan.toml"
+    fields = {**TINY, "stiffness": 0.0}
+    plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in fields.items()) + "\n")
+    scene = tmp_path / "scene.toml"
+    scene.write_text((seed_directory(out, 1) / "scene.toml").read_text())
+    mpiexec = Path(sys.executable).parent / "mpiexec"
+    command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene]
+    seeds = ",".join(map(str, SEEDS))
+    done = subprocess.run(
+        [*command, "--out", tmp_path / "out", "--seeds", seeds, "--quiet"], capture_output=True, text=True, timeout=900
+    )
+    assert done.returncode == 0, done.stderr
+    printed = json.loads(done.stdout)  # printed once, by rank 0
+    assert printed["seeds"] == list(SEEDS) and printed["table2"] == result["table2"]
+    # a packing refused on one rank (seed 2: its timestep exceeds the record interval) is told in
+    # one line by the job, and the ensemble keeps the finished packings
+    done = subprocess.run(
+        [*command, "--out", tmp_path / "out", "--seeds", "2,1", "--quiet"], capture_output=True, text=True, timeout=900
+    )
+    assert done.returncode != 0 and "seeds [2] stopped" in done.stderr and "Traceback" not in done.stderr
+    assert json.loads((tmp_path / "out" / ENSEMBLE).read_text())["seeds"] == list(SEEDS)
+    for seed in SEEDS:  # each packing's stages in one process, its states catalogued by its own rank
+        states = json.loads((seed_directory(tmp_path / "out", seed) / "compression" / "states.json").read_text())
+        assert len(states["checkpoints"]) == len(
+            json.loads((seed_directory(out, seed) / "compression" / "states.json").read_text())["checkpoints"]
+        )

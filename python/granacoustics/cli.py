@@ -216,12 +216,13 @@ def _paper(args):
 
     from .paper.pipeline import load_plan, run_paper
 
-    ranks = MPI.COMM_WORLD.Get_size()
-    if ranks > 1:
+    world = MPI.COMM_WORLD
+    if world.Get_size() > 1 and args.seeds is None:
         # its stages run in worker processes of their own, which an MPI job's ranks cannot start
         raise ParameterError(
-            f"paper under mpiexec ({ranks} ranks): it runs its own worker processes (--workers); start it "
-            "without mpiexec, or several times on one --out with --seeds (each takes packings no other holds)"
+            f"paper under mpiexec ({world.Get_size()} ranks): one packing's pipeline runs its own worker "
+            "processes (--workers); start it without mpiexec, or give --seeds: each rank then runs its "
+            "share of the packings"
         )
     if args.status:
         from .paper.ensemble import parse_seeds, seed_status
@@ -230,14 +231,20 @@ def _paper(args):
             raise ParameterError("--status: give the --seeds to report on")
         for seed, state, done in seed_status(args.out, parse_seeds(args.seeds)):
             stages = f" (stages done: {', '.join(done)})" if done and state != "finished" else ""
-            print(f"seed {seed}: {state}{stages}")
+            if _first_rank():
+                print(f"seed {seed}: {state}{stages}")
         return 0
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
     if args.seeds is not None:
-        from .paper.ensemble import parse_seeds, run_ensemble
+        from .paper.ensemble import parse_seeds, run_ensemble, run_ensemble_on_ranks
 
-        ensemble = run_ensemble(args.out, plan, parse_seeds(args.seeds), scene_path=args.scene, quiet=args.quiet)
-        print(json.dumps({k: ensemble[k] for k in ("seeds", "table2", "table5")}, indent=1))
+        seeds, options = parse_seeds(args.seeds), dict(scene_path=args.scene, quiet=args.quiet)
+        if world.Get_size() > 1:
+            ensemble = run_ensemble_on_ranks(args.out, plan, seeds, world, **options)
+        else:
+            ensemble = run_ensemble(args.out, plan, seeds, **options)
+        if _first_rank():
+            print(json.dumps({k: ensemble[k] for k in ("seeds", "table2", "table5")}, indent=1))
         return 0
     summary = run_paper(args.out, plan, scene_path=args.scene, quiet=args.quiet)
     print(json.dumps({k: summary[k] for k in ("table2", "table5")}, indent=1))

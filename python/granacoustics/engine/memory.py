@@ -3,14 +3,13 @@ the ranks of the job that share it."""
 
 import os
 
-from mpi4py import MPI
-
 from ..model.memory import check_grain_memory
+from .session import run_communicator
 
 
 def ranks_on_this_machine():
     """Ranks of this job sharing this machine's memory (as the launcher says; all if it does not)."""
-    world = MPI.COMM_WORLD.Get_size()
+    world = run_communicator().Get_size()
     for name in ("MPI_LOCALNRANKS", "OMPI_COMM_WORLD_LOCAL_SIZE"):
         value = os.environ.get(name, "")
         if value.isdigit() and 0 < int(value) <= world:
@@ -20,4 +19,4 @@ def ranks_on_this_machine():
 
 def check_run_memory(n_grains):
     """Refuse a run of `n_grains` that would not fit, before LAMMPS makes any grain."""
-    check_grain_memory(n_grains, MPI.COMM_WORLD.Get_size(), ranks_on_this_machine())
+    check_grain_memory(n_grains, run_communicator().Get_size(), ranks_on_this_machine())

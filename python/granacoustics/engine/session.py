@@ -7,6 +7,7 @@ without spaces or LAMMPS's special characters. A LAMMPS error becomes a
 LammpsError carrying LAMMPS's own message and the command that raised it.
 """
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -48,6 +49,28 @@ PLUGIN_STYLES = (
 _COUNTER_HISTORY_STYLES = re.compile(r"^gran/(hooke|hertz)/history$")
 
 
+_run_comm = None  # set by on_communicator
+
+
+def run_communicator():
+    """The communicator a run uses when it is given none: the job's (COMM_WORLD), or the
+    one on_communicator set."""
+    return _run_comm if _run_comm is not None else MPI.COMM_WORLD
+
+
+@contextlib.contextmanager
+def on_communicator(comm):
+    """Within it, every Session opened without a communicator, and every choice of the rank
+    that writes a run's files, uses `comm` (e.g. COMM_SELF: each rank of an MPI job runs
+    packings of its own)."""
+    global _run_comm
+    before, _run_comm = _run_comm, comm
+    try:
+        yield
+    finally:
+        _run_comm = before
+
+
 def _rows(data, columns):
     """A ctypes buffer of a LAMMPS gather as an owned (N, columns) array."""
     return np.ctypeslib.as_array(data).reshape(-1, columns).copy()
@@ -61,12 +84,12 @@ class Session:
 
     def __init__(self, comm=None, log=None, screen=False, plugin=True):
         # under mpirun every rank runs the driver; they step together, rank 0 writes the files
-        self.comm = comm if comm is not None else MPI.COMM_WORLD
+        self.comm = comm if comm is not None else run_communicator()
         args = ["-nocite", "-log", token(Path(log)) if log else "none"]
         if not screen:
             args += ["-screen", "none"]
         try:
-            self.lmp = lammps.lammps(cmdargs=args, comm=comm)
+            self.lmp = lammps.lammps(cmdargs=args, comm=self.comm)
         except Exception as err:  # lammps raises bare Exception
             raise LammpsError(str(err)) from err
         if not self.lmp.has_exceptions:

@@ -5,7 +5,9 @@ each state's sign gap and its sliding contacts (per grain, by orientation), and 
 stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
 (DIR/ensemble.json, DIR/tables/). Several processes may work on one DIR at once: each
 takes the packings no other process holds (a lock per packing), so a study can run as
-two commands on two cores, or be stopped and resumed packing by packing.
+two commands on two cores, or be stopped and resumed packing by packing. In an MPI job
+(`mpiexec -n K granacoustics paper --seeds ...`) each rank runs its share of the packings
+on its own, one LAMMPS per rank (run_ensemble_on_ranks).
 """
 
 import contextlib
@@ -14,10 +16,13 @@ import json
 import logging
 import math
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from mpi4py import MPI
 
+from ..engine.session import on_communicator
 from ..errors import ParameterError
 from ..measure.fabric import contact_angles, sliding_fraction, sliding_fraction_near
 from ..measure.strain import on_strain_grid, stress_ratio
@@ -123,6 +128,41 @@ def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False)
     out = Path(out)
     if not seeds:
         raise ParameterError("seeds: at least one")
+    return _concluded(out, run_packings(out, plan, seeds, scene_path, overrides, quiet))
+
+
+def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=None, quiet=False):
+    """run_ensemble over the ranks of `comm` (an MPI job): rank r runs the packings
+    seeds[r], seeds[r + K], ... of its K ranks, each in a LAMMPS of its own rank and its
+    stages one after the other (no worker processes: an MPI job's ranks cannot start them);
+    then rank 0 makes the ensemble of them all. Returns the ensemble on every rank; the
+    stops are raised on every rank alike."""
+    out = Path(out)
+    if not seeds:
+        raise ParameterError("seeds: at least one")
+    with on_communicator(MPI.COMM_SELF):
+        share = seeds[comm.Get_rank() :: comm.Get_size()]
+        mine = run_packings(out, replace(plan, workers=1), share, scene_path, overrides, quiet)
+    # collective: every rank's packings have ended before the ensemble is made
+    stops = comm.gather(mine, root=0)
+    outcome = None
+    if comm.Get_rank() == 0:
+        stopped = ({k: v for part in stops for k, v in part[0].items()}, any(part[1] for part in stops))
+        try:
+            # the sliding contacts of a packing are read in a LAMMPS of rank 0's own
+            with on_communicator(MPI.COMM_SELF):
+                outcome = _concluded(out, stopped)
+        except (ParameterError, RuntimeError) as error:
+            outcome = error
+    outcome = comm.bcast(outcome, root=0)
+    if isinstance(outcome, Exception):
+        raise outcome
+    return outcome
+
+
+def run_packings(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
+    """The pipelines of run_ensemble, without the ensemble: ({seed: why it stopped},
+    whether any failed rather than being refused)."""
     stopped, failed = {}, False
     for seed in seeds:
         directory = seed_directory(out, seed)
@@ -138,11 +178,17 @@ def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False)
             except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
                 log.exception("seed %d failed", seed)
                 stopped[seed], failed = f"{type(error).__name__}: {error}", True
+    return stopped, failed
+
+
+def _concluded(out, stops):
+    """The ensemble of the finished packings; then the stops (run_packings) raised."""
+    stopped, failed = stops
     result = aggregate(out) if finished_seeds(out) or not stopped else None
     if stopped:
-        reasons = "; ".join(f"seed {seed}: {message}" for seed, message in stopped.items())
+        reasons = "; ".join(f"seed {seed}: {message}" for seed, message in sorted(stopped.items()))
         kept = f" (the finished packings are in {out / ENSEMBLE})" if result is not None else ""
-        raise (RuntimeError if failed else ParameterError)(f"seeds {list(stopped)} stopped{kept}: {reasons}")
+        raise (RuntimeError if failed else ParameterError)(f"seeds {sorted(stopped)} stopped{kept}: {reasons}")
     return result
 
 

@@ -11,10 +11,9 @@ ones aside (checkpoints/superseded/), so that a resume does not write over them.
 from pathlib import Path
 
 import numpy as np
-from mpi4py import MPI
 
 from ..engine.decks import deck_path
-from ..engine.session import Session
+from ..engine.session import Session, run_communicator
 from ..engine.walls import wall_state
 from ..errors import LammpsError, ParameterError
 from ..storage.catalog import CATALOG, Catalog, intact, sha256
@@ -73,7 +72,7 @@ def rebuild_catalog(run):
     if problem is not None:
         left_out = len(files) - len(entries) - 1
         problem += f"; {left_out} later file(s) left out" if left_out else ""
-    writer = MPI.COMM_WORLD.Get_rank() == 0  # under mpirun every rank reads, the first writes
+    writer = run_communicator().Get_rank() == 0  # under mpirun every rank reads, the first writes
     if writer:
         _keep_aside(run / CATALOG)
     catalog = Catalog(run, writer=writer)

@@ -10,12 +10,11 @@ import math
 from pathlib import Path
 
 import numpy as np
-from mpi4py import MPI
 
 from ..engine.contact import sliding_counts
 from ..engine.decks import deck_path
 from ..engine.memory import check_run_memory
-from ..engine.session import Session
+from ..engine.session import Session, run_communicator
 from ..engine.tokens import Expression, check_file_name, check_lammps_path
 from ..engine.walls import wall_state
 from ..errors import ParameterError
@@ -116,7 +115,7 @@ def make_state(run, name, options=None, **fields):
     run = Path(run)
     check_file_name("name", name)
     options = options_of(StateOptions, options, fields)
-    states = Catalog(run, STATES, writer=MPI.COMM_WORLD.Get_rank() == 0)
+    states = Catalog(run, STATES, writer=run_communicator().Get_rank() == 0)
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, *options.start)

@@ -78,9 +78,9 @@ def sweep(
 
 
 def _mpi_sweep(run, jobs, groups, options, overwrite):
-    from mpi4py import MPI
+    from ..engine.session import run_communicator
 
-    world = MPI.COMM_WORLD
+    world = run_communicator()
     if not 1 <= groups <= world.Get_size():
         raise ParameterError(f"groups = {groups!r}: must be in [1, {world.Get_size()}] (the MPI ranks)")
     # rank 0 decides what is left to do, so that all ranks share out the same list
