@@ -628,9 +628,9 @@ def kinetic_energy_growth(run, dt, contact_times=100, checkpoint="ckpt_00002"):
     with Session() as session:
         session.include(deck_path("biaxial_setup.lmp"), **{**variables, "dt": dt})
         session.run(0)
-        start = session.compute_scalar("ke")
+        start = session.fix_value("integrate", 0)  # of translation, as compute ke
         energies = []
         for _ in range(10):
             session.run(steps, pre=False)
-            energies.append(session.compute_scalar("ke"))
+            energies.append(session.fix_value("integrate", 0))
     return max(energies) / start
