@@ -225,13 +225,18 @@ def test_packings_of_different_plans_are_not_averaged(ensemble, tmp_path):
         aggregate(tmp_path / "empty")
 
 
-def test_the_paper_command_takes_seeds(ensemble, tmp_path):
-    out, result = ensemble
-    plan = tmp_path / "plan.toml"
+def plan_and_scene(out, tmp_path):
+    """The ensemble's plan and scene as the files the paper command reads, in tmp_path."""
+    plan, scene = tmp_path / "plan.toml", tmp_path / "scene.toml"
     fields = {**TINY, "stiffness": 0.0}
     plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in fields.items()) + "\n")
-    scene = tmp_path / "scene.toml"
     scene.write_text((seed_directory(out, 1) / "scene.toml").read_text())
+    return plan, scene
+
+
+def test_the_paper_command_takes_seeds(ensemble, tmp_path):
+    out, result = ensemble
+    plan, scene = plan_and_scene(out, tmp_path)
     command = [sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene, "--out", out]
     seeds = ",".join(map(str, SEEDS))
     done = subprocess.run([*command, "--seeds", seeds, "--quiet"], capture_output=True, text=True, timeout=600)
@@ -336,11 +341,7 @@ def test_one_packing_under_mpiexec_is_refused_before_anything_runs(tmp_path):
 def test_an_mpi_job_runs_a_share_of_the_packings_on_each_rank(ensemble, tmp_path):
     # two ranks, one packing each, in a LAMMPS of its own rank: the ensemble of one process
     out, result = ensemble
-    plan = tmp_path / "plan.toml"
-    fields = {**TINY, "stiffness": 0.0}
-    plan.write_text("\n".join(f"{k} = {list(v) if isinstance(v, tuple) else v!r}" for k, v in fields.items()) + "\n")
-    scene = tmp_path / "scene.toml"
-    scene.write_text((seed_directory(out, 1) / "scene.toml").read_text())
+    plan, scene = plan_and_scene(out, tmp_path)
     mpiexec = Path(sys.executable).parent / "mpiexec"
     command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene]
     seeds = ",".join(map(str, SEEDS))
