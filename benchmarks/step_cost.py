@@ -1,8 +1,8 @@
 """What the biaxial scene's step costs with each neighbour skin, with rolling resistance,
-and with its M_s count.
+with its M_s count, and with slip activation.
 
     .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
-        [--rolling | --count] [--steps 3000] [--strain-rate R] [--repeats 3]
+        [--rolling | --count | --activation TAU] [--steps 3000] [--strain-rate R] [--repeats 3]
 
 DIR is a prepared packing (granacoustics prepare). Each variant sets the biaxial
 compression up from the packing as `granacoustics biaxial` does and runs --steps
@@ -21,6 +21,8 @@ beside it) and the list builds in the window.
 - --count: the scene as it runs, M_s counted at its records (fix sliding/contacts), and
   the same without that fix: what the count costs when the scene asks for it at its
   records, against a deck that has none.
+- --activation TAU: the paper's slip rule against slip activation (Eq. 13) with its time
+  TAU in t_a, and the ratio of the two.
 """
 
 import argparse
@@ -70,6 +72,7 @@ def main():
     kind = parser.add_mutually_exclusive_group()
     kind.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
     kind.add_argument("--count", action="store_true", help="with and without the M_s count, not the skins")
+    kind.add_argument("--activation", type=float, metavar="TAU", help="the paper's slip rule and Eq. 13 at TAU t_a")
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--strain-rate", type=float, default=None, help="per t* (default the scene's)")
     parser.add_argument("--repeats", type=int, default=3)
@@ -82,6 +85,8 @@ def main():
         raise SystemExit(f"--skins must be finite and > 0, got {args.skins}")
     if args.steps < 1 or args.repeats < 1:
         raise SystemExit("--steps and --repeats must be >= 1")
+    if args.activation is not None and not 0.0 < args.activation < math.inf:
+        raise SystemExit(f"--activation must be a time > 0 in t_a, got {args.activation}")
     if not (args.packing / "packing.restart").is_file():
         raise SystemExit(f"--packing {args.packing}: no packing.restart (granacoustics prepare makes one)")
     overrides = {} if args.strain_rate is None else {"biaxial": {"strain_rate": args.strain_rate}}
@@ -95,6 +100,18 @@ def main():
         variants = {"without rolling": (scene, NEIGHBOR_SKIN, ()), "with rolling": (rolling_on, NEIGHBOR_SKIN, ())}
     elif args.count:
         variants = {"with the M_s count": (scene, NEIGHBOR_SKIN, ()), "without": (scene, NEIGHBOR_SKIN, WITHOUT_COUNT)}
+    elif args.activation is not None:
+        rules = {
+            "the paper's slip rule": {"slip_rule": "paper"},
+            f"slip activation, tau = {args.activation:g} t_a": {
+                "slip_rule": "activation",
+                "slip_time": args.activation,
+            },
+        }
+        variants = {
+            name: (load_scene(args.packing / "scene.toml", overrides={**overrides, "contact": rule}), NEIGHBOR_SKIN, ())
+            for name, rule in rules.items()
+        }
     else:
         variants = {f"skin {skin:g} d": (scene, skin, ()) for skin in skins}
     times = {name: [] for name in variants}
@@ -117,7 +134,7 @@ def main():
             f"  {name}: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
             f"Modify {median['Modify']:.1f}), {builds[name]} list builds in the window"
         )
-        if not (args.rolling or args.count):
+        if not (args.rolling or args.count or args.activation is not None):
             line += f", about {0.01 * height / (0.5 * skin * scene.diameters.mean()):.0f} in a run to 1 % strain"
         print(line)
     if args.rolling:
@@ -126,6 +143,10 @@ def main():
     if args.count:
         ratios = [on["Loop"] / off["Loop"] for on, off in zip(times["with the M_s count"], times["without"])]
         print(f"  with / without the M_s count: {statistics.median(ratios):.3f} (median of the rounds' ratios)")
+    if args.activation is not None:
+        paper, activation = (times[name] for name in variants)
+        ratios = [a["Loop"] / p["Loop"] for p, a in zip(paper, activation)]
+        print(f"  slip activation / the paper's rule: {statistics.median(ratios):.2f} (median of the rounds' ratios)")
 
 
 if __name__ == "__main__":

@@ -131,11 +131,34 @@ namespace ContactSlider {
     for (int c = 0; c < D; c++) rate[c] = v[c] - relaxing * h[c];
   }
 
+  // the factor one step dt of Eq. 13 scales the advanced spring by, from its length before
+  // (|h|) and after the advance (|h + v dt|): the length beyond hc, e, follows
+  // de/dt = r - e/tau (r the drive along h) exactly, from when it reaches hc and until it
+  // falls back to it, so any tau/dt is stable: tau << dt gives |h| = hc while sliding (the
+  // paper's rule), tau >> dt the resolved relaxation, and steady sliding e = r tau; 1 while
+  // the spring stays within hc
+  inline double activation_scale(double before, double after, double hc, double tau, double dt)
+  {
+    if (!((after > hc || before > hc) && after > 0.0)) return 1.0;
+    const double drive = (after - before) / dt;
+    double sliding = dt, excess = before - hc;
+    if (excess < 0.0) {
+      // it reaches hc within the step
+      sliding = dt * (after - hc) / (after - before);
+      excess = 0.0;
+    }
+    const double decay = std::exp(-sliding / tau);
+    double relaxed = excess * decay + drive * tau * (1.0 - decay);
+    if (relaxed < 0.0) {
+      // unloaded (drive < 0): back at hc after stuck_at, stuck from then on
+      const double stuck_at = tau * std::log((excess - drive * tau) / (-drive * tau));
+      relaxed = drive * (sliding - stuck_at);
+    }
+    return (hc + relaxed) / after;
+  }
+
   // one step dt of Eq. 13 from h driven by v (constant over the step); rate: the step's
-  // mean dh/dt, what the dashpot sees. The length beyond hc, e, follows de/dt = r - e/tau
-  // (r the drive along h) exactly, from when it reaches hc and until it falls back to it,
-  // so any tau/dt is stable: tau << dt gives |h| = hc while sliding (the paper's rule),
-  // tau >> dt the resolved relaxation, and steady sliding e = r tau
+  // mean dh/dt, what the dashpot sees
   template <int D>
   inline void activation_step(double *h, const double *v, double hc, double tau, double dt, double *rate)
   {
@@ -144,26 +167,11 @@ namespace ContactSlider {
       start[c] = h[c];
       h[c] += v[c] * dt;
     }
-    const double before = std::sqrt(dot<D>(start, start)), after = std::sqrt(dot<D>(h, h));
-    if ((after > hc || before > hc) && after > 0.0) {
-      const double drive = (after - before) / dt;
-      double sliding = dt, excess = before - hc;
-      if (excess < 0.0) {
-        // it reaches hc within the step
-        sliding = dt * (after - hc) / (after - before);
-        excess = 0.0;
-      }
-      const double decay = std::exp(-sliding / tau);
-      double relaxed = excess * decay + drive * tau * (1.0 - decay);
-      if (relaxed < 0.0) {
-        // unloaded (drive < 0): back at hc after stuck_at, stuck from then on
-        const double stuck_at = tau * std::log((excess - drive * tau) / (-drive * tau));
-        relaxed = drive * (sliding - stuck_at);
-      }
-      const double scale = (hc + relaxed) / after;
-      for (int c = 0; c < D; c++) h[c] *= scale;
+    const double scale = activation_scale(std::sqrt(dot<D>(start, start)), std::sqrt(dot<D>(h, h)), hc, tau, dt);
+    for (int c = 0; c < D; c++) {
+      h[c] *= scale;
+      rate[c] = (h[c] - start[c]) / dt;
     }
-    for (int c = 0; c < D; c++) rate[c] = (h[c] - start[c]) / dt;
   }
 
   // the force of a contact from its spring h under a capping rule (LAMMPS's or the paper's);

@@ -195,10 +195,57 @@ GRANACOUSTICS_VECTOR_CLONES static void evaluate_capped_rolling_step(ContactBatc
   evaluate<false, true, true>(b, law);
 }
 
+// a step of slip activation (Eq. 13) without rolling resistance, the operations of evaluate
+// in three loops, so that the two around the relaxation (an exponential, only for springs
+// beyond D_c) vectorise: the contacts and their springs advanced, each spring's relaxation,
+// then the forces
+GRANACOUSTICS_VECTOR_CLONES static void evaluate_activation_step(ContactBatch &b, const ContactLaw &law)
+{
+  double nx[BATCH], ny[BATCH], fn[BATCH], delta[BATCH];
+  double startx[BATCH], starty[BATCH], before[BATCH], after[BATCH], scale[BATCH];
+  for (int c = 0; c < b.size; c++) {
+    const Contact k = contact(b.dx[c], b.dy[c], std::sqrt(b.rsq[c]), b.radi[c], b.radj[c], b.vrx[c], b.vry[c], b.wi[c],
+                              b.wj[c], law.kn, law.gamman);
+    const double n[2] = {k.nx, k.ny};
+    double h[2] = {b.hx[c], b.hy[c]};
+    ContactSlider::turn_into_plane<2>(h, n, law.kt, law.mu * std::fabs(k.fn));
+    startx[c] = h[0];
+    starty[c] = h[1];
+    before[c] = std::sqrt(ContactSlider::dot<2>(h, h));
+    h[0] += k.vtx * law.dt;
+    h[1] += k.vty * law.dt;
+    after[c] = std::sqrt(ContactSlider::dot<2>(h, h));
+    b.hx[c] = h[0];
+    b.hy[c] = h[1];
+    nx[c] = k.nx;
+    ny[c] = k.ny;
+    fn[c] = k.fn;
+    delta[c] = k.delta;
+  }
+  for (int c = 0; c < b.size; c++)
+    scale[c] =
+        ContactSlider::activation_scale(before[c], after[c], law.mu * std::fabs(fn[c]) / law.kt, law.slip.time, law.dt);
+  for (int c = 0; c < b.size; c++) {
+    const double hx = b.hx[c] * scale[c], hy = b.hy[c] * scale[c];
+    // F_t = -k_t h - gamma_t dh/dt, dh/dt the step's mean rate (ContactSlider::spring_force)
+    const double fsx = -law.kt * hx - law.gammat * ((hx - startx[c]) / law.dt);
+    const double fsy = -law.kt * hy - law.gammat * ((hy - starty[c]) / law.dt);
+    b.hx[c] = hx;
+    b.hy[c] = hy;
+    b.fx[c] = fn[c] * nx[c] + fsx;
+    b.fy[c] = fn[c] * ny[c] + fsy;
+    const double tz = ny[c] * fsx - nx[c] * fsy;
+    b.tzi[c] = (b.radi[c] - 0.5 * delta[c]) * tz;
+    b.tzj[c] = (b.radj[c] - 0.5 * delta[c]) * tz;
+  }
+}
+
 // any other law or set-up
 template <bool ROLLING> static void evaluate_any(ContactBatch &b, const ContactLaw &law, bool advance)
 {
-  if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION)
+  if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION && advance && !ROLLING)
+    evaluate_activation_step(b, law);
+  else if (law.slip.rule == ContactSlider::SlipRule::ACTIVATION)
     advance ? evaluate<true, true, ROLLING>(b, law) : evaluate<true, false, ROLLING>(b, law);
   else if (!advance)
     evaluate<false, false, ROLLING>(b, law);

@@ -34,6 +34,8 @@ def packing(compression_run):
         (("--repeats", "0"), "--steps and --repeats must be >= 1"),
         (("--strain-rate", "0"), "--strain-rate: biaxial.strain_rate = 0.0: must be in (0, 0.01]"),
         (("--strain-rate", "nan"), "--strain-rate: biaxial.strain_rate = nan: must be in (0, 0.01]"),
+        (("--activation", "0"), "--activation must be a time > 0 in t_a, got 0.0"),
+        (("--activation", "inf"), "--activation must be a time > 0 in t_a, got inf"),
     ],
 )
 def test_a_bad_option_is_one_line_naming_it(packing, options, message):
@@ -49,7 +51,9 @@ def test_a_missing_packing_is_one_line(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "variant", [("--skins", "0.05,1"), ("--rolling",), ("--count",)], ids=["skins", "rolling", "count"]
+    "variant",
+    [("--skins", "0.05,1"), ("--rolling",), ("--count",), ("--activation", "10")],
+    ids=["skins", "rolling", "count", "activation"],
 )
 def test_a_window_runs_and_reports_each_variant(packing, variant):
     run = step_cost("--packing", packing, "--steps", 1, "--repeats", 1, *variant)
@@ -59,6 +63,11 @@ def test_a_window_runs_and_reports_each_variant(packing, variant):
     if variant[0] == "--rolling":
         assert lines[1].startswith("  without rolling: ") and lines[2].startswith("  with rolling: ")
         assert lines[3].startswith("  with / without rolling: ")
+    elif variant[0] == "--activation":
+        assert lines[1].startswith("  the paper's slip rule: ") and lines[2].startswith(
+            "  slip activation, tau = 10 t_a: "
+        )
+        assert lines[3].startswith("  slip activation / the paper's rule: ")
     elif variant[0] == "--count":
         assert lines[1].startswith("  with the M_s count: ") and lines[2].startswith("  without: ")
         assert lines[3].startswith("  with / without the M_s count: ")
