@@ -199,18 +199,21 @@ def test_the_status_says_where_each_packing_is(ensemble, tmp_path):
     assert "--status: give the --seeds" in subprocess.run(script, capture_output=True, text=True, timeout=120).stderr
 
 
-def test_finished_packings_are_not_run_again(ensemble):
+def test_finished_packings_are_not_run_again(ensemble, tmp_path):
     out, result = ensemble
-    timings = [(seed_directory(out, s) / "timings.json").read_text() for s in SEEDS]
-    logging.disable(logging.WARNING)
-    try:
-        again = run_ensemble(out, PLAN, SEEDS, overrides=FAST, quiet=True)
-    finally:
-        logging.disable(logging.NOTSET)
+    for seed in SEEDS:
+        shutil.copytree(seed_directory(out, seed), seed_directory(tmp_path, seed))
+    aggregate(tmp_path)  # their sliding contacts, taken once from the recordings' checkpoints
+    timings = [(seed_directory(tmp_path, s) / "timings.json").read_text() for s in SEEDS]
+    # a study that removed a finished packing's recordings (the checkpoints replay them bitwise)
+    removed = sorted(seed_directory(tmp_path, SEEDS[0]).glob("sweeps/**/*.h5"))
+    for recording in removed:
+        recording.unlink()
+    again = run_ensemble(tmp_path, PLAN, SEEDS, overrides=FAST, quiet=True)
     assert again["table2"] == result["table2"]
-    for s, before in zip(SEEDS, timings):  # each stage ran again in well under a second: nothing to do
-        now, then = (json.loads(t) for t in ((seed_directory(out, s) / "timings.json").read_text(), before))
-        assert now["deform"] - then["deform"] < 1.0 and now["states"] - then["states"] < 1.0
+    assert removed and not any(path.exists() for path in removed)  # not replayed
+    for s, before in zip(SEEDS, timings):  # no stage ran again
+        assert (seed_directory(tmp_path, s) / "timings.json").read_text() == before
 
 
 def test_packings_of_different_plans_are_not_averaged(ensemble, tmp_path):

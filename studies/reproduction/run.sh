@@ -21,6 +21,7 @@ study() {    # NAME SCENE GRAINS SEEDS; a model with a refused packing does not 
     echo "$(date -u +%FT%TZ) $1 at $3 grains, seeds $4" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$2" --plan "$here/plan.toml" --grains "$3" --seeds "$4" \
         --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json" || status=1
+    "$root/studies/prune.sh" "$runs/$1_$3"
 }
 
 if [ "$size" != 4096 ]; then

@@ -16,6 +16,7 @@ for tau in 0.01 0.1 1 10 100 1000 10000; do    # a refused packing does not stop
     echo "$(date -u +%FT%TZ) tau = $tau t_a, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
         --grains 1024 --seeds 1-3 --out "$runs/tau_${tau}_1024" --quiet > "$runs/tau_${tau}_1024.json" || status=1
+    "$root/studies/prune.sh" "$runs/tau_${tau}_1024"
 done
 echo "$(date -u +%FT%TZ) done (status $status)" >&2
 exit $status

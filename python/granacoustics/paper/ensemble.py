@@ -162,10 +162,15 @@ def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=Non
 
 def run_packings(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
     """The pipelines of run_ensemble, without the ensemble: ({seed: why it stopped},
-    whether any failed rather than being refused)."""
+    whether any failed rather than being refused). A finished packing (its summary) is left
+    as it is: its measurements are not taken again, and its recordings, if a study removed
+    them (every replay is bitwise the same from the checkpoints it keeps), are not made
+    again; remove its summary to measure it again."""
     stopped, failed = {}, False
     for seed in seeds:
         directory = seed_directory(out, seed)
+        if (directory / PAPER_SUMMARY).exists():
+            continue
         with claimed(directory) as mine:
             if not mine:
                 log.warning("seed %d: another process is running its pipeline; left to it", seed)
