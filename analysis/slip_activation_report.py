@@ -4,7 +4,8 @@
         --tau0 ../runs/reproduction/paper_1024 --out docs/slip_activation
 
 RUNS holds the ensembles of studies/slip_activation/run.sh (tau_T_GRAINS/ensemble.json,
-T in t_a); --tau0 is the paper's slip rule on the same packings (tau = 0). Written to
+T in t_a); --tau0 is the paper's slip rule on the same packings (tau = 0), whose grain
+count picks the sweep's ensembles. Written to
 OUT: stress_ratio.png and sliding_contacts.png (the compression's curves, mean and
 spread over the packings, one per tau), sound.png (the static state's sign gap at the
 smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's speed
@@ -30,10 +31,12 @@ from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
 
 def load(runs, tau0):
-    """{tau: ensemble} with tau = 0 from tau0, the rest from RUNS/tau_T_*."""
+    """{tau: ensemble} with tau = 0 from tau0, the rest from RUNS/tau_T_N, N the grains of
+    tau0's (a sweep at another size is another study)."""
     found = {0.0: json.loads((tau0 / ENSEMBLE).read_text())}
+    grains = found[0.0]["grains"]
     for directory in runs.iterdir():
-        match = re.fullmatch(r"tau_([0-9.e+-]+)_\d+", directory.name)
+        match = re.fullmatch(rf"tau_([0-9.e+-]+)_{grains}", directory.name)
         if match and (directory / ENSEMBLE).exists():
             found[float(match[1])] = json.loads((directory / ENSEMBLE).read_text())
     return dict(sorted(found.items()))

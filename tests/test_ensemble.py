@@ -307,6 +307,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     out, result = ensemble
     runs = tmp_path / "runs"
     shutil.copytree(out, runs / "tau_10_64")  # the same packings again: nothing departs
+    shutil.copytree(out, runs / "tau_100_128")  # a sweep at another size: not this one's
     script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
     done = subprocess.run(
         [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "page"],
@@ -320,6 +321,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     rows = [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 0 ")]
     rows += [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 10 ")]
     assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
+    assert not any(line.startswith("| 100 ") for line in (tmp_path / "page" / "numbers.md").read_text().splitlines())
 
 
 @pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])

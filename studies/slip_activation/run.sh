@@ -4,19 +4,24 @@
 # --seeds` ensemble with the reproduction's plan; tau = 0 is the reproduction's paper model
 # (the same seeds). Resumable: run it again after any stop.
 #
-#   studies/slip_activation/run.sh [RUNS]   RUNS: ../runs/slip_activation beside the checkout
+#   studies/slip_activation/run.sh [RUNS] [GRAINS]   RUNS: ../runs/slip_activation beside the
+#                                                    checkout; GRAINS: 1024 (32 x 32) by default
+# At another size, tau = 0 is the paper model at that size (studies/reproduction/run.sh 4096
+# makes it for 64 x 64 with seeds 1-2; give it seeds 1-3 for this sweep's packings).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/slip_activation}
+grains=${2:-1024}
+case $grains in '' | *[!0-9]*) echo "GRAINS = $grains: must be a number of grains" >&2; exit 2 ;; esac
 mkdir -p "$runs"
 
 status=0
 for tau in 0.01 0.1 1 10 100 1000 10000; do    # a refused packing does not stop the other taus
-    echo "$(date -u +%FT%TZ) tau = $tau t_a, seeds 1-3" >&2
+    echo "$(date -u +%FT%TZ) tau = $tau t_a at $grains grains, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
-        --grains 1024 --seeds 1-3 --out "$runs/tau_${tau}_1024" --quiet > "$runs/tau_${tau}_1024.json" || status=1
-    "$root/studies/prune.sh" "$runs/tau_${tau}_1024"
+        --grains "$grains" --seeds 1-3 --out "$runs/tau_${tau}_$grains" --quiet > "$runs/tau_${tau}_$grains.json" || status=1
+    "$root/studies/prune.sh" "$runs/tau_${tau}_$grains"
 done
 echo "$(date -u +%FT%TZ) done (status $status)" >&2
 exit $status
