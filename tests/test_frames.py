@@ -39,3 +39,16 @@ def test_frames_in_id_order_does_the_same_in_several_passes(monkeypatch):
 def test_frames_in_id_order_refuses_ids_that_are_not_one_to_n(ids):
     with pytest.raises(ValueError, match="atom IDs must be 1 .. 3"):
         frames_in_id_order(np.zeros((3, 2)), np.array(ids), 1)
+
+
+def test_frames_in_id_order_fills_the_array_it_is_given():
+    rng = np.random.default_rng(5)
+    ids, frames = rng.permutation(300) + 1, 4
+    rows = rng.random((300, 2 * frames))
+    block = np.full((6, 300, 2), np.nan)  # a replay's block buffer, filled by its first frames
+    filled = frames_in_id_order(rows, ids, frames, out=block[:frames])
+    assert np.shares_memory(filled, block) and np.array_equal(filled, frames_in_id_order(rows, ids, frames))
+    assert np.isnan(block[frames:]).all()
+    for wrong in (np.empty((frames, 300, 2), dtype=np.float32), np.empty((frames, 301, 2)), block[:, :, :1]):
+        with pytest.raises(ValueError, match="out: must be a C-contiguous float64 array of shape"):
+            frames_in_id_order(rows, ids, frames, out=wrong)

@@ -212,6 +212,8 @@ class Replay:
         self.n_grains = session.lmp.get_natoms()
         first, count = id_range(self.n_grains, session.comm.Get_rank(), session.comm.Get_size())
         frame_writer = open_frame_writer(session, recording, first)
+        # this rank's frames of a block, filled block after block (once the writer is done with them)
+        self.block_frames = np.empty((self.block, count, 2))
         try:
             walls = wall_state(session, "walls")["right"]
             frame_writer.write(session.gather("v", 3)[None, first : first + count, :2])
@@ -231,7 +233,8 @@ class Replay:
         session.run(m * self.every, pre=False)
         frame_writer.wait()
         # an exchange between all ranks: after it, every rank's earlier frames are in the file
-        frame_writer.write(exchange_frames(session.comm, *session.atom_rows("frames", 2 * m), self.n_grains, m))
+        ids, rows = session.atom_rows("frames", 2 * m)
+        frame_writer.write(exchange_frames(session.comm, ids, rows, self.n_grains, m, out=self.block_frames[:m]))
         self.done += m
         if recording is None:
             return

@@ -10,20 +10,26 @@ import numpy as np
 PASS_ATOMS = 128
 
 
-def frames_in_id_order(rows, ids, frames):
+def frames_in_id_order(rows, ids, frames, out=None):
     """(frames, N, 2) velocities from the rows of a fix record/velocities: row k holds
     atom ids[k]'s (vx, vy) of frame 0, 1, ... in turn; IDs are 1 .. N (a rank's share
-    of them, shifted to start at 1)."""
+    of them, shifted to start at 1). out: a C-contiguous float64 array of that shape to
+    fill and return (a replay fills one array block after block: a new one each time
+    costs its pages' first touch, more than the transposition)."""
     n = len(ids)
     order = np.argsort(ids, kind="stable")
     if not np.array_equal(ids[order], np.arange(1, n + 1)):
         raise ValueError(f"atom IDs must be 1 .. {n}, each once (LAMMPS's gather needs the same)")
     # (vx, vy) as one 16-byte item, so the transposition moves pairs, not single values
     pairs = np.ascontiguousarray(rows, dtype=np.float64).reshape(n, 2 * frames).view(np.complex128)
-    ordered = np.empty((frames, n), dtype=np.complex128)
+    if out is None:
+        out = np.empty((frames, n, 2))
+    if out.shape != (frames, n, 2) or out.dtype != np.float64 or not out.flags.c_contiguous:
+        raise ValueError(f"out: must be a C-contiguous float64 array of shape {(frames, n, 2)}")
+    ordered = out.reshape(frames, 2 * n).view(np.complex128)
     for first in range(0, n, PASS_ATOMS):
         ordered[:, first : first + PASS_ATOMS] = pairs[order[first : first + PASS_ATOMS]].T
-    return ordered.view(np.float64).reshape(frames, n, 2)
+    return out
 
 
 def id_range(n_atoms, rank, size):
@@ -32,11 +38,12 @@ def id_range(n_atoms, rank, size):
     return rank * n_atoms // size, (rank + 1) * n_atoms // size - rank * n_atoms // size
 
 
-def exchange_frames(comm, ids, rows, n_atoms, frames):
+def exchange_frames(comm, ids, rows, n_atoms, frames, out=None):
     """The first `frames` frames of this rank's share of the atoms (id_range) as a
     (frames, count, 2) array, from the rows of a fix record/velocities each rank holds
     (ids: (n,), rows: (n, >= 2 frames)): every rank sends each row to the rank whose ID
-    it is, in one exchange, and puts the rows it receives in frame order."""
+    it is, in one exchange, and puts the rows it receives in frame order (into `out`, as
+    frames_in_id_order)."""
     size = comm.Get_size()
     first = id_range(n_atoms, comm.Get_rank(), size)[0]
     rows = np.ascontiguousarray(rows[:, : 2 * frames])
@@ -51,4 +58,4 @@ def exchange_frames(comm, ids, rows, n_atoms, frames):
         comm.Alltoallv([ids[order], sent], [every_id, received])
         comm.Alltoallv([rows[order], 2 * frames * sent], [every_row, 2 * frames * received])
         ids, rows = every_id, every_row
-    return frames_in_id_order(rows, ids - first, frames)
+    return frames_in_id_order(rows, ids - first, frames, out)
