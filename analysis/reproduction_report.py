@@ -228,18 +228,22 @@ def main():
             "",
             markdown_table(["entry", "paper", *names], rows),
         ]
-        rows = [
-            [n, how] + [cell(m, e, "moves" if abs(m) > 2 * e else None) for m, e in zip(mean, error)]
-            for n, (mean, error, how) in changes[name].items()
-        ]
-        if rows:
+        if changes[name]:
+            rows = [
+                [label]
+                + [
+                    cell(mean[i], error[i], "moves" if abs(mean[i]) > 2 * error[i] else None)
+                    for mean, error, _ in changes[name].values()
+                ]
+                for i, label in enumerate(labels)
+            ]
             lines += [
                 "",
                 f"### Sensitivity: each model minus {args.baseline}",
                 "",
-                "(moves: the change exceeds two standard errors)",
+                "(moves: the change exceeds two standard errors; each model's column says which packings it shares)",
                 "",
-                markdown_table(["model", "packings", *labels], rows),
+                markdown_table(["entry", *[f"{n} ({how})" for n, (_, _, how) in changes[name].items()]], rows),
             ]
     amplitudes = models[names[0]]["amplitudes"]
     rows = [

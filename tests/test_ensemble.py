@@ -277,14 +277,15 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     mean, error = total["mean"][0], total["error"][0]
     verdict = "agrees" if abs(mean + 0.527) <= 2 * error else "differs"
     assert f"| total, compression p_a<0 | -0.527 | {mean:+.3f} ± {error:.3f} ({verdict}) |" in text
-    # the same packings under the same model: no change, none flagged
-    sensitivity = next(line for line in text.splitlines() if line.startswith("| variant_64 | paired, 2 packings |"))
-    assert "moves" not in sensitivity and "+0.000 ± 0.000" in sensitivity
-    # between sizes: no change, and the error of two independent ensembles
-    larger = next(
-        line for line in text.splitlines() if line.startswith("| larger_128 | independent, 2 and 2 packings |")
-    )
-    assert f"+0.000 ± {np.hypot(error, error):.3f}" in larger
+    # the sensitivity's columns: the same packings under the same model (no change, none
+    # flagged), a model that moved one entry, another size (the error of two independent ensembles)
+    header = next(line for line in text.splitlines() if line.startswith("| entry | larger_128 (independent, 2 and 2"))
+    models = [cell.strip() for cell in header.strip("|").split("|")][1:]
+    assert models[1:] == ["shifted_64 (paired, 2 packings)", "variant_64 (paired, 2 packings)"]
+    sensitivity = next(line for line in text.splitlines() if line.startswith("| total, compression p_a<0 | +0.000 ±"))
+    larger, shifted, variant = [cell.strip() for cell in sensitivity.strip("|").split("|")][1:]
+    assert larger == f"+0.000 ± {np.hypot(error, error):.3f}" and variant == "+0.000 ± 0.000"
+    assert shifted.endswith("(moves)")
     # the verdict names the model that moves a differing entry towards the paper, and how far
     assert verdict == "differs"
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
