@@ -387,8 +387,9 @@ def main(argv=None):
     paper.add_argument("--workers", type=int, help="processes on this machine (default 2)")
     paper.add_argument(
         "--seeds",
-        help="packings (grain seeds), e.g. 1-4: each in OUT/seed_S, then mean and standard error over the "
-        "finished ones; processes started on one OUT share the packings out",
+        help="packings (grain seeds), e.g. 1-4: each in OUT/seed_S (a finished one is left as it is), then "
+        "mean and standard error over the finished ones; processes started on one OUT share the packings "
+        "out, and under mpiexec each rank runs its share",
     )
     paper.add_argument("--status", action="store_true", help="with --seeds: where each packing is; runs nothing")
     paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
