@@ -12,6 +12,8 @@ from granacoustics.errors import ParameterError
 from granacoustics.model.memory import PROCESS_BYTES, available_memory, check_grain_memory, per_grain_bytes
 from granacoustics.storage.series import read_attributes
 
+from conftest import run_on_ranks
+
 CLI = str(Path(sys.executable).parent / "granacoustics")
 
 
@@ -120,8 +122,20 @@ def test_a_run_beyond_memory_is_refused_with_the_largest_that_fits(places):
     command = [CLI, "prepare", "--grains", str(grains), "--out", str(here / "big")]
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
-    assert f"grains.n_grains = {grains}: needs" in done.stderr and "1 of 1 ranks of LAMMPS" in done.stderr
+    assert f"grains.n_grains = {grains}: needs" in done.stderr
+    assert "(1 LAMMPS process on this machine, each with all of them)" in done.stderr
     assert not (here / "big").exists()
+
+
+def test_ranks_that_each_run_a_packing_share_the_memory_as_separate_jobs():
+    job = run_on_ranks("mpi_memory.py", 2)
+    assert job["local"] == 2
+    # two ranks on packings of their own (COMM_SELF) hold what two jobs of one rank on half
+    # the memory each would; sharing one packing, its grains once
+    alone = int((2**29 - PROCESS_BYTES) / per_grain_bytes())
+    assert job["ceilings"]["own"] == alone < job["ceilings"]["shared"]
+    assert "2 LAMMPS processes on this machine, each with all of them" in job["own"]
+    assert "2 LAMMPS processes on this machine, each with 1/2 of them" in job["shared"]
 
 
 @pytest.mark.parametrize("lammps", [True, False])

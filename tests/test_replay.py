@@ -70,6 +70,7 @@ def test_a_wavelet_and_a_radius_change_also_perturb(run, tmp_path):
     source = attributes["source_grain"] - 1
     grown = np.nonzero(data["diameters"] != reference["diameters"])[0]
     assert list(grown) == [source]
+    assert data["diameters"][source] / reference["diameters"][source] == pytest.approx(1 + 1e-5, rel=1e-15)
     separation = np.linalg.norm(reference["initial_positions"] - reference["initial_positions"][source], axis=1)
     touching = separation < (reference["diameters"] + reference["diameters"][source]) / 2
     assert np.count_nonzero(touching) - 1 >= SOURCE_CONTACTS

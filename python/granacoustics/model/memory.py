@@ -30,8 +30,9 @@ def available_memory():
 
 
 def per_grain_bytes(ranks=1, local_ranks=1, lammps=True):
-    """Bytes a grain costs the `local_ranks` of a `ranks`-rank job that share one machine
-    (lammps=False: a scene alone, as analysis holds it)."""
+    """Bytes a grain costs the `local_ranks` processes on one machine, each running LAMMPS
+    on a communicator of `ranks` ranks: 1 when each runs a packing of its own (lammps=False:
+    a scene alone, as analysis holds it)."""
     if not lammps:
         return SCENE_BYTES
     return local_ranks * (SCENE_BYTES + GATHERED_BYTES) + GRAIN_BYTES * local_ranks / ranks
@@ -46,7 +47,9 @@ def check_grain_memory(n_grains, ranks=1, local_ranks=1, lammps=True, available=
     per_grain = per_grain_bytes(ranks, local_ranks, lammps)
     needed = fixed + n_grains * per_grain
     if needed > available:
-        where = f"{local_ranks} of {ranks} ranks of LAMMPS on this machine" if lammps else "its scene alone"
+        share = "all" if ranks == 1 else f"1/{ranks}"
+        processes = f"{local_ranks} LAMMPS process" + ("es" if local_ranks > 1 else "")
+        where = f"{processes} on this machine, each with {share} of them" if lammps else "its scene alone"
         raise ParameterError(
             f"grains.n_grains = {n_grains}: needs {needed / 2**30:.3g} GiB ({where}), {available / 2**30:.3g} GiB "
             f"are free; at most {max(0, int((available - fixed) / per_grain))} grains"

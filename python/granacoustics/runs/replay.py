@@ -151,17 +151,15 @@ class Replay:
             drop_last_step(session)
         session.command("reset_timestep", 0, "time", 0.0)
         self.positions = session.gather("x", 3)[:, :2]
+        self.diameters = 2.0 * session.gather("radius", 1)[:, 0]  # as recorded, the grown grain's too
         self.source_grain = None  # the ID of the grain that grows (signal radius)
         if self.signal.kind == "radius" and self.signal.amplitude != 0.0:
-            radii = session.gather("radius", 1)[:, 0]
-            grain = centre_source_grain(self.positions, radii, self.entry["walls"])
+            grain = centre_source_grain(self.positions, 0.5 * self.diameters, self.entry["walls"])
             self.source_grain = grain + 1
-            diameter, mass = radii[grain] * 2, session.gather("rmass", 1)[grain, 0]
+            grown, mass = self.diameters[grain] * (1.0 + self.signal.amplitude), session.gather("rmass", 1)[grain, 0]
             # only the size changes: the grain keeps its mass
-            session.commands(
-                ("set", "atom", grain + 1, "diameter", diameter * (1.0 + self.signal.amplitude)),
-                ("set", "atom", grain + 1, "mass", mass),
-            )
+            session.commands(("set", "atom", grain + 1, "diameter", grown), ("set", "atom", grain + 1, "mass", mass))
+            self.diameters[grain] = grown
         # no thermo output: its pair virial would be computed at every count
         session.commands(
             ("thermo", 0),
@@ -197,13 +195,12 @@ class Replay:
         """(the recording on rank 0, None elsewhere; this rank's FrameWriter), with frame 0
         handed to them. Rank 0 writes the scalars in the background while LAMMPS runs the
         next block; every rank writes its share of the velocities at the same time."""
-        diameters = 2.0 * session.gather("radius", 1)[:, 0]
         recording = None
         if session.writer:
             recording = Recording(
                 self.out,
                 self.positions,
-                diameters,
+                self.diameters,
                 self.options.precision,
                 self.attributes(session),
                 frames=self.frames + 1,
