@@ -13,7 +13,8 @@ packings (another size); the verdicts of the baseline entry by entry, with the m
 whose change moves a differing entry towards the paper's value beyond two standard
 errors (the measured causes); the static states' sign gap at every amplitude; the
 sliding contacts beside the paper's statements of Sec. 4.5; the compute each packing
-took; and OUT_curves.png, each model's stress ratio and M_s against strain.
+took, the biaxial runs' pace and from it the cost of the paper's 128 x 128; and
+OUT_curves.png, each model's stress ratio and M_s against strain.
 """
 
 import argparse
@@ -32,9 +33,11 @@ from granacoustics.paper.ensemble import (
     verdicts,
 )
 from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
+from granacoustics.storage.catalog import Catalog
 from report import PAPER_TABLE2, PAPER_TABLE5
 
 SIGNS = ("p_a<0", "p_a>0")
+PAPER_GRAINS = 128 * 128
 # Sec. 4.5, the compression: about half the contacts near theta = 0 slide, a third to a half
 # at +-pi/4, about 14 % at +-pi/2
 PAPER_SLIDING = ("about 0.5", "1/3 to 1/2", "1/3 to 1/2", "about 0.14")
@@ -112,6 +115,29 @@ def cost_hours(directory):
     return float(np.median(hours))
 
 
+def biaxial_pace(directory, grains):
+    """(wall ns per grain-step of the packings' biaxial runs, both modes side by side, one
+    core each: the median over packings; the median steps of their compressions), or None
+    if no run timed its checkpoints."""
+    paces, steps = [], []
+    for seed in finished_seeds(directory).values():
+        timed = [Catalog(seed / mode).pace() for mode in MODES]
+        counted = sum(n for n, _ in timed)
+        if counted:
+            paces.append(1e9 * sum(t for _, t in timed) / (counted * grains))
+            steps.append(Catalog(seed / "compression").last["step"])
+    return (float(np.median(paces)), float(np.median(steps))) if paces else None
+
+
+def paper_size_cost(pace, grains):
+    """A biaxial run of the paper's 128 x 128 grains at `pace` = (ns per grain-step, steps
+    at `grains`): (its steps, the hours on one core). The timestep goes as the grain size,
+    1/sqrt(N) at a fixed box, so the steps to a strain go as sqrt(N)."""
+    ns, steps = pace
+    paper_steps = steps * np.sqrt(PAPER_GRAINS / grains)
+    return paper_steps, ns * 1e-9 * PAPER_GRAINS * paper_steps / 3600
+
+
 def curves_figure(models, names):
     """Each model's stress ratio and M_s against |eps_yy| in both modes: the mean over its
     packings and a band of one spread (the packings' standard deviation)."""
@@ -154,6 +180,7 @@ def main():
     if args.baseline not in models:
         parser.error(f"--baseline {args.baseline}: no {ENSEMBLE} in {args.runs / args.baseline}")
     names = [args.baseline] + [n for n in models if n != args.baseline]
+    paces = {n: biaxial_pace(args.runs / n, models[n]["grains"]) for n in names}
     lines = [
         "# The reproduction study, model by model",
         "",
@@ -170,6 +197,7 @@ def main():
                 "packings (seeds)",
                 "choices",
                 "hours per packing (both cores; a resumed stage from its resumption)",
+                "biaxial: ns per grain-step (one core each)",
             ],
             [
                 [
@@ -178,11 +206,25 @@ def main():
                     f"{models[n]['packings']} ({models[n]['seeds']})",
                     "; ".join(choices(args.runs / n)),
                     f"{cost_hours(args.runs / n):.2f}",
+                    f"{paces[n][0]:.1f}" if paces[n] else "not timed",
                 ]
                 for n in names
             ],
         ),
     ]
+    timed = [n for n in names if paces[n]]
+    if timed:
+        largest = max(timed, key=lambda n: models[n]["grains"])
+        steps, hours = paper_size_cost(paces[largest], models[largest]["grains"])
+        grains, (ns, compression_steps) = models[largest]["grains"], paces[largest]
+        lines += [
+            "",
+            f"The paper's size from the pace of {largest} ({grains} grains, {ns:.1f} ns per grain-step): a biaxial "
+            f"run of {PAPER_GRAINS} grains to the same strain takes about {steps:.3g} steps (its compression's "
+            f"{compression_steps:.3g} x sqrt({PAPER_GRAINS}/{grains}): the timestep goes as the grain size), "
+            f"**{hours:.0f} hours on one core** at that pace, each of its two modes; the states after it add what "
+            "they add here (the table's hours).",
+        ]
     tables = (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy"))
     columns = {name: {n: entries(models[n], name) for n in names} for name, _ in tables}
     changes = {

@@ -211,6 +211,11 @@ def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     checkpoint_steps = [e["step"] for e in catalog.entries]
     assert set(checkpoint_steps) <= set(series["step"])
     assert not list((directory / "checkpoints").glob("*.tmp"))
+    # the pace over both processes: every step to the last checkpoint timed once, the killed
+    # process's steps after its last checkpoint in none
+    steps, seconds = catalog.pace()
+    assert steps == catalog.last["step"] - series["step"][0] and seconds > 0
+    assert all(e["timing"]["steps"] > 0 and e["timing"]["seconds"] > 0 for e in catalog.entries)
 
 
 @pytest.fixture(scope="module")

@@ -30,6 +30,7 @@ from granacoustics.paper.ensemble import (
 )
 from granacoustics.paper.figures import PAPER_SUMMARY
 from granacoustics.paper.pipeline import Plan
+from granacoustics.storage.catalog import Catalog
 from test_paper import FAST, TINY
 
 PLAN = Plan(**{**TINY, "stiffness": 0.0})  # the second stiffness is not part of the tables
@@ -291,6 +292,13 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
     assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
+    # the paper's size from the largest model's pace: its packings' timed steps and seconds
+    packings = [
+        [e["timing"] for mode in ("compression", "extension") for e in Catalog(seed / mode).entries]
+        for seed in runs.glob("larger_128/seed_*")
+    ]
+    ns = [1e9 * sum(t["seconds"] for t in timed) / (128 * sum(t["steps"] for t in timed)) for timed in packings]
+    assert f"from the pace of larger_128 (128 grains, {np.median(ns):.1f} ns per grain-step)" in text
 
 
 def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):

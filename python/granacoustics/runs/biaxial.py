@@ -12,6 +12,7 @@ import json
 import math
 import os
 import re
+import time
 from pathlib import Path
 
 import numpy as np
@@ -342,6 +343,7 @@ class BiaxialTest:
             self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=self.sign * self.strain[1], show=self.writer
         )
         self.first_step, self.start_strain = session.lmp.get_thermo("step"), self.sign * self.strain[1]
+        self.timed_from = (time.perf_counter(), int(self.first_step))  # this process's pace, from its set-up
 
     def _start(self):
         """(restart file, whether a resume extends the run): the packing, or the last
@@ -453,6 +455,9 @@ class BiaxialTest:
 
     def _checkpoint(self, session, series, row):
         name = f"ckpt_{len(self.catalog.entries) + 1:05d}"
+        clock, step = time.perf_counter(), int(row["step"])
+        timing = {"steps": step - self.timed_from[1], "seconds": clock - self.timed_from[0]}
+        self.timed_from = (clock, step)
         path = self.checkpoints / f"{name}.restart"
         if series is not None:
             series.commit()  # the rows up to the checkpoint are on disk before it
@@ -468,7 +473,9 @@ class BiaxialTest:
                 "strain_yy": float(self.strain[1]),
                 "strain_xx": float(self.strain[0]),
                 "time": row["time"],
-                "step": int(row["step"]),
+                "step": step,
+                # the wall time of the steps since the last checkpoint (or set-up) of this process
+                "timing": timing,
                 "contacts": row["contacts"],
                 "sliding_contacts": row["sliding_contacts"],
                 "walls": {side: walls[side]["position"] for side in walls},
