@@ -18,6 +18,7 @@ from granacoustics.paper.ensemble import (
     aggregate,
     claimed,
     fabric_of,
+    finished_seeds,
     independent_difference,
     mean_and_error,
     paired_difference,
@@ -295,7 +296,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     # the paper's size from the largest model's pace: its packings' timed steps and seconds
     packings = [
         [e["timing"] for mode in ("compression", "extension") for e in Catalog(seed / mode).entries]
-        for seed in runs.glob("larger_128/seed_*")
+        for seed in finished_seeds(runs / "larger_128").values()
     ]
     ns = [1e9 * sum(t["seconds"] for t in timed) / (128 * sum(t["steps"] for t in timed)) for timed in packings]
     assert f"from the pace of larger_128 (128 grains, {np.median(ns):.1f} ns per grain-step)" in text

@@ -60,8 +60,11 @@ def test_an_unreadable_catalog_stops_a_resume_and_is_rebuilt_as_the_run_wrote_it
     with pytest.raises(ParameterError, match=r"not a readable catalog .*granacoustics catalog --run .* --rebuild"):
         resume(place, resume=True)
     entries, problem = rebuild_catalog(place / "run")
-    # read back from the checkpoints and the series: what the run measured while it ran
-    assert problem is None and entries == written == Catalog(place / "run").entries
+    # read back from the checkpoints and the series: what the run measured while it ran,
+    # but for the wall time its steps took, which neither holds
+    untimed = [{key: value for key, value in entry.items() if key != "timing"} for entry in written]
+    assert problem is None and entries == untimed == Catalog(place / "run").entries
+    assert all("timing" in entry for entry in written)
     assert (place / "run" / "catalog.json.old").read_text().startswith('{"checkpoints": [{"name"')
     assert all(intact for _, intact in check_catalog(place / "run"))
 
