@@ -1,8 +1,9 @@
 """What the biaxial scene's step costs with each neighbour skin, with rolling resistance,
-with its M_s count, and with slip activation.
+with its M_s count, with slip activation, and at fewer grains of the same packing.
 
     .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
-        [--rolling | --count | --activation TAU] [--steps 3000] [--strain-rate R] [--repeats 3]
+        [--rolling | --count | --activation TAU | --sizes F1,F2,...] [--steps 3000]
+        [--strain-rate R] [--repeats 3]
 
 DIR is a prepared packing (granacoustics prepare). Each variant sets the biaxial
 compression up from the packing as `granacoustics biaxial` does and runs --steps
@@ -23,6 +24,11 @@ beside it) and the list builds in the window.
   records, against a deck that has none.
 - --activation TAU: the paper's slip rule against slip activation (Eq. 13) with its time
   TAU in t_a, and the ratio of the two.
+- --sizes F1,F2,...: the packing cut to its lower left corner square holding about the
+  fraction F of its grains (the others deleted), so that each size has the same contacts
+  per grain: how the cost of a step grows with the grains a core holds, with the Pair
+  time per contact. The cut's free edges relax: keep --steps short (a few hundred), and
+  see the contacts per grain at the window's start and end.
 """
 
 import argparse
@@ -33,6 +39,7 @@ import statistics
 import tempfile
 from pathlib import Path
 
+from granacoustics.engine.contact import sliding_counts
 from granacoustics.engine.decks import deck_path
 from granacoustics.engine.profiling import lammps_timing, timing_breakdown
 from granacoustics.engine.session import Session
@@ -44,9 +51,10 @@ from granacoustics.runs.biaxial import NEIGHBOR_SKIN, setup_variables
 WITHOUT_COUNT = (("thermo_style", "custom", "step"), ("unfix", "sliding"))
 
 
-def one_window(packing, scene, skin, steps, log, commands=()):
-    """(LAMMPS timing totals, list builds) of `steps` steps of the compression set up with
-    `skin` (mean grain diameters)."""
+def one_window(packing, scene, skin, steps, log, commands=(), contacts=False):
+    """(LAMMPS timing totals, list builds, grains, and with `contacts` the grain contacts at
+    the start and at the end (M_s's count, as the scene's records take it), else None) of
+    `steps` steps of the compression set up with `skin` (mean grain diameters)."""
     summary = json.loads((packing / "packing.json").read_text())
     variables = setup_variables(scene, packing / "packing.restart", summary["walls"], "compression")
     variables["skin"] = skin * float(scene.diameters.mean())
@@ -55,8 +63,26 @@ def one_window(packing, scene, skin, steps, log, commands=()):
             session.include(deck_path("biaxial_setup.lmp"), **variables)
             session.commands(*commands)
             session.run(0)
+            grains = session.lmp.get_natoms()
+            counted = [sliding_counts(session, "sliding")["contacts"]] if contacts else None
             session.run(steps, pre=False)
-    return timing_breakdown(log), list_builds(log)
+            if contacts:
+                counted.append(sliding_counts(session, "sliding")["contacts"])
+    return timing_breakdown(log), list_builds(log), grains, counted
+
+
+def corner_commands(walls, fraction):
+    """LAMMPS commands that delete the grains outside the lower left corner square of the
+    walls' box whose area is `fraction` of the box's (atom IDs kept: the springs are keyed by them)."""
+    side = math.sqrt(fraction)
+    x = walls["left"] + side * (walls["right"] - walls["left"])
+    y = walls["bottom"] + side * (walls["top"] - walls["bottom"])
+    return (
+        ("region", "corner", "block", walls["left"], x, walls["bottom"], y, -0.5, 0.5, "units", "box"),
+        ("group", "corner", "region", "corner"),
+        ("group", "outside", "subtract", "all", "corner"),
+        ("delete_atoms", "group", "outside", "compress", "no"),
+    )
 
 
 def list_builds(log):
@@ -73,6 +99,7 @@ def main():
     kind.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
     kind.add_argument("--count", action="store_true", help="with and without the M_s count, not the skins")
     kind.add_argument("--activation", type=float, metavar="TAU", help="the paper's slip rule and Eq. 13 at TAU t_a")
+    kind.add_argument("--sizes", metavar="F1,F2,...", help="fractions in (0, 1] of the grains, comma-separated")
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--strain-rate", type=float, default=None, help="per t* (default the scene's)")
     parser.add_argument("--repeats", type=int, default=3)
@@ -87,6 +114,14 @@ def main():
         raise SystemExit("--steps and --repeats must be >= 1")
     if args.activation is not None and not 0.0 < args.activation < math.inf:
         raise SystemExit(f"--activation must be a time > 0 in t_a, got {args.activation}")
+    fractions = None
+    if args.sizes is not None:
+        try:
+            fractions = [float(f) for f in args.sizes.split(",")]
+        except ValueError:
+            raise SystemExit(f"--sizes must be fractions separated by commas, got {args.sizes!r}") from None
+        if not all(0.0 < f <= 1.0 for f in fractions):
+            raise SystemExit(f"--sizes must be fractions in (0, 1], got {args.sizes}")
     if not (args.packing / "packing.restart").is_file():
         raise SystemExit(f"--packing {args.packing}: no packing.restart (granacoustics prepare makes one)")
     overrides = {} if args.strain_rate is None else {"biaxial": {"strain_rate": args.strain_rate}}
@@ -112,17 +147,28 @@ def main():
             name: (load_scene(args.packing / "scene.toml", overrides={**overrides, "contact": rule}), NEIGHBOR_SKIN, ())
             for name, rule in rules.items()
         }
+    elif fractions is not None:
+        walls = json.loads((args.packing / "packing.json").read_text())["walls"]
+        variants = {
+            f"fraction {f:g}": (scene, NEIGHBOR_SKIN, corner_commands(walls, f) if f < 1 else ()) for f in fractions
+        }
     else:
         variants = {f"skin {skin:g} d": (scene, skin, ()) for skin in skins}
     times = {name: [] for name in variants}
-    builds = {}
+    builds, grains, contacts = {}, {}, {}
     with tempfile.TemporaryDirectory() as scratch:
         for _ in range(args.repeats):
             for name, (variant, skin, commands) in variants.items():
                 log = Path(scratch) / "log"
-                totals, builds[name] = one_window(args.packing, variant, skin, args.steps, log, commands)
-                per_atom_step = 1e9 / (totals["steps"] * scene.grains.n_grains)
+                totals, builds[name], grains[name], counted = one_window(
+                    args.packing, variant, skin, args.steps, log, commands, contacts=fractions is not None
+                )
+                per_atom_step = 1e9 / (totals["steps"] * grains[name])
                 times[name].append({k: totals[k] * per_atom_step for k in ("Loop", "Pair", "Modify")})
+                if counted:
+                    contacts[name] = counted
+                    # per contact: the pair's work goes as the contacts, which the cut's edges may lose
+                    times[name][-1]["per contact"] = times[name][-1]["Pair"] * grains[name] / (sum(counted) / 2)
 
     # a square packing's height, in diameters about the square root of its grains
     height = scene.diameters.mean() * scene.grains.n_grains**0.5
@@ -134,7 +180,15 @@ def main():
             f"  {name}: {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
             f"Modify {median['Modify']:.1f}), {builds[name]} list builds in the window"
         )
-        if not (args.rolling or args.count or args.activation is not None):
+        if fractions is not None:
+            start, end = (c / grains[name] for c in contacts[name])
+            per_contact = statistics.median(t["per contact"] for t in times[name])
+            line = (
+                f"  {grains[name]} grains ({name}): {median['Loop']:.1f} ns per atom-step (Pair {median['Pair']:.1f}, "
+                f"Modify {median['Modify']:.1f}), Pair {per_contact:.1f} ns per contact-step, contacts per grain "
+                f"{start:.2f} -> {end:.2f}"
+            )
+        elif not (args.rolling or args.count or args.activation is not None):
             line += f", about {0.01 * height / (0.5 * skin * scene.diameters.mean()):.0f} in a run to 1 % strain"
         print(line)
     if args.rolling:

@@ -36,6 +36,9 @@ def packing(compression_run):
         (("--strain-rate", "nan"), "--strain-rate: biaxial.strain_rate = nan: must be in (0, 0.01]"),
         (("--activation", "0"), "--activation must be a time > 0 in t_a, got 0.0"),
         (("--activation", "inf"), "--activation must be a time > 0 in t_a, got inf"),
+        (("--sizes", "0,1"), "--sizes must be fractions in (0, 1], got 0,1"),
+        (("--sizes", "1.5"), "--sizes must be fractions in (0, 1], got 1.5"),
+        (("--sizes", "half"), "--sizes must be fractions separated by commas, got 'half'"),
     ],
 )
 def test_a_bad_option_is_one_line_naming_it(packing, options, message):
@@ -52,8 +55,8 @@ def test_a_missing_packing_is_one_line(tmp_path):
 
 @pytest.mark.parametrize(
     "variant",
-    [("--skins", "0.05,1"), ("--rolling",), ("--count",), ("--activation", "10")],
-    ids=["skins", "rolling", "count", "activation"],
+    [("--skins", "0.05,1"), ("--rolling",), ("--count",), ("--activation", "10"), ("--sizes", "0.25,1")],
+    ids=["skins", "rolling", "count", "activation", "sizes"],
 )
 def test_a_window_runs_and_reports_each_variant(packing, variant):
     run = step_cost("--packing", packing, "--steps", 1, "--repeats", 1, *variant)
@@ -68,6 +71,11 @@ def test_a_window_runs_and_reports_each_variant(packing, variant):
             "  slip activation, tau = 10 t_a: "
         )
         assert lines[3].startswith("  slip activation / the paper's rule: ")
+    elif variant[0] == "--sizes":
+        # the corner holds about a quarter of the grains, the whole packing all of them
+        corner, whole = (int(line.split()[0]) for line in lines[1:3])
+        assert 15 <= corner <= 35 and whole == 100
+        assert "(fraction 0.25): " in lines[1] and "(fraction 1): " in lines[2] and "per contact-step" in lines[2]
     elif variant[0] == "--count":
         assert lines[1].startswith("  with the M_s count: ") and lines[2].startswith("  without: ")
         assert lines[3].startswith("  with / without the M_s count: ")
