@@ -123,7 +123,7 @@ def test_a_run_beyond_memory_is_refused_with_the_largest_that_fits(places):
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
     assert f"grains.n_grains = {grains}: needs" in done.stderr
-    assert "(1 LAMMPS process on this machine, each with all of them)" in done.stderr
+    assert "(1 LAMMPS process on this machine, with all of them)" in done.stderr
     assert not (here / "big").exists()
 
 

@@ -49,7 +49,8 @@ def check_grain_memory(n_grains, ranks=1, local_ranks=1, lammps=True, available=
     if needed > available:
         share = "all" if ranks == 1 else f"1/{ranks}"
         processes = f"{local_ranks} LAMMPS process" + ("es" if local_ranks > 1 else "")
-        where = f"{processes} on this machine, each with {share} of them" if lammps else "its scene alone"
+        each = "each " if local_ranks > 1 else ""
+        where = f"{processes} on this machine, {each}with {share} of them" if lammps else "its scene alone"
         raise ParameterError(
             f"grains.n_grains = {n_grains}: needs {needed / 2**30:.3g} GiB ({where}), {available / 2**30:.3g} GiB "
             f"are free; at most {max(0, int((available - fixed) / per_grain))} grains"

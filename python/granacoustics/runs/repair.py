@@ -31,9 +31,8 @@ def check_catalog(run):
 def rebuild_catalog(run):
     """Rebuild RUN/catalog.json from RUN/checkpoints/ and RUN/series.h5 (all but the wall
     time of the steps, which neither holds); a catalog already there is kept beside it
-    (catalog.json.old, numbered if that exists). Returns (entries,
-    problem): the rebuilt entries and why the rebuild stopped before the last file (None
-    if it did not)."""
+    (catalog.json.old, numbered if that exists). Returns (entries, problem): the rebuilt
+    entries and why the rebuild stopped before the last file (None if it did not)."""
     run = Path(run)
     variables = run_variables(run)
     if not (run / SERIES).is_file():
