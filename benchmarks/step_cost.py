@@ -47,6 +47,7 @@ from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import NEIGHBOR_SKIN, setup_variables
 
+MIN_CORNER_GRAINS = 16  # a corner of about 4 x 4 grains, the least that is still a packing
 # the M_s count taken out of the set-up: nothing refers to it then
 WITHOUT_COUNT = (("thermo_style", "custom", "step"), ("unfix", "sliding"))
 
@@ -129,6 +130,12 @@ def main():
         scene = load_scene(args.packing / "scene.toml", overrides=overrides)
     except ParameterError as error:
         raise SystemExit(f"--strain-rate: {error}") from None
+
+    if fractions is not None and min(fractions) * scene.grains.n_grains < MIN_CORNER_GRAINS:
+        raise SystemExit(
+            f"--sizes must leave at least {MIN_CORNER_GRAINS} of the packing's {scene.grains.n_grains} grains "
+            f"(fractions >= {MIN_CORNER_GRAINS / scene.grains.n_grains:g}), got {args.sizes}"
+        )
 
     rolling_on = dataclasses.replace(scene, rolling=dataclasses.replace(scene.rolling, enabled=True))
     if args.rolling:

@@ -39,6 +39,10 @@ def packing(compression_run):
         (("--sizes", "0,1"), "--sizes must be fractions in (0, 1], got 0,1"),
         (("--sizes", "1.5"), "--sizes must be fractions in (0, 1], got 1.5"),
         (("--sizes", "half"), "--sizes must be fractions separated by commas, got 'half'"),
+        (
+            ("--sizes", "0.1,1"),
+            "--sizes must leave at least 16 of the packing's 100 grains (fractions >= 0.16), got 0.1,1",
+        ),
     ],
 )
 def test_a_bad_option_is_one_line_naming_it(packing, options, message):
