@@ -116,7 +116,7 @@ def cost_hours(directory):
 
 
 def biaxial_pace(directory, grains):
-    """(wall ns per grain-step of the packings' biaxial runs, both modes side by side, one
+    """(CPU ns per grain-step of the packings' biaxial runs, both modes side by side, one
     core each: the median over packings; the median steps of their compressions), or None
     if no run timed its checkpoints."""
     paces, steps = [], []
@@ -197,7 +197,7 @@ def main():
                 "packings (seeds)",
                 "choices",
                 "hours per packing (both cores; a resumed stage from its resumption)",
-                "biaxial: ns per grain-step (one core each)",
+                "biaxial: CPU ns per grain-step",
             ],
             [
                 [

@@ -215,7 +215,7 @@ def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     # process's steps after its last checkpoint in none
     steps, seconds = catalog.pace()
     assert steps == catalog.last["step"] - series["step"][0] and seconds > 0
-    assert all(e["timing"]["steps"] > 0 and e["timing"]["seconds"] > 0 for e in catalog.entries)
+    assert all(e["timing"]["steps"] > 0 and e["timing"]["cpu_seconds"] > 0 for e in catalog.entries)
 
 
 @pytest.fixture(scope="module")

@@ -298,7 +298,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
         [e["timing"] for mode in ("compression", "extension") for e in Catalog(seed / mode).entries]
         for seed in finished_seeds(runs / "larger_128").values()
     ]
-    ns = [1e9 * sum(t["seconds"] for t in timed) / (128 * sum(t["steps"] for t in timed)) for timed in packings]
+    ns = [1e9 * sum(t["cpu_seconds"] for t in timed) / (128 * sum(t["steps"] for t in timed)) for timed in packings]
     assert f"from the pace of larger_128 (128 grains, {np.median(ns):.1f} ns per grain-step)" in text
 
 

@@ -61,7 +61,7 @@ def test_an_unreadable_catalog_stops_a_resume_and_is_rebuilt_as_the_run_wrote_it
         resume(place, resume=True)
     entries, problem = rebuild_catalog(place / "run")
     # read back from the checkpoints and the series: what the run measured while it ran,
-    # but for the wall time its steps took, which neither holds
+    # but for the CPU time its steps took, which neither holds
     untimed = [{key: value for key, value in entry.items() if key != "timing"} for entry in written]
     assert problem is None and entries == untimed == Catalog(place / "run").entries
     assert all("timing" in entry for entry in written)

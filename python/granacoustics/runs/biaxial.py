@@ -343,7 +343,8 @@ class BiaxialTest:
             self.max_strain, "strain", f"biaxial {self.mode}", quiet, start=self.sign * self.strain[1], show=self.writer
         )
         self.first_step, self.start_strain = session.lmp.get_thermo("step"), self.sign * self.strain[1]
-        self.timed_from = (time.perf_counter(), int(self.first_step))  # this process's pace, from its set-up
+        # this process's pace from its set-up, in its CPU time: a process stopped meanwhile costs none
+        self.timed_from = (time.process_time(), int(self.first_step))
 
     def _start(self):
         """(restart file, whether a resume extends the run): the packing, or the last
@@ -455,8 +456,8 @@ class BiaxialTest:
 
     def _checkpoint(self, session, series, row):
         name = f"ckpt_{len(self.catalog.entries) + 1:05d}"
-        clock, step = time.perf_counter(), int(row["step"])
-        timing = {"steps": step - self.timed_from[1], "seconds": clock - self.timed_from[0]}
+        clock, step = time.process_time(), int(row["step"])
+        timing = {"steps": step - self.timed_from[1], "cpu_seconds": clock - self.timed_from[0]}
         self.timed_from = (clock, step)
         path = self.checkpoints / f"{name}.restart"
         if series is not None:
@@ -474,7 +475,7 @@ class BiaxialTest:
                 "strain_xx": float(self.strain[0]),
                 "time": row["time"],
                 "step": step,
-                # the wall time of the steps since the last checkpoint (or set-up) of this process
+                # the CPU time of the steps since the last checkpoint (or set-up) of this process
                 "timing": timing,
                 "contacts": row["contacts"],
                 "sliding_contacts": row["sliding_contacts"],

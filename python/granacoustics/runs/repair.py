@@ -29,7 +29,7 @@ def check_catalog(run):
 
 
 def rebuild_catalog(run):
-    """Rebuild RUN/catalog.json from RUN/checkpoints/ and RUN/series.h5 (all but the wall
+    """Rebuild RUN/catalog.json from RUN/checkpoints/ and RUN/series.h5 (all but the CPU
     time of the steps, which neither holds); a catalog already there is kept beside it
     (catalog.json.old, numbered if that exists). Returns (entries, problem): the rebuilt
     entries and why the rebuild stopped before the last file (None if it did not)."""

@@ -156,11 +156,12 @@ class Catalog:
         return self.entries[-1] if self.entries else None
 
     def pace(self):
-        """(steps, wall seconds) of the checkpoints that timed themselves (runs.biaxial: the
-        steps since the previous checkpoint or set-up of the same process), over any number
-        of resumptions; (0, 0.0) for a catalog from before it."""
-        timed = [entry["timing"] for entry in self.entries if "timing" in entry]
-        return sum(t["steps"] for t in timed), float(sum(t["seconds"] for t in timed))
+        """(steps, CPU seconds) of the checkpoints that timed themselves (runs.biaxial: the
+        steps since the previous checkpoint or set-up of the same process, and the process's
+        CPU time they took), over any number of resumptions; (0, 0.0) for a catalog from
+        before it."""
+        timed = [entry["timing"] for entry in self.entries if "cpu_seconds" in entry.get("timing", {})]
+        return sum(t["steps"] for t in timed), float(sum(t["cpu_seconds"] for t in timed))
 
     def find(self, name):
         """The entry of the given name (by strain: runs.states.quiet_checkpoint)."""
