@@ -302,6 +302,46 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     assert f"from the pace of larger_128 (128 grains, {np.median(ns):.1f} ns per grain-step)" in text
 
 
+def test_the_non_sliding_variant_makes_its_packing_with_friction_2_and_keeps_the_tables_sums(ensemble, tmp_path):
+    out, result = ensemble
+    model = tmp_path / "model"
+    shutil.copytree(out, model)
+    page = tmp_path / "non_sliding.md"
+    script = Path(__file__).parent.parent / "analysis" / "non_sliding_variant.py"
+    command = [sys.executable, script, "--model", model, "--out", page]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    for seed in finished_seeds(model).values():
+        for mode in ("compression", "extension"):
+            states = {e["name"]: e for e in Catalog(seed / mode, "states.json").entries}
+            slowest, static = states[f"gamma_{min(PLAN.gammas):g}_mu2"], states[f"stop_{max(PLAN.stop_times):g}_mu2"]
+            assert slowest["variables"]["mu"] == static["variables"]["mu"] == 2.0
+            assert static["source"] == slowest["name"] and static["variables"]["top_velocity"] == 0.0
+    cells = {}
+    for line in page.read_text().splitlines():
+        if line.startswith(("| loss_of_contacts", "| sliding_contacts")):
+            entry, _, pipeline, prepared, _ = (c.strip() for c in line.strip("|").split("|"))
+            cells[entry] = [float(cell.split()[0]) for cell in (pipeline, prepared)]
+    # the pipeline's column is the ensemble's Table 2; either way the two rows add up to
+    # (static - c0) / c0, which the non-sliding packing does not enter
+    for mode in ("compression", "extension"):
+        for s, sign in enumerate(("p_a<0", "p_a>0")):
+            loss, sliding = cells[f"loss_of_contacts, {mode} {sign}"], cells[f"sliding_contacts, {mode} {sign}"]
+            table = result["table2"][mode]
+            assert loss[0] == pytest.approx(table["loss_of_contacts"]["mean"][s], abs=6e-4)
+            assert sliding[0] == pytest.approx(table["sliding_contacts"]["mean"][s], abs=6e-4)
+            assert loss[1] + sliding[1] == pytest.approx(loss[0] + sliding[0], abs=1.2e-3)
+    # made again, it keeps what is there: the same states, the recordings untouched
+    made = {p: p.stat().st_mtime_ns for p in model.glob("seed_*/sweeps/*/non_sliding_prepared/*.h5")}
+    states = [Catalog(seed / "compression", "states.json").entries for seed in finished_seeds(model).values()]
+    text = page.read_text()
+    again = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr
+    assert len(made) == 3 * 2 * len(states) and {p: p.stat().st_mtime_ns for p in made} == made
+    assert [Catalog(seed / "compression", "states.json").entries for seed in finished_seeds(model).values()] == states
+    assert page.read_text() == text
+
+
 def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
     out, result = ensemble
     for mode in ("compression", "extension"):
