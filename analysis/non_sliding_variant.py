@@ -11,8 +11,9 @@ the deformed checkpoint on: the slowest state (gamma, the added strain) and the 
 `gamma_G_mu2` and `stop_T_mu2` in each run's states, and pulsed at +-table_amplitude
 (sweeps/MODE/non_sliding_prepared/ of each packing). Resumable: states and recordings
 already made are kept. Written to OUT: Table 2's loss-of-contacts and sliding-contact rows
-with either non-sliding packing (mean +- standard error over the packings, the paper's
-value) and the difference packing by packing; the static packing and c0 are the pipeline's.
+and Table 5's non-sliding row with either non-sliding packing (mean +- standard error over
+the packings, the paper's value) and the difference packing by packing; the static packing
+and c0 are the pipeline's.
 """
 
 import argparse
@@ -21,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from granacoustics.measure.speeds import anisotropy
 from granacoustics.paper.ensemble import finished_seeds, mean_and_error, mean_error_text, parse_seeds, verdicts
 from granacoustics.paper.figures import MEASUREMENTS, PLAN, amplitude_key
 from granacoustics.paper.pipeline import MODES, Plan, deformed_checkpoint, markdown_table, sweep_speeds
@@ -28,10 +30,11 @@ from granacoustics.runs.options import ReplayOptions, StateOptions
 from granacoustics.runs.states import make_state
 from granacoustics.runs.sweep import sweep
 from granacoustics.storage.catalog import STATES, Catalog
-from report import PAPER_TABLE2
+from report import PAPER_TABLE2, PAPER_TABLE5
 
 FRICTION = 2.0  # the paper's non-sliding friction ratio
-ROWS = ("loss_of_contacts", "sliding_contacts")
+TABLE2_ROWS = ("loss_of_contacts", "sliding_contacts")
+SIGNS = ("p_a<0", "p_a>0")
 
 
 def load_seed_plan(seed):
@@ -67,21 +70,38 @@ def prepared_non_sliding(seed, plan):
     return speeds
 
 
-def rows_of_packing(measured, prepared, amplitude):
-    """(2 rows, 2 modes, 2 signs, 2 ways) of one packing: Table 2's loss of contacts and
-    sliding contacts with the pipeline's non-sliding packing (way 0) and the prepared one (1).
-    measured: the packing's measurements.json; prepared: prepared_non_sliding's speeds."""
+def entries():
+    """(label, the paper's value) of each entry the non-sliding packing enters: Table 2's
+    loss of contacts and sliding contacts (each mode and sign), Table 5's non-sliding row."""
+    table2 = [
+        (f"{row}, {mode} {sign}", PAPER_TABLE2[row][2 * m + s])
+        for row in TABLE2_ROWS
+        for m, mode in enumerate(MODES)
+        for s, sign in enumerate(SIGNS)
+    ]
+    return table2 + [(f"Table 5 non_sliding {sign}", PAPER_TABLE5["non_sliding"][s]) for s, sign in enumerate(SIGNS)]
+
+
+def packing_entries(measured, prepared, amplitude):
+    """(entries, 2) of one packing: each of entries() with the pipeline's non-sliding
+    packing (column 0) and the prepared one (column 1). measured: the packing's
+    measurements.json; prepared: prepared_non_sliding's speeds."""
 
     def speed(mode, experiment, sign):
         return measured[mode][experiment][amplitude_key(sign * amplitude)][0]
 
-    values = np.empty((2, 2, 2, 2))
-    for m, mode in enumerate(MODES):
-        for s, sign in enumerate((-1, 1)):
-            c0, static = speed("compression", "undeformed", sign), speed(mode, "static", sign)
-            for way, non_sliding in enumerate((speed(mode, "non_sliding", sign), prepared[mode][sign * amplitude])):
-                values[:, m, s, way] = ((non_sliding - c0) / c0, (static - non_sliding) / c0)
-    return values
+    signs = np.array([-1, 1])
+    c0 = np.array([speed("compression", "undeformed", s) for s in signs])
+    # (mode, sign, way): the non-sliding speeds either way, and the static ones
+    non_sliding = np.array(
+        [[[speed(mode, "non_sliding", s), prepared[mode][s * amplitude]] for s in signs] for mode in MODES]
+    )
+    static = np.array([[speed(mode, "static", s) for s in signs] for mode in MODES])[..., None]
+    losses = (non_sliding - c0[None, :, None]) / c0[None, :, None]
+    sliding = (static - non_sliding) / c0[None, :, None]
+    # c1 along the first principal stress: the extension's horizontal speed (Table 5)
+    table5 = anisotropy(non_sliding[1], non_sliding[0])
+    return np.concatenate([losses.reshape(-1, 2), sliding.reshape(-1, 2), table5])
 
 
 def main():
@@ -100,23 +120,18 @@ def main():
     for directory in seeds.values():
         plan = load_seed_plan(directory)
         measured = json.loads((directory / MEASUREMENTS).read_text())
-        values.append(rows_of_packing(measured, prepared_non_sliding(directory, plan), plan.table_amplitude))
-    values = np.array(values)  # (packings, row, mode, sign, way)
+        values.append(packing_entries(measured, prepared_non_sliding(directory, plan), plan.table_amplitude))
+    values = np.array(values)  # (packings, entries, 2)
     mean, error = mean_and_error(values)
     change_mean, change_error = mean_and_error(values[..., 1] - values[..., 0])
     rows = []
-    for r, row in enumerate(ROWS):
-        for m, mode in enumerate(MODES):
-            for s, sign in enumerate(("p_a<0", "p_a>0")):
-                paper = PAPER_TABLE2[row][2 * m + s]
-                cells = [
-                    f"{mean_error_text(mean[r, m, s, w], error[r, m, s, w])} "
-                    f"({verdicts(mean[r, m, s, w], error[r, m, s, w], paper).item()})"
-                    for w in range(2)
-                ]
-                change = mean_error_text(change_mean[r, m, s], change_error[r, m, s])
-                moves = " (moves)" if abs(change_mean[r, m, s]) > 2 * change_error[r, m, s] else ""
-                rows.append([f"{row}, {mode} {sign}", f"{paper:+.3f}", *cells, change + moves])
+    for k, (label, paper) in enumerate(entries()):
+        cells = [
+            f"{mean_error_text(mean[k, w], error[k, w])} ({verdicts(mean[k, w], error[k, w], paper).item()})"
+            for w in range(2)
+        ]
+        moves = " (moves)" if abs(change_mean[k]) > 2 * change_error[k] else ""
+        rows.append([label, f"{paper:+.3f}", *cells, mean_error_text(change_mean[k], change_error[k]) + moves])
     lines = [
         "# The non-sliding packing made with friction 2 from the deformed checkpoint on",
         "",

@@ -319,7 +319,7 @@ def test_the_non_sliding_variant_makes_its_packing_with_friction_2_and_keeps_the
             assert static["source"] == slowest["name"] and static["variables"]["top_velocity"] == 0.0
     cells = {}
     for line in page.read_text().splitlines():
-        if line.startswith(("| loss_of_contacts", "| sliding_contacts")):
+        if line.startswith(("| loss_of_contacts", "| sliding_contacts", "| Table 5 non_sliding")):
             entry, _, pipeline, prepared, _ = (c.strip() for c in line.strip("|").split("|"))
             cells[entry] = [float(cell.split()[0]) for cell in (pipeline, prepared)]
     # the pipeline's column is the ensemble's Table 2; either way the two rows add up to
@@ -331,6 +331,9 @@ def test_the_non_sliding_variant_makes_its_packing_with_friction_2_and_keeps_the
             assert loss[0] == pytest.approx(table["loss_of_contacts"]["mean"][s], abs=6e-4)
             assert sliding[0] == pytest.approx(table["sliding_contacts"]["mean"][s], abs=6e-4)
             assert loss[1] + sliding[1] == pytest.approx(loss[0] + sliding[0], abs=1.2e-3)
+    for s, sign in enumerate(("p_a<0", "p_a>0")):
+        anisotropy = result["table5"]["non_sliding"]["mean"][s]
+        assert cells[f"Table 5 non_sliding {sign}"][0] == pytest.approx(anisotropy, abs=6e-4)
     # made again, it keeps what is there: the same states, the recordings untouched
     made = {p: p.stat().st_mtime_ns for p in model.glob("seed_*/sweeps/*/non_sliding_prepared/*.h5")}
     states = [Catalog(seed / "compression", "states.json").entries for seed in finished_seeds(model).values()]
