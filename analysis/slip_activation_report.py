@@ -11,7 +11,7 @@ spread over the packings, one per tau), sound.png (the static state's sign gap a
 smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's speed
 against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
 stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
-standard errors).
+standard errors), with tau also in units of the imposed strain rate's time (tau eps').
 """
 
 import argparse
@@ -25,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text  # noqa: E402
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
@@ -118,15 +119,18 @@ def main():
     fig.savefig(args.out / "sound.png", dpi=120)
     plt.close(fig)
 
+    # tau in units of the imposed strain rate's time 1/eps', the other scale of Sec. 5.2
+    scene = load_scene(next(args.tau0.glob("seed_*/scene.toml")))
+    per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
     for i, (tau, ensemble) in enumerate(ensembles.items()):
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
         present = np.abs(gaps[i]) > 2 * gap_errors[i]
         rows.append(
-            [f"{tau:g}", ensemble["packings"], f"{departure:.2f}"]
+            [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
             + [mean_error_text(g, e, digits=4) for g, e in zip(gaps[i], gap_errors[i])]
             + ["kept" if departure <= 1.0 else "departs", "present" if present.any() else "gone"]
         )
-    header = ["tau (t_a)", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
+    header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
     header += [f"sign gap ±{a:g}" for a in smallest] + ["stress curve", "sign gap"]
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
+from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
     FABRIC,
@@ -374,6 +375,9 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     rows = [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 0 ")]
     rows += [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 10 ")]
     assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
+    # tau eps': tau = 10 t_a times the fixture's strain rate
+    scene = load_scene(next(out.glob("seed_*/scene.toml")))
+    assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")
     assert not any(line.startswith("| 100 ") for line in (tmp_path / "page" / "numbers.md").read_text().splitlines())
 
 
