@@ -131,7 +131,7 @@ def main():
             for w in range(2)
         ]
         moves = " (moves)" if abs(change_mean[k]) > 2 * change_error[k] else ""
-        rows.append([label, f"{paper:+.3f}", *cells, mean_error_text(change_mean[k], change_error[k]) + moves])
+        rows.append([label, f"{paper:+.3f}", *cells, mean_error_text(change_mean[k], change_error[k], digits=4) + moves])
     lines = [
         "# The non-sliding packing made with friction 2 from the deformed checkpoint on",
         "",
