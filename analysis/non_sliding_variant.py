@@ -130,8 +130,9 @@ def main():
             f"{mean_error_text(mean[k, w], error[k, w])} ({verdicts(mean[k, w], error[k, w], paper).item()})"
             for w in range(2)
         ]
+        change = mean_error_text(change_mean[k], change_error[k], digits=4)
         moves = " (moves)" if abs(change_mean[k]) > 2 * change_error[k] else ""
-        rows.append([label, f"{paper:+.3f}", *cells, mean_error_text(change_mean[k], change_error[k], digits=4) + moves])
+        rows.append([label, f"{paper:+.3f}", *cells, change + moves])
     lines = [
         "# The non-sliding packing made with friction 2 from the deformed checkpoint on",
         "",
