@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from granacoustics.errors import ParameterError
 from granacoustics.measure.speeds import anisotropy
 from granacoustics.paper.ensemble import finished_seeds, mean_and_error, mean_error_text, parse_seeds, verdicts
 from granacoustics.paper.figures import MEASUREMENTS, PLAN, amplitude_key
@@ -112,7 +113,10 @@ def main():
     args = parser.parse_args()
     seeds = finished_seeds(args.model)
     if args.seeds is not None:
-        wanted = parse_seeds(args.seeds)
+        try:
+            wanted = parse_seeds(args.seeds)
+        except ParameterError as error:
+            parser.error(f"--seeds: {error}")
         seeds = {s: d for s, d in seeds.items() if s in wanted}
     if len(seeds) < 2:
         parser.error(f"--model {args.model}: {len(seeds)} finished packings of those asked for; at least 2")

@@ -346,6 +346,18 @@ def test_the_non_sliding_variant_makes_its_packing_with_friction_2_and_keeps_the
     assert page.read_text() == text
 
 
+@pytest.mark.parametrize(
+    "options, message",
+    [(("--seeds", "4-1"), "--seeds: seeds"), (("--seeds", "7"), "0 finished packings of those asked for")],
+)
+def test_the_non_sliding_variant_refuses_bad_seeds_in_one_line(ensemble, tmp_path, options, message):
+    script = Path(__file__).parent.parent / "analysis" / "non_sliding_variant.py"
+    command = [sys.executable, script, "--model", ensemble[0], "--out", tmp_path / "page.md", *options]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert not (tmp_path / "page.md").exists()
+
+
 def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
     out, result = ensemble
     for mode in ("compression", "extension"):
