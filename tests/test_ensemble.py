@@ -195,10 +195,20 @@ def test_the_status_says_where_each_packing_is(ensemble, tmp_path):
         (4, "not started"),
     ]
     assert status[1][2][:3] == ["prepare", "deform", "states"]
+    # stopped while deforming: how far each biaxial run got
+    deforming = seed_directory(tmp_path, 5)
+    shutil.copytree(stopped, deforming)
+    (deforming / "timings.json").write_text(json.dumps({"prepare": 1.0}))
+    reached = {mode: abs(Catalog(deforming / mode).last["strain_yy"]) for mode in ("compression", "extension")}
     script = [sys.executable, "-m", "granacoustics.cli", "paper", "--out", tmp_path, "--status"]
-    done = subprocess.run([*script, "--seeds", "1-2"], capture_output=True, text=True, timeout=120)
+    done = subprocess.run([*script, "--seeds", "1-2,5"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and done.stdout.splitlines()[0] == "seed 1: finished"
     assert done.stdout.splitlines()[1].startswith("seed 2: stopped (stages done: prepare, deform")
+    assert "strain" not in done.stdout.splitlines()[1]
+    assert done.stdout.splitlines()[2] == (
+        f"seed 5: stopped (stages done: prepare); compression at strain {reached['compression']:.3g}; "
+        f"extension at strain {reached['extension']:.3g}"
+    )
     assert "--status: give the --seeds" in subprocess.run(script, capture_output=True, text=True, timeout=120).stderr
 
 

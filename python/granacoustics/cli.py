@@ -225,14 +225,16 @@ def _paper(args):
             "share of the packings"
         )
     if args.status:
-        from .paper.ensemble import parse_seeds, seed_status
+        from .paper.ensemble import deform_progress, parse_seeds, seed_directory, seed_status
 
         if args.seeds is None:
             raise ParameterError("--status: give the --seeds to report on")
         for seed, state, done in seed_status(args.out, parse_seeds(args.seeds)):
             stages = f" (stages done: {', '.join(done)})" if done and state != "finished" else ""
+            reached = deform_progress(seed_directory(args.out, seed)) if "deform" not in done else {}
+            deforming = "".join(f"; {mode} at strain {strain:.3g}" for mode, strain in reached.items())
             if _first_rank():
-                print(f"seed {seed}: {state}{stages}")
+                print(f"seed {seed}: {state}{stages}{deforming}")
         return 0
     plan = load_plan(args.plan, grains=args.grains, workers=args.workers)
     if args.seeds is not None:

@@ -29,6 +29,7 @@ from ..measure.strain import on_strain_grid, stress_ratio
 from ..model.params import check_count
 from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
+from ..storage.catalog import Catalog
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
@@ -115,6 +116,12 @@ def seed_status(out, seeds):
             state = "stopped" if directory.exists() else "not started"
         rows.append((seed, state, done))
     return rows
+
+
+def deform_progress(directory):
+    """{mode: |eps_yy| of its last checkpoint} of a packing's biaxial runs begun so far."""
+    catalogs = {mode: Catalog(Path(directory) / mode) for mode in MODES}
+    return {mode: abs(c.last["strain_yy"]) for mode, c in catalogs.items() if c.last is not None}
 
 
 def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
