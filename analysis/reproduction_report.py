@@ -121,11 +121,12 @@ def biaxial_pace(directory, grains):
     if no run timed its checkpoints."""
     paces, steps = [], []
     for seed in finished_seeds(directory).values():
-        timed = [Catalog(seed / mode).pace() for mode in MODES]
+        catalogs = {mode: Catalog(seed / mode) for mode in MODES}
+        timed = [catalog.pace() for catalog in catalogs.values()]
         counted = sum(n for n, _ in timed)
         if counted:
             paces.append(1e9 * sum(t for _, t in timed) / (counted * grains))
-            steps.append(Catalog(seed / "compression").last["step"])
+            steps.append(catalogs["compression"].last["step"])
     return (float(np.median(paces)), float(np.median(steps))) if paces else None
 
 

@@ -63,6 +63,9 @@ def main():
         parser.error(f"--runs {args.runs}: no such directory")
     if not (args.tau0 / ENSEMBLE).exists():
         parser.error(f"--tau0 {args.tau0}: no {ENSEMBLE}")
+    scenes = sorted(args.tau0.glob("seed_*/scene.toml"))
+    if not scenes:
+        parser.error(f"--tau0 {args.tau0}: no seed_*/scene.toml, whose times tau eps' needs")
     ensembles = load(args.runs, args.tau0)
     args.out.mkdir(parents=True, exist_ok=True)
     taus = list(ensembles)
@@ -120,7 +123,7 @@ def main():
     plt.close(fig)
 
     # tau in units of the imposed strain rate's time 1/eps', the other scale of Sec. 5.2
-    scene = load_scene(next(args.tau0.glob("seed_*/scene.toml")))
+    scene = load_scene(scenes[0])
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
     for i, (tau, ensemble) in enumerate(ensembles.items()):
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])

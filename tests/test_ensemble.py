@@ -414,6 +414,17 @@ def test_a_report_without_its_runs_is_one_line(script, tmp_path):
     assert "Traceback" not in done.stderr
 
 
+def test_a_slip_report_whose_tau0_has_no_packings_is_one_line(ensemble, tmp_path):
+    tau0 = tmp_path / "tau0"
+    tau0.mkdir()
+    shutil.copy(ensemble[0] / ENSEMBLE, tau0 / ENSEMBLE)  # the ensemble alone, its packings elsewhere
+    (tmp_path / "runs").mkdir()
+    path = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
+    command = [sys.executable, path, "--runs", tmp_path / "runs", "--tau0", tau0, "--out", tmp_path / "out"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "no seed_*/scene.toml" in done.stderr and "Traceback" not in done.stderr
+
+
 def test_one_packing_under_mpiexec_is_refused_before_anything_runs(tmp_path):
     mpiexec = Path(sys.executable).parent / "mpiexec"
     command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--grains", "64"]
