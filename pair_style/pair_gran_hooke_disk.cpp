@@ -156,6 +156,18 @@ struct ContactLaw {
 };
 }    // namespace LAMMPS_NS
 
+// contact c's force on i, F_n n + F_t, and the torques on both disks from F_t
+static inline __attribute__((always_inline)) void store_forces(ContactBatch &b, int c, double fn, double nx, double ny,
+                                                               double delta, double ftx, double fty)
+{
+  b.fx[c] = fn * nx + ftx;
+  b.fy[c] = fn * ny + fty;
+  // both disks turn the same way: the force on j is opposite, and so is its arm
+  const double tz = ny * ftx - nx * fty;
+  b.tzi[c] = (b.radi[c] - 0.5 * delta) * tz;
+  b.tzj[c] = (b.radj[c] - 0.5 * delta) * tz;
+}
+
 // ADVANCE: whether the springs advance and slip (not at set-up); ROLLING: with rolling
 // resistance; constants, so that the loop vectorises
 template <bool ACTIVATION, bool ADVANCE, bool ROLLING>
@@ -169,12 +181,7 @@ static inline __attribute__((always_inline)) void evaluate(ContactBatch &b, cons
                                                        law.gammat, law.dt, ADVANCE, law.slip);
     b.hx[c] = h[0];
     b.hy[c] = h[1];
-    b.fx[c] = k.fn * k.nx + fs.fx;
-    b.fy[c] = k.fn * k.ny + fs.fy;
-    // both disks turn the same way: the force on j is opposite, and so is its arm
-    const double tz = k.ny * fs.fx - k.nx * fs.fy;
-    b.tzi[c] = (b.radi[c] - 0.5 * k.delta) * tz;
-    b.tzj[c] = (b.radj[c] - 0.5 * k.delta) * tz;
+    store_forces(b, c, k.fn, k.nx, k.ny, k.delta, fs.fx, fs.fy);
     if (ROLLING) {
       const double rolling = rolling_torque<ACTIVATION, ADVANCE>(b.roll[c], b.radi[c], b.radj[c], b.wi[c], b.wj[c],
                                                                  k.fn, law.kr, law.gammar, law.mur, law.dt, law.slip);
@@ -232,11 +239,7 @@ GRANACOUSTICS_VECTOR_CLONES static void evaluate_activation_step(ContactBatch &b
     const double fsy = -law.kt * hy - law.gammat * ((hy - starty[c]) / law.dt);
     b.hx[c] = hx;
     b.hy[c] = hy;
-    b.fx[c] = fn[c] * nx[c] + fsx;
-    b.fy[c] = fn[c] * ny[c] + fsy;
-    const double tz = ny[c] * fsx - nx[c] * fsy;
-    b.tzi[c] = (b.radi[c] - 0.5 * delta[c]) * tz;
-    b.tzj[c] = (b.radj[c] - 0.5 * delta[c]) * tz;
+    store_forces(b, c, fn[c], nx[c], ny[c], delta[c], fsx, fsy);
   }
 }
 
