@@ -18,6 +18,7 @@ and c0 are the pipeline's.
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -111,6 +112,15 @@ def main():
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--seeds", default=None, help="e.g. 1-4 (default: every finished packing)")
     args = parser.parse_args()
+    # the page is written after hours of runs: a place it cannot go is refused first
+    if args.out.parent.exists() and not args.out.parent.is_dir():
+        parser.error(f"--out {args.out}: {args.out.parent} is not a directory")
+    try:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: {error.strerror}")
+    if args.out.is_dir() or not os.access(args.out.parent, os.W_OK):
+        parser.error(f"--out {args.out}: not a file that can be written")
     seeds = finished_seeds(args.model)
     if args.seeds is not None:
         try:

@@ -358,14 +358,24 @@ def test_the_non_sliding_variant_makes_its_packing_with_friction_2_and_keeps_the
 
 @pytest.mark.parametrize(
     "options, message",
-    [(("--seeds", "4-1"), "--seeds: seeds"), (("--seeds", "7"), "0 finished packings of those asked for")],
+    [
+        (("--seeds", "4-1"), "--seeds: seeds"),
+        (("--seeds", "7"), "0 finished packings of those asked for"),
+        (("--out", "{tmp}"), "not a file that can be written"),
+        (("--out", "{tmp}/page.md/below.md"), "page.md is not a directory"),
+        (("--out", "{tmp}/page.md/deeper/below.md"), "Not a directory"),
+    ],
 )
-def test_the_non_sliding_variant_refuses_bad_seeds_in_one_line(ensemble, tmp_path, options, message):
+def test_the_non_sliding_variant_refuses_bad_options_in_one_line(ensemble, tmp_path, options, message):
+    (tmp_path / "page.md").write_text("a file, not a directory")
     script = Path(__file__).parent.parent / "analysis" / "non_sliding_variant.py"
-    command = [sys.executable, script, "--model", ensemble[0], "--out", tmp_path / "page.md", *options]
+    command = [sys.executable, script, "--model", ensemble[0], "--out", tmp_path / "new.md"]
+    command += [o.format(tmp=tmp_path) for o in options]
+    states = sorted(ensemble[0].glob("seed_*/*/states.json"))
+    before = [p.read_text() for p in states]
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr, done.stderr
-    assert not (tmp_path / "page.md").exists()
+    assert not (tmp_path / "new.md").exists() and [p.read_text() for p in states] == before
 
 
 def test_the_packings_curves_are_averaged_on_one_strain_grid(ensemble):
