@@ -1,7 +1,7 @@
 """What the biaxial scene's step costs with each neighbour skin, with rolling resistance,
 with its M_s count, with slip activation, and at fewer grains of the same packing.
 
-    .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.05,0.1,0.2,0.3]
+    .venv/bin/python benchmarks/step_cost.py --packing DIR [--skins 0.01,0.02,0.05,0.1]
         [--rolling | --count | --activation TAU | --sizes F1,F2,...] [--steps 3000]
         [--strain-rate R] [--repeats 3]
 
@@ -15,8 +15,9 @@ beside it) and the list builds in the window.
 - skins (in mean grain diameters): also the builds a run to 1 % strain takes (the
   fastest grains, at the driven wall, move by strain x height; a build when one
   moved skin / 2): a smaller skin has fewer open pairs in the list to look at every
-  step, and more builds. LAMMPS checks the displacements at every step (neigh_modify
-  every 1 check yes), so no skin misses a contact (tests/test_biaxial.py).
+  step, and more builds. The integrator has the lists built before any grain can have
+  moved half the skin (fix nve/disk reneighbor yes), so no skin misses a contact
+  (tests/test_biaxial.py).
 - --rolling: the default skin without and with the scene's rolling resistance
   (`[rolling]`, enabled), and the ratio of the two (the goal: at most 1.15).
 - --count: the scene as it runs, M_s counted at its records (fix sliding/contacts), and
@@ -95,7 +96,7 @@ def list_builds(log):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--packing", type=Path, required=True)
-    parser.add_argument("--skins", default="0.05,0.1,0.2,0.3", help="mean grain diameters, comma-separated")
+    parser.add_argument("--skins", default="0.01,0.02,0.05,0.1", help="mean grain diameters, comma-separated")
     kind = parser.add_mutually_exclusive_group()
     kind.add_argument("--rolling", action="store_true", help="rolling resistance off and on, not the skins")
     kind.add_argument("--count", action="store_true", help="with and without the M_s count, not the skins")

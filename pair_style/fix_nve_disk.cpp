@@ -7,6 +7,16 @@
    with nve/sphere's operations in nve/sphere's order (so that the two give
    the same trajectory bitwise); forces along z and torques about x and y,
    which no contact in the plane makes, are not read.
+
+   reneighbor yes: LAMMPS builds the neighbour lists once an atom has moved
+   half the skin since the last build, which it finds by comparing every
+   atom with its position then (neigh_modify check yes, at every step in a
+   deck that cannot miss a contact). The drift knows each step's largest
+   speed at no cost, and no atom can have moved farther than the sum of
+   these steps: the fix has the lists built when that sum passes half the
+   skin, so LAMMPS's own check can run rarely. In a loaded packing, where
+   the fastest grains move steadily with a wall, the bound is close to their
+   true displacement and costs few builds more.
 ------------------------------------------------------------------------- */
 
 #include "fix_nve_disk.h"
@@ -15,11 +25,13 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "update.h"
 #include "vector_clones.h"
 
 #include <cmath>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -29,9 +41,10 @@ static constexpr double INERTIA = 0.5;
 
 /* ---------------------------------------------------------------------- */
 
-FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), dtv(0.0), dtf(0.0)
+FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), reneighbor(false), moved(0.0)
 {
-  if (narg != 3) error->all(FLERR, "Fix nve/disk takes no arguments, got {}", narg - 3);
+  for (int iarg = 3; iarg < narg;) iarg += parse_reneighbor(narg - iarg, &arg[iarg], "fix nve/disk");
   if (domain->dimension != 2) error->all(FLERR, "Fix nve/disk requires a 2d simulation");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix nve/disk requires atom style sphere");
@@ -51,6 +64,29 @@ int FixNVEDisk::setmask()
   return INITIAL_INTEGRATE | FINAL_INTEGRATE;
 }
 
+/* ----------------------------------------------------------------------
+   `reneighbor yes|no` at the start of arg: the words it took
+------------------------------------------------------------------------- */
+
+int FixNVEDisk::parse_reneighbor(int narg, char **arg, const char *command)
+{
+  if (strcmp(arg[0], "reneighbor") != 0) error->all(FLERR, "Unknown {} keyword: {}", command, arg[0]);
+  if (narg < 2) utils::missing_cmd_args(FLERR, fmt::format("{} reneighbor", command), error);
+  reneighbor = utils::logical(FLERR, arg[1], false, lmp) == 1;
+  // Neighbor::init, at every run's set-up, lists the fixes that can ask for a build
+  force_reneighbor = reneighbor ? 1 : 0;
+  next_reneighbor = -1;
+  return 2;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixNVEDisk::modify_param(int narg, char **arg)
+{
+  if (strcmp(arg[0], "reneighbor") != 0) return 0;
+  return parse_reneighbor(narg, arg, "fix_modify nve/disk");
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixNVEDisk::init()
@@ -62,6 +98,14 @@ void FixNVEDisk::init()
   for (int i = 0; i < atom->nlocal; i++)
     if ((mask[i] & groupbit) && radius[i] == 0.0)
       error->one(FLERR, "Fix nve/disk requires disks of finite size: atom {} has radius 0", atom->tag[i]);
+  if (!reneighbor) return;
+  // the bound sees only the drift of this fix
+  for (const Fix *fix : modify->get_fix_list())
+    if (fix != this && fix->time_integrate)
+      error->all(FLERR, "Fix nve/disk reneighbor yes: fix {} ({}) also moves atoms; use reneighbor no", fix->id,
+                 fix->style);
+  if (domain->box_change_size || domain->box_change_shape)
+    error->all(FLERR, "Fix nve/disk reneighbor yes requires a box of fixed size and shape; use reneighbor no");
 }
 
 /* ----------------------------------------------------------------------
@@ -111,7 +155,25 @@ void FixNVEDisk::setup(int /*vflag*/)
 
 void FixNVEDisk::initial_integrate(int /*vflag*/)
 {
-  kick<true>();
+  const double fastest_squared = kick<true>();
+  if (reneighbor) bound_displacement(fastest_squared);
+}
+
+/* ----------------------------------------------------------------------
+   after the drift, before LAMMPS decides on a build (Neighbor::decide): no
+   atom has moved farther since the last build than the sum of each step's
+   largest dtv |v|; past half the skin, LAMMPS's trigger, this step builds
+------------------------------------------------------------------------- */
+
+void FixNVEDisk::bound_displacement(double fastest_squared)
+{
+  // the lists were built at the positions the drift started from (a set-up, or the last step)
+  if (neighbor->ago == 0) moved = 0.0;
+  double fastest = 0.0;
+  // the largest speed on any rank: every rank builds, or none
+  MPI_Allreduce(&fastest_squared, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
+  moved += dtv * std::sqrt(fastest);
+  if (moved > 0.5 * neighbor->skin) next_reneighbor = update->ntimestep;
 }
 
 /* ----------------------------------------------------------------------
@@ -129,7 +191,7 @@ void FixNVEDisk::final_integrate()
    half a kick of v and omega_z, then (DRIFT) a whole step of x, of the atoms
    of the group (ALL: of every atom, a loop without branches that vectorises);
    LAMMPS's arrays are contiguous, 3 values per atom. Returns whether every
-   position moved is finite
+   position moved is finite and the largest vx^2 + vy^2 it moved with
 ------------------------------------------------------------------------- */
 
 namespace {
@@ -139,47 +201,55 @@ struct DiskArrays {
   const int *mask;
 };
 
+struct Drift {
+  bool finite;
+  double fastest_squared;
+};
+
 template <bool DRIFT, bool ALL>
-inline __attribute__((always_inline)) bool advance(const DiskArrays &a, int n, int groupbit, double dtv)
+inline __attribute__((always_inline)) Drift advance(const DiskArrays &a, int n, int groupbit, double dtv)
 {
   int nonfinite = 0;
+  double fastest_squared = 0.0;
   for (int i = 0; i < n; i++) {
     if (!ALL && !(a.mask[i] & groupbit)) continue;
     a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
     a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
     a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
     if (DRIFT) {
+      const double speed_squared = a.v[3 * i] * a.v[3 * i] + a.v[3 * i + 1] * a.v[3 * i + 1];
+      fastest_squared = speed_squared > fastest_squared ? speed_squared : fastest_squared;
       a.x[3 * i] += dtv * a.v[3 * i];
       a.x[3 * i + 1] += dtv * a.v[3 * i + 1];
       // an integer reduction, which vectorises (a bool one does not)
       nonfinite |= (std::isfinite(a.x[3 * i]) ? 0 : 1) | (std::isfinite(a.x[3 * i + 1]) ? 0 : 1);
     }
   }
-  return nonfinite == 0;
+  return {nonfinite == 0, fastest_squared};
 }
 
-GRANACOUSTICS_VECTOR_CLONES bool kick_and_drift_all(const DiskArrays &a, int n, double dtv)
+GRANACOUSTICS_VECTOR_CLONES Drift kick_and_drift_all(const DiskArrays &a, int n, double dtv)
 {
   return advance<true, true>(a, n, 0, dtv);
 }
 
-GRANACOUSTICS_VECTOR_CLONES bool kick_all(const DiskArrays &a, int n)
+GRANACOUSTICS_VECTOR_CLONES Drift kick_all(const DiskArrays &a, int n)
 {
   return advance<false, true>(a, n, 0, 0.0);
 }
 }    // namespace
 
-template <bool DRIFT> void FixNVEDisk::kick()
+template <bool DRIFT> double FixNVEDisk::kick()
 {
   const DiskArrays a{atom->x[0], atom->v[0], atom->omega[0], atom->f[0], atom->torque[0], kicks.data(), atom->mask};
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const bool all = igroup == 0;
-  bool finite;
+  Drift drift;
   if (DRIFT)
-    finite = all ? kick_and_drift_all(a, nlocal, dtv) : advance<true, false>(a, nlocal, groupbit, dtv);
+    drift = all ? kick_and_drift_all(a, nlocal, dtv) : advance<true, false>(a, nlocal, groupbit, dtv);
   else
-    finite = all ? kick_all(a, nlocal) : advance<false, false>(a, nlocal, groupbit, 0.0);
-  if (finite) return;
+    drift = all ? kick_all(a, nlocal) : advance<false, false>(a, nlocal, groupbit, 0.0);
+  if (drift.finite) return drift.fastest_squared;
   // a run gone unstable stops here, naming a grain, not steps later in LAMMPS's bins
   for (int i = 0; i < nlocal; i++)
     if ((a.mask[i] & groupbit) && !(std::isfinite(a.x[3 * i]) && std::isfinite(a.x[3 * i + 1])))

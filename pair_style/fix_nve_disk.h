@@ -11,12 +11,14 @@
 
 namespace LAMMPS_NS {
 
-// fix ID group nve/disk
+// fix ID group nve/disk [reneighbor yes|no]
 // Velocity Verlet for disks in the plane: x, y, vx, vy and omega_z, with a disk's moment of
 // inertia m r^2 / 2; the same arithmetic as nve/sphere disc, whose trajectory with enforce2d
 // it gives bitwise, without the components a 2D packing never has (no enforce2d needed).
 // Its scalar is the group's kinetic energy, translation and rotation with that inertia; its
-// vector the two apart.
+// vector the two apart. With `reneighbor yes` (also a fix_modify keyword) it has the
+// neighbour lists built once the fastest atoms' steps since the last build add up to half
+// the skin, so that LAMMPS's own check (neigh_modify every N check yes) can run rarely.
 class FixNVEDisk : public Fix {
  public:
   FixNVEDisk(class LAMMPS *, int, char **);
@@ -26,17 +28,23 @@ class FixNVEDisk : public Fix {
   void setup(int) override;
   void initial_integrate(int) override;
   void final_integrate() override;
+  int modify_param(int, char **) override;
   double compute_scalar() override;
   double compute_vector(int) override;
 
  private:
   double dtv, dtf;
+  bool reneighbor;
+  // an upper bound of how far any atom has moved since the neighbour lists were built
+  double moved;
   // per local atom: dtf / m and the same for the spin, (dtf / inertia) / (r^2 m), as
   // nve/sphere computes them at every step; made again when atoms are reordered
   std::vector<double> kicks;
+  int parse_reneighbor(int narg, char **arg, const char *command);
   void set_steps();
   void make_kicks();
-  template <bool DRIFT> void kick();
+  template <bool DRIFT> double kick();
+  void bound_displacement(double fastest_squared);
   template <bool TRANSLATION, bool ROTATION> double kinetic_energy() const;
 };
 

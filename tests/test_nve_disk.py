@@ -1,12 +1,15 @@
-"""fix nve/disk: the trajectory of nve/sphere disc with enforce2d, bitwise, at less cost."""
+"""fix nve/disk: the trajectory of nve/sphere disc with enforce2d, bitwise, at less cost; with
+reneighbor yes, neighbour lists built in time without LAMMPS's check at every step."""
 
 import numpy as np
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR
 
-from granacoustics.engine.disks import integrate_commands
+from granacoustics.engine.disks import disk_scene, integrate_commands
 from granacoustics.engine.walls import wall_fix_command
 from granacoustics.errors import LammpsError
+from granacoustics.model.params import ContactParameters
+from granacoustics.model.units import contact_law, disk_masses
 from test_pair_disk import DISK, FINISH, LOAD, STEPPING, run_deck, start  # noqa: F401
 from test_walls import confined_scene
 
@@ -26,10 +29,68 @@ def test_moves_a_squeezed_spinning_gas_as_nve_sphere_disc_with_enforce2d(start, 
     assert np.array_equal(stock, disk)
 
 
-@pytest.mark.parametrize("arguments, message", [(("disc",), "takes no arguments, got 1")])
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        (("disc",), "Unknown fix nve/disk keyword: disc"),
+        (("reneighbor",), "fix nve/disk reneighbor"),
+        (("reneighbor", "maybe"), "maybe"),
+    ],
+)
 def test_refuses_arguments(arguments, message):
     with confined_scene()[0] as session, pytest.raises(LammpsError, match=message):
         session.command("fix", "integrate", "all", "nve/disk", *arguments)
+
+
+@pytest.mark.parametrize(
+    "commands, message",
+    [
+        ((("fix", "other", "all", "nve"),), "fix other \\(nve\\) also moves atoms; use reneighbor no"),
+        ((("fix", "squeeze", "all", "deform", 1, "x", "scale", 0.99),), "requires a box of fixed size and shape"),
+    ],
+    ids=["another integrator", "a deforming box"],
+)
+def test_reneighbor_refuses_what_its_bound_cannot_see(commands, message):
+    with confined_scene()[0] as session:
+        session.commands(("fix", "integrate", "all", "nve/disk", "reneighbor", "yes"), *commands)
+        with pytest.raises(LammpsError, match=message):
+            session.run(1)
+        # without the bound the same run goes
+        session.command("fix_modify", "integrate", "reneighbor", "no")
+        session.run(1)
+
+
+RESTITUTION = 0.5
+
+
+def head_on(reneighbor, keyword=True):
+    """Two disks of diameter 1, 2 apart (surfaces), thrown at each other at unit speed, their
+    lists built at the start and LAMMPS's own check never in the run, and a skin of 0.01:
+    their x-velocities when they are apart again. `keyword`: reneighbor given to the fix
+    (else by fix_modify)."""
+    law = contact_law(ContactParameters(restitution=RESTITUTION), disk_masses([1.0, 1.0]))
+    positions, velocities = [(3.0, 5.0), (6.0, 5.0)], [(1.0, 0.0), (-1.0, 0.0)]
+    with disk_scene(positions, 1.0, ((0.0, 10.0), (0.0, 10.0)), law, velocities=velocities) as session:
+        value = "yes" if reneighbor else "no"
+        session.commands(
+            ("neighbor", 0.01, "bin"),
+            ("neigh_modify", "delay", 0, "every", 100000, "check", "yes"),
+            ("timestep", 1e-4),  # 450 steps a contact: the restitution to 2e-3
+            ("fix", "integrate", "all", "nve/disk", *(("reneighbor", value) if keyword else ())),
+        )
+        if not keyword:
+            session.command("fix_modify", "integrate", "reneighbor", value)
+        session.run(15000)
+        return session.gather("v", 3)[:, 0]
+
+
+@pytest.mark.parametrize("keyword", [True, False], ids=["fix keyword", "fix_modify"])
+def test_reneighbor_builds_the_lists_before_disks_meet(keyword):
+    # their surfaces meet after 10 000 steps, 200 half skins of travel each; with the lists
+    # built in time they bounce back with the restitution's share of their speed (an equal
+    # mass collision: v' = -e v), without they go through each other
+    assert head_on(True, keyword) == pytest.approx([-RESTITUTION, RESTITUTION], rel=2e-3)
+    assert np.array_equal(head_on(False, keyword), [1.0, -1.0])
 
 
 def test_its_scalar_is_the_kinetic_energy_of_disks(tmp_path):

@@ -70,15 +70,22 @@ def test_a_free_pressure_wall_follows_newton():
 
 
 @pytest.mark.parametrize("skin", [0.05, 0.3, 2.0])
-def test_a_wall_misses_no_grain_whatever_the_skin(skin):
+@pytest.mark.parametrize("reneighbor", [False, True], ids=["LAMMPS's check", "reneighbor yes"])
+def test_a_wall_misses_no_grain_whatever_the_skin(skin, reneighbor):
     # the walls act on the grains within a skin of them, their lists made again when LAMMPS
     # builds its neighbour lists or a wall has moved half a skin. A pressure wall hits
     # a grain at rest, throws it at the opposite wall and back: with no skin (lists made at
-    # every step, where the grain or a wall moved) the same motion, bitwise
-    def bounced(skin):
+    # every step, where the grain or a wall moved) the same motion, bitwise; also when the
+    # integrator has the lists built (LAMMPS's own check then never in the run)
+    def bounced(skin, reneighbor=False):
         scene, walls = lone_grain_scene(motion="pressure", value=2.0, mass=1.0)
         with scene as session:
             session.commands(("neighbor", skin, "bin"), *integrate_commands(), wall_fix_command("walls", "all", walls))
+            if reneighbor:
+                session.commands(
+                    ("neigh_modify", "delay", 0, "every", 100000, "check", "yes"),
+                    ("fix_modify", "integrate", "reneighbor", "yes"),
+                )
             trajectory = []
             for _ in range(40):
                 session.run(100, pre=False)
@@ -86,7 +93,7 @@ def test_a_wall_misses_no_grain_whatever_the_skin(skin):
                 trajectory.append([*session.gather("x", 3)[0, :2], state["right"]["position"], state["left"]["force"]])
             return np.array(trajectory)
 
-    reference, skinned = bounced(0.0), bounced(skin)
+    reference, skinned = bounced(0.0), bounced(skin, reneighbor)
     assert np.ptp(reference[:, 0]) > 2.0 and np.count_nonzero(reference[:, 3]) > 0  # it crossed and hit the left
     assert np.array_equal(skinned, reference)
 

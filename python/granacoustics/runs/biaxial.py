@@ -77,9 +77,10 @@ def record_steps(scene):
 
 
 # neighbour skin in mean grain diameters: a loaded packing's grains barely move, so a thin
-# skin (fewer open pairs in the list) costs few list builds; LAMMPS checks the displacements
-# at every step, so no contact is missed whatever the skin (benchmarks/step_cost.py)
-NEIGHBOR_SKIN = 0.1
+# skin (fewer open pairs in the list) costs few list builds; the integrator has the lists
+# built before any grain has moved half the skin (fix nve/disk reneighbor yes), so no
+# contact is missed whatever the skin (benchmarks/step_cost.py)
+NEIGHBOR_SKIN = 0.01
 
 
 def setup_variables(scene, packing, walls, mode):
