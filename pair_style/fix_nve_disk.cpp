@@ -167,8 +167,12 @@ void FixNVEDisk::initial_integrate(int /*vflag*/)
 
 void FixNVEDisk::bound_displacement(double fastest_squared)
 {
-  // the lists were built at the positions the drift started from (a set-up, or the last step)
-  if (neighbor->ago == 0) moved = 0.0;
+  // the lists were built at the positions the drift started from (a set-up, or the last step);
+  // a build asked for is done (and a later reset_timestep does not meet its step again)
+  if (neighbor->ago == 0) {
+    moved = 0.0;
+    next_reneighbor = -1;
+  }
   double fastest = 0.0;
   // the largest speed on any rank: every rank builds, or none
   MPI_Allreduce(&fastest_squared, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
