@@ -1,6 +1,7 @@
 """Reading biaxial runs for the figure scripts: `--run LABEL=DIR` arguments."""
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -36,3 +37,18 @@ def load_runs(arguments):
 def _refuse(message):
     sys.stderr.write(f"{Path(sys.argv[0]).name}: error: {message}\n")
     raise SystemExit(2)
+
+
+def refuse_unwritable(parser, option, path, directory=False):
+    """Stop with parser.error, in one line, unless `path` can be written: a file whose
+    folder is made where missing, or (directory) a folder made where missing. A page
+    written after its runs are read goes nowhere else; asked first, before the work."""
+    folder = path if directory else path.parent
+    if folder.exists() and not folder.is_dir():
+        parser.error(f"{option} {path}: {folder} is not a directory")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"{option} {path}: {error.strerror}")
+    if not os.access(folder, os.W_OK) or (not directory and path.is_dir()):
+        parser.error(f"{option} {path}: not a {'directory' if directory else 'file'} that can be written")

@@ -18,11 +18,11 @@ and c0 are the pipeline's.
 
 import argparse
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from _runs import refuse_unwritable
 from granacoustics.errors import ParameterError
 from granacoustics.measure.speeds import anisotropy
 from granacoustics.paper.ensemble import finished_seeds, mean_and_error, mean_error_text, parse_seeds, verdicts
@@ -112,15 +112,8 @@ def main():
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--seeds", default=None, help="e.g. 1-4 (default: every finished packing)")
     args = parser.parse_args()
-    # the page is written after hours of runs: a place it cannot go is refused first
-    if args.out.parent.exists() and not args.out.parent.is_dir():
-        parser.error(f"--out {args.out}: {args.out.parent} is not a directory")
-    try:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: {error.strerror}")
-    if args.out.is_dir() or not os.access(args.out.parent, os.W_OK):
-        parser.error(f"--out {args.out}: not a file that can be written")
+    # the page is written after hours of runs
+    refuse_unwritable(parser, "--out", args.out)
     seeds = finished_seeds(args.model)
     if args.seeds is not None:
         try:

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from _runs import refuse_unwritable
 from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
@@ -175,6 +176,7 @@ def main():
     args = parser.parse_args()
     if not args.runs.is_dir():
         parser.error(f"--runs {args.runs}: no such directory")
+    refuse_unwritable(parser, "--out", args.out)
     models = {
         d.name: json.loads((d / ENSEMBLE).read_text()) for d in sorted(args.runs.iterdir()) if (d / ENSEMBLE).exists()
     }
@@ -333,7 +335,6 @@ def main():
             rows,
         ),
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
     figure = args.out.with_name(args.out.stem + "_curves.png")
     curves_figure(models, names).savefig(figure, dpi=110)
     lines += [

@@ -25,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from _runs import refuse_unwritable  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text  # noqa: E402
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
@@ -66,8 +67,8 @@ def main():
     scenes = sorted(args.tau0.glob("seed_*/scene.toml"))
     if not scenes:
         parser.error(f"--tau0 {args.tau0}: no seed_*/scene.toml, whose times tau eps' needs")
+    refuse_unwritable(parser, "--out", args.out, directory=True)
     ensembles = load(args.runs, args.tau0)
-    args.out.mkdir(parents=True, exist_ok=True)
     taus = list(ensembles)
     reference = ensembles[0.0]
     mode, amplitudes = args.mode, reference["amplitudes"]

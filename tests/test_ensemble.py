@@ -424,6 +424,29 @@ def test_a_report_without_its_runs_is_one_line(script, tmp_path):
     assert "Traceback" not in done.stderr
 
 
+@pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])
+@pytest.mark.parametrize("out", ["{tmp}/page.md/below", "{tmp}/page.md/deeper/below"])
+def test_a_report_refuses_an_out_it_cannot_write_in_one_line(ensemble, tmp_path, script, out):
+    (tmp_path / "page.md").write_text("a file, not a directory")
+    (tmp_path / "runs").mkdir()
+    path = Path(__file__).parent.parent / "analysis" / script
+    command = [
+        sys.executable,
+        path,
+        "--runs",
+        tmp_path / "runs",
+        "--tau0",
+        ensemble[0],
+        "--out",
+        out.format(tmp=tmp_path),
+    ]
+    if script == "reproduction_report.py":
+        command = command[:4] + command[6:]  # no --tau0
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "--out" in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert "is not a directory" in done.stderr or "Not a directory" in done.stderr
+
+
 def test_a_slip_report_whose_tau0_has_no_packings_is_one_line(ensemble, tmp_path):
     tau0 = tmp_path / "tau0"
     tau0.mkdir()
