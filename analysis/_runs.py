@@ -1,4 +1,5 @@
-"""Reading biaxial runs for the figure scripts: `--run LABEL=DIR` arguments."""
+"""Reading biaxial runs for the figure scripts (`--run LABEL=DIR` arguments), and the check of
+an --out that the report scripts make before their work."""
 
 import argparse
 import os
@@ -41,8 +42,8 @@ def _refuse(message):
 
 def refuse_unwritable(parser, option, path, directory=False):
     """Stop with parser.error, in one line, unless `path` can be written: a file whose
-    folder is made where missing, or (directory) a folder made where missing. A page
-    written after its runs are read goes nowhere else; asked first, before the work."""
+    folder is made where missing, or (directory) a folder made where missing. A page is
+    written after its runs are read: a place it cannot go is refused before that."""
     folder = path if directory else path.parent
     if folder.exists() and not folder.is_dir():
         parser.error(f"{option} {path}: {folder} is not a directory")
