@@ -5,6 +5,7 @@ a moved run works from anywhere; a packing a run was made from is never replaced
 
 import json
 import shutil
+import sys
 
 import pytest
 
@@ -142,6 +143,29 @@ def test_prepare_never_replaces_a_packing_and_a_run_refuses_another(place):
         json.loads((place / "packing" / SUMMARY).read_text())["sha256"]
         != read_attributes(place / "run" / SERIES)["packing_sha256"]
     )
+
+
+def test_a_prepare_stopped_before_its_summary_starts_again(tmp_path, monkeypatch):
+    # the summary marks a packing done (the pipeline resumes past it): every other file is
+    # in place before it, and a prepare stopped before writing it is made again in full
+    prepare_module = sys.modules["granacoustics.runs.prepare"]
+    written, write = [], prepare_module.write_atomically
+
+    def stop_at_summary(path, *args, **kwargs):
+        if path.name == SUMMARY:
+            raise KeyboardInterrupt  # as a kill would, between two files
+        written.append(path.name)
+        return write(path, *args, **kwargs)
+
+    scene = load_scene(overrides=SCENE)
+    monkeypatch.setattr(prepare_module, "write_atomically", stop_at_summary)
+    with pytest.raises(KeyboardInterrupt):
+        prepare(scene, tmp_path / "packing", quiet=True)
+    assert sorted(written) == sorted([PACKING, "scene.toml"]) and not (tmp_path / "packing" / SUMMARY).exists()
+    monkeypatch.setattr(prepare_module, "write_atomically", write)
+    result = prepare(scene, tmp_path / "packing", quiet=True)
+    assert (tmp_path / "packing" / "scene.toml").is_file()
+    assert json.loads((tmp_path / "packing" / SUMMARY).read_text())["sha256"] == result["sha256"]
 
 
 def test_the_pipeline_refuses_another_scene_in_a_used_directory(tmp_path):

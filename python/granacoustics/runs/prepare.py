@@ -143,8 +143,9 @@ def prepare(scene, directory, quiet=False):
         if session.writer:
             data.unlink()
             result["sha256"] = sha256(directory / PACKING)
+            write_atomically(directory / "scene.toml", lambda tmp: tmp.write_text(scene.to_toml()))
+            # last: the summary says the packing is done (a prepare stopped before it starts again)
             write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
-            (directory / "scene.toml").write_text(scene.to_toml())
         session.barrier()  # the files are complete before any rank returns
     return result
 
