@@ -183,6 +183,13 @@ def test_no_contact_is_missed_whatever_the_skin(scene, packing, tmp_path, monkey
     assert np.abs(thin_v - wide_v).max() <= 1e-7 * np.abs(wide_v).max()
 
 
+def test_no_contact_is_missed_whatever_the_skin_on_two_ranks(packing, tmp_path):
+    """As above on two ranks, where the integrator's bound on the grains' displacements,
+    which has the lists built, is a maximum over the ranks: both build together."""
+    result = run_on_ranks("mpi_skin.py", 2, json.dumps(SCENE), packing[0], tmp_path)
+    assert result["scale"] > 0.0 and result["difference"] <= 1e-7 * result["scale"]
+
+
 def test_a_killed_run_resumes_consistently(scene, packing, tmp_path):
     directory = tmp_path / "run"
     command = cli_biaxial(packing[0], directory, "--max-strain", "2e-4")
