@@ -199,7 +199,7 @@ def main():
                 "grains",
                 "packings (seeds)",
                 "choices",
-                "hours per packing (both cores; a resumed stage from its resumption)",
+                "wall-clock hours per packing (both cores; a resumed stage from its resumption; pauses included)",
                 "biaxial: CPU ns per grain-step",
             ],
             [
