@@ -42,7 +42,7 @@ static constexpr double INERTIA = 0.5;
 /* ---------------------------------------------------------------------- */
 
 FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), reneighbor(false), moved(0.0)
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), reneighbor(false), awaiting_setup(false), moved(0.0)
 {
   for (int iarg = 3; iarg < narg;) iarg += parse_reneighbor(narg - iarg, &arg[iarg], "fix nve/disk");
   if (domain->dimension != 2) error->all(FLERR, "Fix nve/disk requires a 2d simulation");
@@ -75,6 +75,7 @@ int FixNVEDisk::parse_reneighbor(int narg, char **arg, const char *command)
   reneighbor = utils::logical(FLERR, arg[1], false, lmp) == 1;
   // Neighbor::init, at every run's set-up, lists the fixes that can ask for a build
   force_reneighbor = reneighbor ? 1 : 0;
+  awaiting_setup = reneighbor;
   next_reneighbor = -1;
   return 2;
 }
@@ -149,6 +150,7 @@ void FixNVEDisk::make_kicks()
 void FixNVEDisk::setup(int /*vflag*/)
 {
   make_kicks();
+  awaiting_setup = false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -167,6 +169,9 @@ void FixNVEDisk::initial_integrate(int /*vflag*/)
 
 void FixNVEDisk::bound_displacement(double fastest_squared)
 {
+  // a run without a set-up (pre no) after fix_modify would ask for builds nobody reads
+  if (awaiting_setup)
+    error->all(FLERR, "Fix nve/disk reneighbor yes takes effect at a run's set-up: run with pre yes after fix_modify");
   // the lists were built at the positions the drift started from (a set-up, or the last step);
   // a build asked for is done (and a later reset_timestep does not meet its step again)
   if (neighbor->ago == 0) {

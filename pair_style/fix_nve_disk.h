@@ -35,6 +35,8 @@ class FixNVEDisk : public Fix {
  private:
   double dtv, dtf;
   bool reneighbor;
+  // set to yes since the last set-up: LAMMPS lists the fixes that ask for builds only then
+  bool awaiting_setup;
   // an upper bound of how far any atom has moved since the neighbour lists were built
   double moved;
   // per local atom: dtf / m and the same for the spin, (dtf / inertia) / (r^2 m), as

@@ -60,6 +60,19 @@ def test_reneighbor_refuses_what_its_bound_cannot_see(commands, message):
         session.run(1)
 
 
+def test_reneighbor_set_between_runs_needs_a_set_up():
+    # LAMMPS lists the fixes that ask for list builds at a run's set-up: without one (pre no)
+    # the builds asked for would be ignored and contacts missed, so the run stops at once
+    with confined_scene()[0] as session:
+        session.commands(("fix", "integrate", "all", "nve/disk"))
+        session.run(10)
+        session.command("fix_modify", "integrate", "reneighbor", "yes")
+        with pytest.raises(LammpsError, match="takes effect at a run's set-up: run with pre yes"):
+            session.run(10, pre=False)
+        session.run(10)
+        session.run(10, pre=False)  # set up once, it holds for the runs after
+
+
 RESTITUTION = 0.5
 
 
