@@ -1,20 +1,24 @@
 /* ----------------------------------------------------------------------
    granacoustics: acoustics in loaded granular packings (LAMMPS plugin)
 
-   Buffers velocity frames in a per-atom array (see the header), so that a
-   recording costs a copy per frame and one gather per M frames, not a stop
-   of the run at every frame. A frame goes first to a stage of S frames per
-   atom, which stays in cache, and from there S frames at a time into each
-   atom's row: written one frame at a time, every atom's 16 bytes would land
-   in a cache line of its own, 2 M doubles away from the next atom's.
+   Keeps velocity frames in memory by atom ID (see the header), so that a
+   recording costs a store per atom and frame, and no transposition: a
+   frame is one row in ID order, as the recording's file holds it. Frames
+   do not move with their atoms. On P ranks each rank stores the atoms it
+   holds into every ID's row (zeros for the others), and one reduction per
+   M frames sums each share of IDs onto the rank that keeps it.
 ------------------------------------------------------------------------- */
 
 #include "fix_record_velocities.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "memory.h"
 #include "update.h"
+
+#include <algorithm>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -22,144 +26,152 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixRecordVelocities::FixRecordVelocities(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), frames(0), stage_frames(1), buffer(nullptr), stage(nullptr)
+    Fix(lmp, narg, arg), frames(0), ids(0), taken(nullptr), shares{nullptr, nullptr}, current(0), unreduced(false)
 {
   if (narg != 5) error->all(FLERR, "Fix record/velocities needs N (steps between frames) and M (frames)");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
   if (nevery <= 0) error->all(FLERR, "Fix record/velocities N must be >= 1, got {}", nevery);
   frames = utils::inumeric(FLERR, arg[4], false, lmp);
   if (frames <= 0) error->all(FLERR, "Fix record/velocities M must be >= 1, got {}", frames);
+  if (!atom->tag_enable) error->all(FLERR, "Fix record/velocities needs atom IDs");
+  ids = atom->natoms;
+  if (ids <= 0) error->all(FLERR, "Fix record/velocities needs atoms: there are none yet");
+  const bigint largest = largest_id();
+  if (largest != ids)
+    error->all(FLERR, "Fix record/velocities needs atom IDs 1 .. {} (the atoms' count), the largest is {}", ids,
+               largest);
 
-  // the largest S <= MAX_STAGE_FRAMES that divides M: a stage never spans the wrap to frame 0
-  for (int s = MAX_STAGE_FRAMES; s >= 1; s--)
-    if (frames % s == 0) {
-      stage_frames = s;
-      break;
-    }
+  const int ranks = comm->nprocs;
+  first.resize(ranks + 1);
+  for (int r = 0; r <= ranks; r++) first[r] = r * ids / ranks;
+  bigint widest = 0;
+  for (int r = 0; r < ranks; r++) widest = std::max(widest, first[r + 1] - first[r]);
+  if (2 * frames * widest > MAXSMALLINT)
+    error->all(FLERR, "Fix record/velocities M = {}: {} frames of {} atoms on a rank exceed its local array", frames,
+               frames, widest);
+  owner.resize(ids);
+  counts.resize(ranks);
+  frame.resize(ranks);
+  for (int r = 0; r < ranks; r++) {
+    std::fill(owner.begin() + first[r], owner.begin() + first[r + 1], r);
+    counts[r] = static_cast<int>(2 * frames * (first[r + 1] - first[r]));
+  }
 
-  peratom_flag = 1;
-  size_peratom_cols = 2 * frames;
-  maxexchange = 2 * frames;    // beyond LAMMPS's spare room in the exchange buffer
-  create_attribute = 1;
-  peratom_freq = nevery * stage_frames;
-  FixRecordVelocities::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  for (int i = 0; i < atom->nlocal; i++) FixRecordVelocities::set_arrays(i);
+  const int rows = counts[comm->me] / 2;
+  for (auto &share : shares) {
+    memory->create(share, std::max(rows, 1), 2, "record/velocities:share");
+    std::memset(&share[0][0], 0, sizeof(double) * 2 * std::max(rows, 1));
+  }
+  if (ranks == 1)
+    taken = &shares[current][0][0];    // the one rank's share is every ID
+  else {
+    memory->create(taken, 2 * frames * ids, "record/velocities:taken");
+    std::memset(taken, 0, sizeof(double) * 2 * frames * ids);
+  }
+
+  local_flag = 1;
+  local_freq = nevery * frames;
+  size_local_rows = rows;
+  size_local_cols = 2;
+  array_local = shares[current];
 }
 
 /* ---------------------------------------------------------------------- */
 
 FixRecordVelocities::~FixRecordVelocities()
 {
-  if (copymode) return;
-  atom->delete_callback(id, Atom::GROW);
-  memory->destroy(buffer);
-  memory->destroy(stage);
+  if (comm->nprocs > 1) memory->destroy(taken);
+  for (auto &share : shares) memory->destroy(share);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixRecordVelocities::setmask()
 {
-  return PRE_EXCHANGE | END_OF_STEP | POST_RUN;
+  return END_OF_STEP | POST_RUN;
+}
+
+/* ---------------------------------------------------------------------- */
+
+bigint FixRecordVelocities::largest_id()
+{
+  tagint mine = 0, largest = 0;
+  for (int i = 0; i < atom->nlocal; i++) mine = std::max(mine, atom->tag[i]);
+  // every rank's atoms: the largest ID anywhere
+  MPI_Allreduce(&mine, &largest, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  return largest;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRecordVelocities::init()
+{
+  if (atom->natoms != ids || largest_id() != ids)
+    error->all(FLERR,
+               "Fix record/velocities keeps frames of atom IDs 1 .. {}: the atoms have changed since it "
+               "was defined; define it again",
+               ids);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixRecordVelocities::end_of_step()
 {
+  // a run without a set-up (pre no) after atoms were deleted or created
+  if (atom->natoms != ids)
+    error->all(FLERR, "Fix record/velocities keeps frames of {} atoms, there are now {}", ids, atom->natoms);
   // frame 0 at step N: a run of N M steps from step 0 fills frames 0 .. M - 1 in order
-  const int frame = static_cast<int>((update->ntimestep / nevery + frames - 1) % frames);
-  const int slot = frame % stage_frames;
-  if (staged_from < 0) staged_from = frame;
-  staged_to = frame;
+  const int k = static_cast<int>((update->ntimestep / nevery + frames - 1) % frames);
+  const int ranks = comm->nprocs;
+  if (k == 0) {
+    current = 1 - current;
+    array_local = shares[current];
+    if (ranks == 1) taken = &shares[current][0][0];
+  }
+  for (int r = 0; r < ranks; r++) {
+    const bigint count = first[r + 1] - first[r];
+    frame[r] = taken + 2 * ((frames - 1) * first[r] + k * count);
+    // an atom this rank held when the frame was last taken may be elsewhere now
+    if (ranks > 1) std::memset(frame[r] + 2 * first[r], 0, sizeof(double) * 2 * count);
+  }
+  const tagint *tag = atom->tag;
+  const int *mask = atom->mask;
   double **v = atom->v;
-  int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    stage[i][2 * slot] = v[i][0];
-    stage[i][2 * slot + 1] = v[i][1];
+    const bigint j = tag[i] - 1;
+    if (j < 0 || j >= ids) error->one(FLERR, "Fix record/velocities keeps atom IDs 1 .. {}, got {}", ids, tag[i]);
+    double *to = frame[owner[j]] + 2 * j;
+    to[0] = v[i][0];
+    to[1] = v[i][1];
   }
-  if (slot == stage_frames - 1) flush_stage();
+  unreduced = true;
+  if (k == frames - 1) reduce();
 }
 
 /* ----------------------------------------------------------------------
-   the staged frames into the atoms' rows: before atoms move or are sorted
-   (the stage does not travel with them) and at the end of every run
+   the frames of a run that ended inside a block of M
 ------------------------------------------------------------------------- */
-
-void FixRecordVelocities::flush_stage()
-{
-  if (staged_from < 0) return;
-  const int first_slot = staged_from % stage_frames, count = 2 * (staged_to - staged_from + 1);
-  int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double *from = &stage[i][2 * first_slot];
-    double *to = &buffer[i][2 * staged_from];
-    for (int c = 0; c < count; c++) to[c] = from[c];
-  }
-  staged_from = staged_to = -1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixRecordVelocities::pre_exchange()
-{
-  flush_stage();
-}
-
-/* ---------------------------------------------------------------------- */
 
 void FixRecordVelocities::post_run()
 {
-  flush_stage();
+  if (unreduced) reduce();
 }
 
 /* ---------------------------------------------------------------------- */
 
-void FixRecordVelocities::grow_arrays(int nmax)
+void FixRecordVelocities::reduce()
 {
-  memory->grow(buffer, nmax, 2 * frames, "record/velocities:buffer");
-  memory->grow(stage, nmax, 2 * stage_frames, "record/velocities:stage");
-  array_atom = buffer;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixRecordVelocities::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int c = 0; c < 2 * frames; c++) buffer[j][c] = buffer[i][c];
-}
-
-/* ----------------------------------------------------------------------
-   an atom created during a run has no frames yet
-------------------------------------------------------------------------- */
-
-void FixRecordVelocities::set_arrays(int i)
-{
-  for (int c = 0; c < 2 * frames; c++) buffer[i][c] = 0.0;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixRecordVelocities::pack_exchange(int i, double *buf)
-{
-  for (int c = 0; c < 2 * frames; c++) buf[c] = buffer[i][c];
-  return 2 * frames;
-}
-
-/* ---------------------------------------------------------------------- */
-
-int FixRecordVelocities::unpack_exchange(int nlocal, double *buf)
-{
-  for (int c = 0; c < 2 * frames; c++) buffer[nlocal][c] = buf[c];
-  return 2 * frames;
+  // each entry was stored by the one rank that held its atom and is zero on the others:
+  // the sum over the ranks, scattered by share, is the frame
+  if (comm->nprocs > 1) MPI_Reduce_scatter(taken, &shares[current][0][0], counts.data(), MPI_DOUBLE, MPI_SUM, world);
+  unreduced = false;
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixRecordVelocities::memory_usage()
 {
-  return static_cast<double>(atom->nmax) * 2 * (frames + stage_frames) * sizeof(double);
+  const double doubles = 2.0 * counts[comm->me] + (comm->nprocs > 1 ? 2.0 * frames * ids : 0.0);
+  return doubles * sizeof(double) + static_cast<double>(ids) * sizeof(int);
 }

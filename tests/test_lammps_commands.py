@@ -14,6 +14,7 @@ import pytest
 
 from granacoustics.engine.session import Session
 from granacoustics.errors import LammpsError
+from granacoustics.storage.frames import id_range
 
 from conftest import DECKS, run_lmp
 
@@ -144,13 +145,6 @@ def test_a_restart_continues_alike_on_any_rank_count(gas, restarts, tmp_path, wr
     assert_close(run_state(gas, tmp_path, "continued", "run 300\n", ranks=read, head=head), reference, ROUNDING)
 
 
-def test_many_frames_migrate_between_ranks(gas, tmp_path):
-    # 3000 frames are 6000 doubles per atom in each exchange
-    one = run_state(gas, tmp_path, "frames1", "run 300\n", frames=3000)
-    two = run_state(gas, tmp_path, "frames2", "run 300\n", ranks=2, frames=3000)
-    assert_close(two, one, ROUNDING)  # first frame (step 10) of every grain, wherever it went
-
-
 def test_sliding_contacts_counts_under_pair_hybrid(tmp_path):
     # the same gas with a second, unused atom type: all pairs are 1-1, so hybrid computes
     # what gran/hooke/disk alone computes
@@ -227,8 +221,8 @@ write_dump      all custom {tmp_path / "roll.dump"} id omegaz modify sort id for
 
 
 def test_created_atoms_start_without_the_deleted_atoms_state(tmp_path):
-    # the last atom slides along the frictional left wall (a spring) and is recorded
-    # (frames); deleted, its slot goes to a new atom away from everything
+    # the last atom slides along the frictional left wall (a spring); deleted, its slot
+    # goes to a new atom away from everything
     run_script(
         tmp_path,
         "created",
@@ -245,7 +239,6 @@ timestep        1e-4
 fix             integrate all nve/sphere disc
 fix             walls all wall/biaxial left -5 fixed kn 2000 gamman 5 mu 0.3 kt 1000 gammat 2.5 &
                   right 5 fixed kn 2000 bottom -5 fixed kn 2000 top 5 fixed kn 2000
-fix             frames all record/velocities 1 11
 run             20
 group           slider id 2
 delete_atoms    group slider compress no
@@ -253,23 +246,16 @@ create_atoms    1 single 3 3 0
 set             atom 2 diameter 1.0
 set             atom 2 density/disc 1.0
 run             0
-write_dump      all custom {tmp_path / "created.dump"} id f_walls[1] f_frames[2] f_frames[22] modify sort id
+write_dump      all custom {tmp_path / "created.dump"} id f_walls[1] modify sort id
 """,
     )
     atoms = np.loadtxt(tmp_path / "created.dump", skiprows=9)
-    assert atoms[1, 0] == 2 and np.array_equal(atoms[1, 1:], np.zeros(3))
-    assert atoms[0, 2] == 1.0  # the other atom's frames are kept: vy
+    assert atoms[1, 0] == 2 and atoms[1, 1] == 0.0
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-def test_recorded_frames_are_the_velocities_of_their_steps(tmp_path, ranks):
-    # a gas crossing the ranks' boundary, lists rebuilt at every step (atoms move between
-    # ranks mid-stage); M = 10 frames are staged 5 at a time, and the runs of 3, 4, 3 steps
-    # end with frames still staged; every frame must be the velocities dumped at its step
-    run_script(
-        tmp_path,
-        "frames",
-        f"""
+def frames_gas(ranks):
+    """25 disks of a gas in a periodic box, split into `ranks` slabs along x."""
+    return f"""
 units           lj
 dimension       2
 atom_style      sphere
@@ -277,9 +263,10 @@ atom_modify     map array
 boundary        p p p
 newton          off on
 comm_modify     vel yes
+processors      {ranks} 1 1
 region          box block 0 10 0 10 -0.5 0.5
 create_box      1 box
-create_atoms    1 random 24 7 NULL overlap 0.9 maxtry 1000
+create_atoms    1 random 25 7 NULL overlap 0.9 maxtry 1000
 set             group all diameter 1.0
 set             group all density/disc 1.0
 velocity        all create 2500.0 5 dist gaussian
@@ -289,6 +276,20 @@ neighbor        0.2 bin
 neigh_modify    every 1 delay 0 check no
 timestep        2e-3
 fix             integrate all nve/sphere disc
+"""
+
+
+@pytest.mark.parametrize("ranks", [1, 2, 3])
+def test_recorded_frames_are_the_velocities_of_their_steps(tmp_path, ranks):
+    # a gas crossing the ranks' boundaries, lists rebuilt at every step (atoms move between
+    # ranks within the block); M = 10 frames over runs of 3, 4 and 3 steps; every frame must
+    # be the velocities dumped at its step, in the share of atom IDs of each rank (25 atoms:
+    # shares of 25, of 12 and 13, of 8, 8 and 9)
+    run_script(
+        tmp_path,
+        "frames",
+        frames_gas(ranks)
+        + f"""
 fix             frames all record/velocities 1 10
 dump            steps all custom 1 {tmp_path / "steps.dump"} id x vx vy
 dump_modify     steps sort id format float %.17g
@@ -297,25 +298,72 @@ run             4
 undump          steps
 dump            steps all custom 1 {tmp_path / "last.dump"} id x vx vy
 dump_modify     steps sort id format float %.17g
-dump            frames all custom 10 {tmp_path / "frames.dump"} id f_frames[*]
-dump_modify     frames sort id format float %.17g
+dump            frames all local 10 {tmp_path / "frames.dump"} f_frames[1] f_frames[2]
+dump_modify     frames format float %.17g
 run             3
 """,
         ranks=ranks,
     )
 
-    def snapshots(path):
+    def snapshots(path, rows):
         lines = path.read_text().splitlines()
-        return {int(lines[k + 1]): np.loadtxt(lines[k + 9 : k + 33]) for k in range(0, len(lines), 33)}
+        size = 9 + rows
+        return {int(lines[k + 1]): np.loadtxt(lines[k + 9 : k + size]) for k in range(0, len(lines), size)}
 
-    steps = snapshots(tmp_path / "steps.dump") | snapshots(tmp_path / "last.dump")
-    frames = snapshots(tmp_path / "frames.dump")[10]
-    assert sorted(steps) == list(range(11)) and frames.shape == (24, 21)
+    steps = snapshots(tmp_path / "steps.dump", 25) | snapshots(tmp_path / "last.dump", 25)
+    rows = snapshots(tmp_path / "frames.dump", 250)[10]  # every rank's rows, in rank order
+    assert sorted(steps) == list(range(11)) and rows.shape == (250, 2)
+    frames = np.empty((10, 25, 2))
+    for rank in range(ranks):
+        first, count = id_range(25, rank, ranks)
+        frames[:, first : first + count] = rows[10 * first : 10 * (first + count)].reshape(10, count, 2)
     for frame in range(10):
-        np.testing.assert_array_equal(frames[:, 1 + 2 * frame : 3 + 2 * frame], steps[frame + 1][:, 2:])
-    # some atoms cross x = 5 (the ranks' boundary), some collide (their velocities change)
-    assert np.any((steps[0][:, 1] < 5.0) != (steps[10][:, 1] < 5.0))
+        np.testing.assert_array_equal(frames[frame], steps[frame + 1][:, 2:])
+    # some atoms change ranks, some collide (their velocities change)
+    slab = [np.floor(steps[k][:, 1] * ranks / 10.0) for k in (0, 10)]
+    assert ranks == 1 or np.any(slab[0] != slab[1])
     assert np.abs(np.diff([steps[k][:, 2] for k in range(1, 11)], axis=0)).max() > 0.0
+
+
+def test_a_block_of_frames_stays_as_it_is_while_the_next_is_taken():
+    # a driver writes one block of M frames while LAMMPS takes the next (runs of 5 and 3
+    # steps, M = 5): the next block goes into the fix's other array
+    with Session() as session:
+        for line in frames_gas(1).strip().splitlines():
+            session.command(*line.split())
+        session.command("fix", "frames", "all", "record/velocities", 1, 5)
+        session.run(5)
+        block = session.local_view("frames")
+        kept = block.copy()
+        np.testing.assert_array_equal(block[4 * 25 :], session.gather("v", 3)[:, :2])  # frame 4, by ID
+        session.run(3)
+        following = session.local_view("frames")
+        assert np.array_equal(block, kept) and not np.shares_memory(block, following)
+        np.testing.assert_array_equal(following[2 * 25 : 3 * 25], session.gather("v", 3)[:, :2])
+
+
+@pytest.mark.parametrize(
+    "commands, message",
+    [
+        (
+            "group gone id 3\ndelete_atoms group gone compress no\nfix frames all record/velocities 1 10\n",
+            "Fix record/velocities needs atom IDs 1 .. 24 (the atoms' count), the largest is 25",
+        ),
+        (
+            "fix frames all record/velocities 1 10\nrun 5\ngroup gone id 3\ndelete_atoms group gone\nrun 5\n",
+            "Fix record/velocities keeps frames of atom IDs 1 .. 25: the atoms have changed since it was defined",
+        ),
+        (
+            "fix frames all record/velocities 1 10\nrun 5\ngroup gone id 3\ndelete_atoms group gone\nrun 5 pre no\n",
+            "Fix record/velocities keeps frames of 25 atoms, there are now 24",
+        ),
+        # 2 x 5e7 frames of 25 atoms: more doubles than a local array's rows can count
+        ("fix frames all record/velocities 1 50000000\n", "Fix record/velocities M = 50000000: 50000000 frames"),
+    ],
+)
+def test_frames_of_atoms_that_change_are_refused(tmp_path, commands, message):
+    run = run_script(tmp_path, "changed", frames_gas(1) + commands + "run 0\n", check=False)
+    assert run.returncode != 0 and message in run.stdout, run.stdout[-2000:]
 
 
 def test_created_atoms_conserve_spin_under_rolling_resistance(tmp_path):

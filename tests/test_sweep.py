@@ -53,7 +53,8 @@ def test_an_mpi_sweep_gives_the_replays_run_alone(run, tmp_path):
 
 
 def test_a_replay_over_two_ranks_records_what_one_rank_does(run, tmp_path):
-    # domain decomposition: the frames LAMMPS buffers travel with their grains between ranks
+    # domain decomposition: each rank keeps the frames of its share of the grains by ID,
+    # whichever rank holds a grain at each frame (blocks of 25, 25 and 10 frames there)
     run_on_ranks("mpi_replay.py", 2, run, tmp_path / "two.h5")
     two, attributes = read_recording(tmp_path / "two.h5")
     one = alone(run, 1e-6, tmp_path)

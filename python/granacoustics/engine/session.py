@@ -20,7 +20,7 @@ import lammps
 import numpy as np
 from lammps import (
     LMP_SIZE_COLS,
-    LMP_STYLE_ATOM,
+    LMP_SIZE_ROWS,
     LMP_STYLE_GLOBAL,
     LMP_STYLE_LOCAL,
     LMP_TYPE_ARRAY,
@@ -170,14 +170,14 @@ class Session:
         """A per-atom double quantity of all atoms, ordered by atom ID, as an (N, count) array."""
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
-    def atom_rows(self, fix_id, columns):
-        """(ids, rows) of the atoms this rank holds: their IDs and the first `columns`
-        columns of a fix's per-atom array, as LAMMPS holds them (no gather)."""
-        local = self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_ATOM, LMP_TYPE_ARRAY)
-        local = np.empty((0, columns)) if local is None else local
-        # extract_atom's array runs on into the ghost atoms
-        ids = np.ascontiguousarray(self.lmp.numpy.extract_atom("id")[: len(local)], dtype=np.int64)
-        return ids, np.ascontiguousarray(local[:, :columns])
+    def local_view(self, fix_id):
+        """A fix's local array on this rank as LAMMPS holds it, (rows, columns): a view, no
+        copy, which the fix's next steps overwrite."""
+        rows = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_ROWS)
+        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
+        if rows == 0:
+            return np.empty((0, columns))
+        return self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY)
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""

@@ -20,7 +20,7 @@ from ..engine.tokens import Expression
 from ..engine.walls import wall_reference, wall_state
 from ..errors import ParameterError
 from ..model.scene import load_scene
-from ..storage.frames import exchange_frames, id_range
+from ..storage.frames import id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording, completed_request
 from ..storage.series import read_series
 from .biaxial import SERIES, drop_last_step
@@ -29,7 +29,7 @@ from .options import options_of as _options
 from .probes import Signal, centre_source_grain, pressure
 from .states import checkpoint_setup, override_friction
 
-FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS holds between two gathers, at most
+FRAMES_PER_BLOCK = 200  # velocity frames LAMMPS takes between two runs of the driver, at most
 # and at most this many bytes of them: at 16384 grains (32 frames) the writer thread
 # writes a block while LAMMPS runs the next; one 200-frame block would be written at the end
 BLOCK_BYTES = 8 * 2**20
@@ -89,7 +89,7 @@ def replay(run, signal=Signal(), options=None, out=None, comm=None, overwrite=Fa
 
 class Replay:
     """The steps of a replay: prepare (the checkpoint's set-up, the signal, the records
-    LAMMPS keeps), one block (`block` frames run, exchanged, written), conclude. Frames
+    LAMMPS keeps), one block (`block` frames run, taken, written), conclude. Frames
     and their scalars are taken in one call per block: LAMMPS keeps them meanwhile."""
 
     def __init__(self, run, signal, options, out=None, overwrite=False):
@@ -209,8 +209,6 @@ class Replay:
         self.n_grains = session.lmp.get_natoms()
         first, count = id_range(self.n_grains, session.comm.Get_rank(), session.comm.Get_size())
         frame_writer = open_frame_writer(session, recording, first)
-        # this rank's frames of a block, filled block after block (once the writer is done with them)
-        self.block_frames = np.empty((self.block, count, 2))
         try:
             walls = wall_state(session, "walls")["right"]
             frame_writer.write(session.gather("v", 3)[None, first : first + count, :2])
@@ -228,10 +226,9 @@ class Replay:
     def one_block(self, session, recording, frame_writer):
         m = min(self.block, self.frames - self.done)
         session.run(m * self.every, pre=False)
-        frame_writer.wait()
-        # an exchange between all ranks: after it, every rank's earlier frames are in the file
-        ids, rows = session.atom_rows("frames", 2 * m)
-        frame_writer.write(exchange_frames(session.comm, ids, rows, self.n_grains, m, out=self.block_frames[:m]))
+        # this rank's share of the grains by ID, frame after frame; fix record/velocities takes
+        # the next block into its other array, so the writer can write this one meanwhile
+        frame_writer.write(session.local_view("frames").reshape(self.block, -1, 2)[:m])
         self.done += m
         if recording is None:
             return

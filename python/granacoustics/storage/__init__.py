@@ -1,10 +1,10 @@
 """What runs leave on disk: the catalog of checkpoints and states (catalog), the
 time series of a biaxial run (series), the velocity recordings of replays
-(recording) and the frames each MPI rank writes of them (frames), and recordings
+(recording) and the share of their frames each MPI rank writes (frames), and recordings
 written for other viewers (export: LAMMPS dumps, extended XYZ). No LAMMPS."""
 
 from .catalog import CATALOG, STATES, Catalog, sha256, write_atomically
-from .frames import exchange_frames, frames_in_id_order, id_range
+from .frames import id_range
 from .recording import FrameWriter, Recording, RecordingFrames, find_reference, perturbed_velocity, read_recording
 from .series import Series, read_attributes, read_series
 
@@ -14,8 +14,6 @@ __all__ = [
     "Catalog",
     "sha256",
     "write_atomically",
-    "exchange_frames",
-    "frames_in_id_order",
     "id_range",
     "FrameWriter",
     "Recording",

@@ -168,8 +168,12 @@ class FrameWriter:
 
     def _write(self, frame, velocity):
         row, start = 2 * self.dtype.itemsize * self.n, 2 * self.dtype.itemsize * self.first
-        for k, values in enumerate(velocity):
-            data, position = memoryview(values).cast("B"), self.offset + (frame + k) * row + start
+        if velocity.shape[1] == self.n:  # whole frames (one rank): one stretch of the file
+            pieces = [(velocity, self.offset + frame * row)]
+        else:
+            pieces = ((values, self.offset + (frame + k) * row + start) for k, values in enumerate(velocity))
+        for values, position in pieces:
+            data = memoryview(values).cast("B")
             while data:  # a regular file takes it all at once, but pwrite may take less
                 written = os.pwrite(self.file, data, position)
                 data, position = data[written:], position + written
