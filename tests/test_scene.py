@@ -51,6 +51,16 @@ def test_bad_scenes_name_the_key(data, message):
         scene_from_dict(data)
 
 
+@pytest.mark.parametrize("text", ["[[grains]]\n", "grains = 3\n"])
+def test_a_section_that_is_not_a_table_is_named_with_or_without_overrides(tmp_path, text):
+    # an array of tables or a value where a table belongs (found by tests/test_fuzz.py)
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    for overrides in (None, {"grains": {"n_grains": 64}}):
+        with pytest.raises(ParameterError, match=r"^grains: must be a table \[grains\]$"):
+            load_scene(path, overrides)
+
+
 def test_scene_print_shows_derived_values(tmp_path):
     path = tmp_path / "s.toml"
     path.write_text("[grains]\nn_grains = 576\n[biaxial]\nstrain_rate = 1e-4\n")

@@ -257,7 +257,9 @@ def load_scene(path=None, overrides=None):
         except tomllib.TOMLDecodeError as err:
             raise ParameterError(f"scene = {path}: not valid TOML: {err}") from None
     for section, values in (overrides or {}).items():
-        data.setdefault(section, {}).update(values)
+        table = data.setdefault(section, {})
+        if isinstance(table, dict):  # anything else is refused below, by its name
+            table.update(values)
     return scene_from_dict(data)
 
 
