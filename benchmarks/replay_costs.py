@@ -1,6 +1,6 @@
 """What replays cost: recording every grain's velocity, and running a sweep in parallel.
 
-    .venv/bin/python benchmarks/replay_costs.py --run RUN [--checkpoint ckpt_00001] [--duration 3] [--repeats 3]
+    .venv/bin/python benchmarks/replay_costs.py --run RUN [--checkpoint ckpt_00001] [--duration 3] [--repeats 11]
         [--measure recording|sweep|both]
     .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/replay_costs.py --run RUN --measure recording
 
@@ -8,7 +8,9 @@ RUN is a biaxial run (e.g. of granacoustics prepare --grains 1024 then biaxial
 --max-strain 2e-5). Measured in one run, medians of the repeats:
 - recording overhead: a replay of `duration` t_a recording velocities, energy and
   wall every 0.005 t_a, against the same replay recording once at the end; goal
-  <= 1.10 (the ratio of the medians and the median of each repeat's ratio). And
+  <= 1.10 for the median of each repeat's ratio (the two replays of a repeat run one
+  after the other, so a change of the machine's speed between repeats falls out of it;
+  the ratio of the medians, printed too, takes it in). And
   the same with M_s counted every --sliding-interval t_a (a count is a pass over
   all contacts through the pair style, dearer than a step): what the counts add,
   apart;
@@ -53,7 +55,7 @@ def main():
     parser.add_argument("--checkpoint", default="ckpt_00001")
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
     parser.add_argument("--sliding-interval", type=float, default=0.05, help="t_a between M_s counts")
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=11)
     parser.add_argument(
         "--measure",
         choices=("recording", "sweep", "both"),
@@ -91,11 +93,12 @@ def main():
         r, c, b = statistics.median(recorded), statistics.median(counted), statistics.median(bare)
         print(
             f"recording every 0.005 t_a: {r:.3f} s {runs(recorded)}, once: {b:.3f} s {runs(bare)}, "
-            f"overhead ratio {r / b:.3f} (goal <= 1.10), median of the repeats' ratios {paired(recorded, bare):.3f}"
+            f"median of the repeats' ratios {paired(recorded, bare):.3f} (goal <= 1.10), "
+            f"ratio of the medians {r / b:.3f}"
         )
         print(
-            f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, ratio {c / b:.3f}, "
-            f"median of the repeats' ratios {paired(counted, bare):.3f}"
+            f"  and M_s every {args.sliding_interval} t_a: {c:.3f} s {runs(counted)}, "
+            f"median of the repeats' ratios {paired(counted, bare):.3f}, ratio of the medians {c / b:.3f}"
         )
     if parallel:
         p, s = statistics.median(parallel), statistics.median(serial)
