@@ -17,7 +17,9 @@ case $grains in '' | *[!0-9]*) echo "GRAINS = $grains: must be a number of grain
 mkdir -p "$runs"
 
 status=0
-for tau in 0.01 0.1 1 10 100 1000 10000; do    # a refused packing does not stop the other taus
+# the decades in an order that spans them early: a sweep cut short already brackets the
+# window the paper argues for; a refused packing does not stop the other taus
+for tau in 10 1000 0.1 100 1 10000 0.01; do
     echo "$(date -u +%FT%TZ) tau = $tau t_a at $grains grains, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
         --grains "$grains" --seeds 1-3 --out "$runs/tau_${tau}_$grains" --quiet > "$runs/tau_${tau}_$grains.json" || status=1
