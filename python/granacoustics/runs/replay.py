@@ -226,6 +226,8 @@ class Replay:
     def one_block(self, session, recording, frame_writer):
         m = min(self.block, self.frames - self.done)
         session.run(m * self.every, pre=False)
+        frame_writer.wait()
+        session.barrier()  # every rank's frames of the blocks before are in the file
         # this rank's share of the grains by ID, frame after frame; fix record/velocities takes
         # the next block into its other array, so the writer can write this one meanwhile
         frame_writer.write(session.local_view("frames").reshape(self.block, -1, 2)[:m])
