@@ -180,6 +180,12 @@ create_box      1 box
 """
 
 
+def issue_deck(session, text):
+    """A deck's lines, each one command (no continued lines), issued in a Session."""
+    for line in text.strip().splitlines():
+        session.command(*line.split())
+
+
 def run_script(tmp_path, name, text, ranks=1, check=True):
     deck = tmp_path / f"in.{name}"
     deck.write_text(text)
@@ -329,8 +335,7 @@ def test_a_block_of_frames_stays_as_it_is_while_the_next_is_taken():
     # a driver writes one block of M frames while LAMMPS takes the next (runs of 5 and 3
     # steps, M = 5): the next block goes into the fix's other array
     with Session() as session:
-        for line in frames_gas(1).strip().splitlines():
-            session.command(*line.split())
+        issue_deck(session, frames_gas(1))
         session.command("fix", "frames", "all", "record/velocities", 1, 5)
         session.run(5)
         block = session.local_view("frames")
@@ -515,10 +520,7 @@ def test_a_pair_style_command_after_unfix_starts_without_springs(tmp_path):
 
 def test_a_grain_with_a_non_finite_velocity_stops_the_run():
     with Session() as session:
-        for line in (
-            TWO_DISKS.strip().splitlines() + GAS_WITH_DISKS.strip().splitlines()[len(TWO_DISKS.strip().splitlines()) :]
-        ):
-            session.command(*line.split())
+        issue_deck(session, GAS_WITH_DISKS)
         session.command(
             "fix",
             "walls",

@@ -20,7 +20,6 @@ import lammps
 import numpy as np
 from lammps import (
     LMP_SIZE_COLS,
-    LMP_SIZE_ROWS,
     LMP_STYLE_GLOBAL,
     LMP_STYLE_LOCAL,
     LMP_TYPE_ARRAY,
@@ -171,13 +170,9 @@ class Session:
         return _rows(self.lmp.gather_atoms(name, 1, count), count)
 
     def local_view(self, fix_id):
-        """A fix's local array on this rank as LAMMPS holds it, (rows, columns): a view, no
-        copy, which the fix's next steps overwrite."""
-        rows = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_ROWS)
-        columns = self.lmp.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
-        if rows == 0:
-            return np.empty((0, columns))
-        return self.lmp.numpy.extract_fix(fix_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY)
+        """A fix's local data on this rank as fix_rows gives it, but as LAMMPS holds it: a
+        view, no copy, which the fix's next steps overwrite."""
+        return self._local(self.lmp.extract_fix, self.lmp.numpy.extract_fix, fix_id, copy=False)
 
     def gather_compute(self, compute_id, columns=1):
         """A compute's per-atom values of all atoms, ordered by atom ID, as an (N, columns) array."""
@@ -212,12 +207,13 @@ class Session:
         return self._local(self.lmp.extract_fix, self.lmp.numpy.extract_fix, fix_id)
 
     @staticmethod
-    def _local(size_of, extract, source_id):
+    def _local(size_of, extract, source_id, copy=True):
         columns = size_of(source_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
         data = extract(source_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY if columns else LMP_TYPE_VECTOR)
         if data is None:
             return np.empty((0, max(columns, 1)))
-        return np.array(data).reshape(len(data), max(columns, 1))
+        data = np.array(data) if copy else np.asarray(data)
+        return data.reshape(len(data), max(columns, 1))
 
     @property
     def writer(self):
