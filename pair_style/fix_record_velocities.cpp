@@ -33,6 +33,10 @@ FixRecordVelocities::FixRecordVelocities(LAMMPS *lmp, int narg, char **arg) :
   if (nevery <= 0) error->all(FLERR, "Fix record/velocities N must be >= 1, got {}", nevery);
   frames = utils::inumeric(FLERR, arg[4], false, lmp);
   if (frames <= 0) error->all(FLERR, "Fix record/velocities M must be >= 1, got {}", frames);
+  // the local array's interval, local_freq, is N M steps
+  if (static_cast<bigint>(nevery) * frames > MAXSMALLINT)
+    error->all(FLERR, "Fix record/velocities N = {}, M = {}: N M steps must be at most {}", nevery, frames,
+               MAXSMALLINT);
   if (!atom->tag_enable) error->all(FLERR, "Fix record/velocities needs atom IDs");
   ids = atom->natoms;
   if (ids <= 0) error->all(FLERR, "Fix record/velocities needs atoms: there are none yet");

@@ -364,6 +364,11 @@ def test_a_block_of_frames_stays_as_it_is_while_the_next_is_taken():
         ),
         # 2 x 5e7 frames of 25 atoms: more doubles than a local array's rows can count
         ("fix frames all record/velocities 1 50000000\n", "Fix record/velocities M = 50000000: 50000000 frames"),
+        # a block of N M steps past an int (the local array's interval)
+        (
+            "fix frames all record/velocities 100000 100000\n",
+            "Fix record/velocities N = 100000, M = 100000: N M steps must be at most 2147483647",
+        ),
     ],
 )
 def test_frames_of_atoms_that_change_are_refused(tmp_path, commands, message):
