@@ -4,7 +4,8 @@
         [--baseline paper_1024]
 
 RUNS holds one `granacoustics paper --seeds` directory per model and size
-(studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json). Written: each
+(studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json), or their results
+alone (studies/results/reproduction). Written: each
 model's choices and packings; Tables 2 and 5 with the paper's value, each model's
 mean +- standard error over its packings and the verdict (agrees within two standard
 errors, or differs); each model's change of every entry from the baseline, packing by
@@ -27,6 +28,7 @@ from _runs import refuse_unwritable
 from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
+    biaxial_of,
     finished_seeds,
     independent_difference,
     mean_error_text,
@@ -34,7 +36,6 @@ from granacoustics.paper.ensemble import (
     verdicts,
 )
 from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
-from granacoustics.storage.catalog import Catalog
 from report import PAPER_TABLE2, PAPER_TABLE5
 
 SIGNS = ("p_a<0", "p_a>0")
@@ -122,12 +123,11 @@ def biaxial_pace(directory, grains):
     if no run timed its checkpoints."""
     paces, steps = [], []
     for seed in finished_seeds(directory).values():
-        catalogs = {mode: Catalog(seed / mode) for mode in MODES}
-        timed = [catalog.pace() for catalog in catalogs.values()]
-        counted = sum(n for n, _ in timed)
+        runs = biaxial_of(seed)
+        counted = sum(runs[mode]["timed_steps"] for mode in MODES)
         if counted:
-            paces.append(1e9 * sum(t for _, t in timed) / (counted * grains))
-            steps.append(catalogs["compression"].last["step"])
+            paces.append(1e9 * sum(runs[mode]["timed_cpu_seconds"] for mode in MODES) / (counted * grains))
+            steps.append(runs["compression"]["last_step"])
     return (float(np.median(paces)), float(np.median(steps))) if paces else None
 
 

@@ -16,8 +16,10 @@ from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
     FABRIC,
+    RESULTS,
     aggregate,
     claimed,
+    copy_results,
     fabric_of,
     finished_seeds,
     independent_difference,
@@ -227,6 +229,51 @@ def test_finished_packings_are_not_run_again(ensemble, tmp_path):
     assert removed and not any(path.exists() for path in removed)  # not replayed
     for s, before in zip(SEEDS, timings):  # no stage ran again
         assert (seed_directory(tmp_path, s) / "timings.json").read_text() == before
+
+
+def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_runs(ensemble, tmp_path, caplog):
+    out, result = ensemble
+    kept = tmp_path / "results"
+    # a study keeping its results elsewhere: the finished packings are copied there as they are
+    run_ensemble(out, PLAN, SEEDS, overrides=FAST, quiet=True, results=kept)
+    for seed in SEEDS:
+        files = sorted(p.name for p in seed_directory(kept, seed).iterdir())
+        assert files == sorted(RESULTS)  # no checkpoint, state or recording
+        assert sum(p.stat().st_size for p in seed_directory(kept, seed).iterdir()) < 1_000_000
+    # its ensemble, from the results alone, is the runs' ensemble
+    assert json.loads((kept / ENSEMBLE).read_text()) == json.loads(json.dumps(result))
+    # the runs are lost: a new run directory takes the kept packings as finished, runs none
+    again = tmp_path / "new_runs"
+    assert run_ensemble(again, PLAN, SEEDS, overrides=FAST, quiet=True, results=kept)["table2"] == result["table2"]
+    assert not list(again.glob("seed_*/compression")) and finished_seeds(again).keys() == set(SEEDS)
+    # a packing finished in both with other results: each side keeps its own, with a warning
+    summary = seed_directory(kept, SEEDS[0]) / PAPER_SUMMARY
+    summary.write_text(summary.read_text() + "\n")
+    before = summary.read_bytes()
+    with caplog.at_level(logging.WARNING):
+        assert copy_results(out, kept, SEEDS) == []
+    assert summary.read_bytes() == before and f"seed {SEEDS[0]}: finished in" in caplog.text
+    assert "summary.json" in caplog.text
+    # a packing that another process runs in the target is not marked finished under it
+    running = tmp_path / "running"
+    with claimed(seed_directory(running, SEEDS[1])) as mine:
+        assert mine
+        call = f"copy_results({str(kept)!r}, {str(running)!r}, {list(SEEDS)!r})"
+        script = f"from granacoustics.paper.ensemble import copy_results; print({call})"
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.stdout.strip() == f"[{SEEDS[0]}]" and "another process is running" in done.stderr
+    assert not (seed_directory(running, SEEDS[1]) / PAPER_SUMMARY).exists()
+
+
+def test_results_are_refused_without_seeds_or_as_the_run_directory(tmp_path):
+    script = [sys.executable, "-m", "granacoustics.cli", "paper", "--out", tmp_path]
+    for extra, message in (
+        (["--results", tmp_path / "kept"], "--results: give the --seeds"),
+        (["--seeds", "1", "--results", tmp_path], "must be another directory than --out"),
+    ):
+        done = subprocess.run([*script, *extra], capture_output=True, text=True, timeout=120)
+        assert done.returncode != 0 and message in done.stderr and "Traceback" not in done.stderr, done.stderr
+        assert len(done.stderr.strip().splitlines()) == 1
 
 
 def test_packings_of_different_plans_are_not_averaged(ensemble, tmp_path):

@@ -224,6 +224,10 @@ def _paper(args):
             "processes (--workers); start it without mpiexec, or give --seeds: each rank then runs its "
             "share of the packings"
         )
+    if args.results is not None and args.seeds is None:
+        raise ParameterError("--results: give the --seeds whose results it keeps")
+    if args.results is not None and args.results.resolve() == args.out.resolve():
+        raise ParameterError(f"--results {args.results}: must be another directory than --out")
     if args.status:
         from .paper.ensemble import deform_progress, parse_seeds, seed_directory, seed_status
 
@@ -240,7 +244,7 @@ def _paper(args):
     if args.seeds is not None:
         from .paper.ensemble import parse_seeds, run_ensemble, run_ensemble_on_ranks
 
-        seeds, options = parse_seeds(args.seeds), dict(scene_path=args.scene, quiet=args.quiet)
+        seeds, options = parse_seeds(args.seeds), dict(scene_path=args.scene, quiet=args.quiet, results=args.results)
         if world.Get_size() > 1:
             ensemble = run_ensemble_on_ranks(args.out, plan, seeds, world, **options)
         else:
@@ -392,6 +396,13 @@ def main(argv=None):
         help="packings (grain seeds), e.g. 1-4: each in OUT/seed_S (a finished one is left as it is), then "
         "mean and standard error over the finished ones; processes started on one OUT share the packings "
         "out, and under mpiexec each rank runs its share",
+    )
+    paper.add_argument(
+        "--results",
+        type=Path,
+        help="with --seeds: a second directory (e.g. in a repository) of the packings' results without their "
+        "runs, a few hundred kB each: a packing finished there is taken as finished in OUT, and each that "
+        "finishes in OUT is copied there",
     )
     paper.add_argument("--status", action="store_true", help="with --seeds: where each packing is; runs nothing")
     paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")

@@ -2,7 +2,9 @@
 # The reproduction study: each model's packings at 32 x 32 (and the paper's model at
 # 64 x 64), in the order they are wanted, each a `granacoustics paper --seeds` ensemble.
 # Resumable: run it again after any stop and it goes on where it stopped (finished
-# packings are skipped, an unfinished one resumes at its last stage).
+# packings are skipped, an unfinished one resumes at its last stage). Each packing's results
+# go to studies/results/reproduction in the checkout (or $RESULTS/reproduction) as it
+# finishes; a packing found there is not run again, so the study survives the loss of RUNS.
 #
 #   studies/reproduction/run.sh [RUNS] [SIZE]   RUNS: where the runs go (../runs/reproduction
 #                                               beside the checkout by default); SIZE: 1024
@@ -12,6 +14,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/reproduction}
+results=${RESULTS:-$root/studies/results}/reproduction
 size=${2:-all}
 case $size in 1024 | 4096 | all) ;; *) echo "SIZE = $size: must be 1024, 4096 or all" >&2; exit 2 ;; esac
 mkdir -p "$runs"
@@ -20,7 +23,7 @@ status=0
 study() {    # NAME SCENE GRAINS SEEDS; a model with a refused packing does not stop the others
     echo "$(date -u +%FT%TZ) $1 at $3 grains, seeds $4" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$2" --plan "$here/plan.toml" --grains "$3" --seeds "$4" \
-        --out "$runs/$1_$3" --quiet > "$runs/$1_$3.json" || status=1
+        --out "$runs/$1_$3" --results "$results/$1_$3" --quiet > "$runs/$1_$3.json" || status=1
     "$root/studies/prune.sh" "$runs/$1_$3"
 }
 

@@ -2,7 +2,9 @@
 # The slip-activation study (Eq. 13, Sec. 5.2): the paper's scene with slip activation over
 # tau = 0.01 ... 10000 t_a, three packings each at 32 x 32, each a `granacoustics paper
 # --seeds` ensemble with the reproduction's plan; tau = 0 is the reproduction's paper model
-# (the same seeds). Resumable: run it again after any stop.
+# (the same seeds). Resumable: run it again after any stop. Each packing's results go to
+# studies/results/slip_activation in the checkout (or $RESULTS/slip_activation) as it finishes;
+# a packing found there is not run again.
 #
 #   studies/slip_activation/run.sh [RUNS] [GRAINS]   RUNS: ../runs/slip_activation beside the
 #                                                    checkout; GRAINS: 1024 (32 x 32) by default
@@ -12,6 +14,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/slip_activation}
+results=${RESULTS:-$root/studies/results}/slip_activation
 grains=${2:-1024}
 case $grains in '' | *[!0-9]*) echo "GRAINS = $grains: must be a number of grains" >&2; exit 2 ;; esac
 mkdir -p "$runs"
@@ -22,7 +25,8 @@ status=0
 for tau in 10 1000 0.1 100 1 10000 0.01; do
     echo "$(date -u +%FT%TZ) tau = $tau t_a at $grains grains, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
-        --grains "$grains" --seeds 1-3 --out "$runs/tau_${tau}_$grains" --quiet > "$runs/tau_${tau}_$grains.json" || status=1
+        --grains "$grains" --seeds 1-3 --out "$runs/tau_${tau}_$grains" \
+        --results "$results/tau_${tau}_$grains" --quiet > "$runs/tau_${tau}_$grains.json" || status=1
     "$root/studies/prune.sh" "$runs/tau_${tau}_$grains"
 done
 echo "$(date -u +%FT%TZ) done (status $status)" >&2

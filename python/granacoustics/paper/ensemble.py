@@ -3,7 +3,9 @@ packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its o
 over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
 each state's sign gap and its sliding contacts (per grain, by orientation), and the
 stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
-(DIR/ensemble.json, DIR/tables/). Several processes may work on one DIR at once: each
+(DIR/ensemble.json, DIR/tables/). A packing's results without its runs (RESULTS, a few
+hundred kB) can be kept in a second directory (`--results`, e.g. in a repository) where
+the runs themselves may be lost: copy_results. Several processes may work on one DIR at once: each
 takes the packings no other process holds (a lock per packing), so a study can run as
 two commands on two cores, or be stopped and resumed packing by packing. In an MPI job
 (`mpiexec -n K granacoustics paper --seeds ...`) each rank runs its share of the packings
@@ -15,7 +17,9 @@ import fcntl
 import json
 import logging
 import math
+import os
 import re
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -33,10 +37,14 @@ from ..storage.catalog import Catalog
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
-from .pipeline import EXPERIMENTS, MODES, STAGES, TIMINGS, markdown_table, run_paper, with_overrides
+from .pipeline import EXPERIMENTS, MODES, SCENE, STAGES, TIMINGS, markdown_table, run_paper, with_overrides
 
 ENSEMBLE = "ensemble.json"
 FABRIC = "fabric.json"  # a packing's sliding contacts (fabric_of), kept beside its summary
+BIAXIAL = "biaxial.json"  # its biaxial runs in short (biaxial_of), kept beside its summary
+# all that the ensemble and the reports read of a finished packing (its summary last: it
+# marks the packing finished), without its checkpoints, states and recordings
+RESULTS = (PLAN, SCENE, TIMINGS, MEASUREMENTS, FABRIC, BIAXIAL, PAPER_SUMMARY)
 LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
 ORIENTATIONS = (0.0, 0.25 * math.pi, -0.25 * math.pi, 0.5 * math.pi)
@@ -124,21 +132,23 @@ def deform_progress(directory):
     return {mode: abs(c.last["strain_yy"]) for mode, c in catalogs.items() if c.last is not None}
 
 
-def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
+def run_ensemble(out, plan, seeds, scene_path=None, overrides=None, quiet=False, results=None):
     """The pipeline of every packing of `seeds` that no other process is running and
     that is not finished, one after the other; then the ensemble of all finished ones
     (aggregate), which it returns. A packing that stops does not stop the others (a study
     runs for days): the ensemble is made of the rest, and then the stops are raised
     together, as a ParameterError if the method refused each of them (e.g. a state whose
     added strain is not reached), else as a RuntimeError (a failure: its traceback is
-    logged when it happens). Its finished stages stay; a rerun resumes it."""
+    logged when it happens). Its finished stages stay; a rerun resumes it. `results`: a
+    directory of packings' results (copy_results) that are taken as finished here, and
+    where each packing that finishes here is copied; its ensemble is made too."""
     out = Path(out)
     if not seeds:
         raise ParameterError("seeds: at least one")
-    return _concluded(out, run_packings(out, plan, seeds, scene_path, overrides, quiet))
+    return _concluded(out, run_packings(out, plan, seeds, scene_path, overrides, quiet, results), results)
 
 
-def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=None, quiet=False):
+def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=None, quiet=False, results=None):
     """run_ensemble over the ranks of `comm` (an MPI job): rank r runs the packings
     seeds[r], seeds[r + K], ... of its K ranks, each in a LAMMPS of its own rank and its
     stages one after the other (no worker processes: an MPI job's ranks cannot start them);
@@ -149,7 +159,7 @@ def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=Non
         raise ParameterError("seeds: at least one")
     with on_communicator(MPI.COMM_SELF):
         share = seeds[comm.Get_rank() :: comm.Get_size()]
-        mine = run_packings(out, replace(plan, workers=1), share, scene_path, overrides, quiet)
+        mine = run_packings(out, replace(plan, workers=1), share, scene_path, overrides, quiet, results)
     # collective: every rank's packings have ended before the ensemble is made
     stops = comm.gather(mine, root=0)
     outcome = None
@@ -158,7 +168,7 @@ def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=Non
         try:
             # the sliding contacts of a packing are read in a LAMMPS of rank 0's own
             with on_communicator(MPI.COMM_SELF):
-                outcome = _concluded(out, stopped)
+                outcome = _concluded(out, stopped, results)
         except (ParameterError, RuntimeError) as error:
             outcome = error
     outcome = comm.bcast(outcome, root=0)
@@ -167,36 +177,43 @@ def run_ensemble_on_ranks(out, plan, seeds, comm, scene_path=None, overrides=Non
     return outcome
 
 
-def run_packings(out, plan, seeds, scene_path=None, overrides=None, quiet=False):
+def run_packings(out, plan, seeds, scene_path=None, overrides=None, quiet=False, results=None):
     """The pipelines of run_ensemble, without the ensemble: ({seed: why it stopped},
     whether any failed rather than being refused). A finished packing (its summary) is left
     as it is: its measurements are not taken again, and its recordings, if a study removed
     them (every replay is bitwise the same from the checkpoints it keeps), are not made
-    again; remove its summary to measure it again."""
+    again; remove its summary to measure it again. With `results`, the packings finished
+    there are copied here first, and each finished here is copied there."""
     stopped, failed = {}, False
+    if results is not None:
+        copy_results(results, out, seeds)
     for seed in seeds:
         directory = seed_directory(out, seed)
-        if (directory / PAPER_SUMMARY).exists():
-            continue
-        with claimed(directory) as mine:
-            if not mine:
-                log.warning("seed %d: another process is running its pipeline; left to it", seed)
-                continue
-            try:
-                run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
-            except ParameterError as error:
-                log.error("seed %d stopped: %s", seed, error)
-                stopped[seed] = str(error)
-            except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
-                log.exception("seed %d failed", seed)
-                stopped[seed], failed = f"{type(error).__name__}: {error}", True
+        if not (directory / PAPER_SUMMARY).exists():
+            with claimed(directory) as mine:
+                if not mine:
+                    log.warning("seed %d: another process is running its pipeline; left to it", seed)
+                    continue
+                try:
+                    run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
+                except ParameterError as error:
+                    log.error("seed %d stopped: %s", seed, error)
+                    stopped[seed] = str(error)
+                except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
+                    log.exception("seed %d failed", seed)
+                    stopped[seed], failed = f"{type(error).__name__}: {error}", True
+        if results is not None:
+            copy_results(out, results, [seed])  # finished now or before
     return stopped, failed
 
 
-def _concluded(out, stops):
-    """The ensemble of the finished packings; then the stops (run_packings) raised."""
+def _concluded(out, stops, results=None):
+    """The ensemble of the finished packings (and of those in `results`); then the stops
+    (run_packings) raised."""
     stopped, failed = stops
     result = aggregate(out) if finished_seeds(out) or not stopped else None
+    if results is not None and finished_seeds(results):
+        aggregate(results)
     if stopped:
         reasons = "; ".join(f"seed {seed}: {message}" for seed, message in sorted(stopped.items()))
         kept = f" (the finished packings are in {out / ENSEMBLE})" if result is not None else ""
@@ -290,18 +307,73 @@ def fabric_of(directory):
     return fabric
 
 
-def curves_of(directory, grid):
-    """A packing's stress ratio (Fig. 1) and M_s (Fig. 3) in each mode at the strains of
-    `grid` (m,): {mode: {"stress_ratio": (m,), "sliding_contacts": (m,)}}."""
-    curves = {}
+def curve_strains(plan):
+    """The strains (CURVE_POINTS,) from 0 to the plan's where the packings' curves are averaged."""
+    return np.linspace(0.0, plan["strain"], CURVE_POINTS)
+
+
+def biaxial_of(directory):
+    """A finished packing's biaxial runs in short, in each mode: the stress ratio (Fig. 1)
+    and M_s (Fig. 3) at curve_strains of its plan, the step of its last checkpoint, and the
+    steps and CPU seconds its checkpoints timed (Catalog.pace). Computed once into
+    DIR/biaxial.json: {mode: {"stress_ratio": (m,), "sliding_contacts": (m,), "last_step",
+    "timed_steps", "timed_cpu_seconds"}}."""
+    path = Path(directory) / BIAXIAL
+    if path.exists():
+        return json.loads(path.read_text())
+    grid = curve_strains(json.loads((Path(directory) / PLAN).read_text()))
+    biaxial = {}
     for mode in MODES:
         series = read_series(Path(directory) / mode / SERIES)[0]
         ratio = stress_ratio(series["stress_xx_walls"], series["stress_yy_walls"])
-        curves[mode] = {
-            "stress_ratio": on_strain_grid(series["strain_yy"], ratio, grid),
-            "sliding_contacts": on_strain_grid(series["strain_yy"], series["sliding_contacts"], grid),
+        catalog = Catalog(Path(directory) / mode)
+        steps, seconds = catalog.pace()
+        biaxial[mode] = {
+            "stress_ratio": on_strain_grid(series["strain_yy"], ratio, grid).tolist(),
+            "sliding_contacts": on_strain_grid(series["strain_yy"], series["sliding_contacts"], grid).tolist(),
+            "last_step": catalog.last["step"],
+            "timed_steps": steps,
+            "timed_cpu_seconds": seconds,
         }
-    return curves
+    path.write_text(json.dumps(biaxial, indent=1))
+    return biaxial
+
+
+def copy_results(source, target, seeds):
+    """Copy the results (RESULTS) of each of `seeds` that finished under `source` (a
+    `--seeds` directory) into `target`'s directory of that seed, unless it finished there
+    too (kept as it is; a warning if the two differ) or another process runs it there. A
+    copied packing counts as finished in target's ensemble and is not run again there, with
+    none of its runs: a study keeps its results where its runs may be lost. Each file goes
+    in whole (a temporary file renamed), the summary last. Returns the seeds copied."""
+    copied = []
+    for seed in seeds:
+        have, want = seed_directory(source, seed), seed_directory(target, seed)
+        if not (have / PAPER_SUMMARY).exists():
+            continue
+        fabric_of(have), biaxial_of(have)  # made once if the runs are there
+        if (want / PAPER_SUMMARY).exists():
+            differ = [n for n in RESULTS if (want / n).read_bytes() != (have / n).read_bytes()]
+            if differ:
+                log.warning(
+                    "seed %d: finished in %s and in %s with other %s; %s's kept",
+                    seed,
+                    source,
+                    target,
+                    ", ".join(differ),
+                    target,
+                )
+            continue
+        if held_by_another(want):
+            log.warning("seed %d: another process is running its pipeline in %s; not copied there", seed, target)
+            continue
+        want.mkdir(parents=True, exist_ok=True)
+        for name in RESULTS:
+            partial = want / f".{name}.partial"
+            shutil.copyfile(have / name, partial)
+            os.replace(partial, want / name)
+        copied.append(seed)
+    return copied
 
 
 def finished_seeds(out):
@@ -317,7 +389,7 @@ def aggregate(out):
     """Mean and standard error over the finished packings of `out` of every pulse speed
     (each mode, state and p_a), Tables 2 and 5, each state's sign gap at every amplitude
     of the plan, the sliding contacts (fabric_of) and the curves against strain
-    (curves_of); writes DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the
+    (biaxial_of); writes DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the
     dictionary. The packings must share one plan."""
     out = Path(out)
     seeds = finished_seeds(out)
@@ -350,12 +422,13 @@ def aggregate(out):
     fabric = {
         name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
     }
-    grid = np.linspace(0.0, plan["strain"], CURVE_POINTS)
-    packing_curves = [curves_of(d, grid) for d in seeds.values()]
+    packing_runs = [biaxial_of(d) for d in seeds.values()]
     curves = {
         mode: {
-            "strain": grid.tolist(),
-            **{key: over_packings([c[mode][key] for c in packing_curves]) for key in packing_curves[0][mode]},
+            "strain": curve_strains(plan).tolist(),
+            **{
+                key: over_packings([r[mode][key] for r in packing_runs]) for key in ("stress_ratio", "sliding_contacts")
+            },
         }
         for mode in MODES
     }
