@@ -1,5 +1,7 @@
 """studies/: the scripts' syntax, and the pruning of finished packings' recordings."""
 
+import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -40,3 +42,53 @@ def test_only_measured_packings_lose_their_recordings_and_keep_the_rest(tmp_path
     assert all((measured / name).exists() for name in ("summary.json", "fabric.json", "measurements.json"))
     for kept in (without_fabric, running, figures):
         assert len(list(kept.glob("sweeps/**/*.h5"))) == 1
+
+
+@pytest.fixture
+def fake_checkout(tmp_path):
+    """studies/ in a checkout whose granacoustics logs its arguments (one line per call)."""
+    root = tmp_path / "checkout"
+    shutil.copytree(STUDIES, root / "studies")
+    (root / ".venv" / "bin").mkdir(parents=True)
+    fake = root / ".venv" / "bin" / "granacoustics"
+    fake.write_text(f'#!/bin/bash\necho "$*" >> {tmp_path / "calls"}\n')
+    fake.chmod(0o755)
+    return root, tmp_path / "calls"
+
+
+def calls_of(log):
+    """[(--out's last part, --grains, --seeds, --results)] of each logged call."""
+    found = []
+    for line in log.read_text().splitlines():
+        words = line.split()
+        option = {words[k]: words[k + 1] for k in range(len(words) - 1) if words[k].startswith("--")}
+        found.append((Path(option["--out"]).name, option["--grains"], option["--seeds"], option["--results"]))
+    return found
+
+
+def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_checkout, tmp_path):
+    root, log = fake_checkout
+    done = subprocess.run(["bash", root / "studies" / "queue.sh", tmp_path / "runs"], capture_output=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    calls = calls_of(log)
+    models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
+    taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "100", "1", "10000", "0.01")]
+    assert [c[0] for c in calls] == ["paper_1024", *taus, "paper_4096", *models]
+    assert calls[len(taus) + 1][1:3] == ("4096", "1-2") and all(c[2] == "1-3" for c in calls[1 : len(taus) + 1])
+    # each model's results beside the checkout's studies, by study and model
+    kept = root / "studies" / "results"
+    assert calls[0][3] == str(kept / "reproduction" / "paper_1024")
+    assert calls[1][3] == str(kept / "slip_activation" / "tau_10_1024")
+
+
+def test_one_model_is_run_by_name_and_an_unknown_one_is_refused_naming_the_choices(fake_checkout, tmp_path):
+    root, log = fake_checkout
+    script = root / "studies" / "reproduction" / "run.sh"
+    env = {**os.environ, "RESULTS": str(tmp_path / "kept")}
+    done = subprocess.run(["bash", script, tmp_path / "runs", "paper_4096"], capture_output=True, env=env, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert calls_of(log) == [("paper_4096", "4096", "1-2", str(tmp_path / "kept" / "reproduction" / "paper_4096"))]
+    done = subprocess.run(["bash", script, tmp_path / "runs", "paper_2048"], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1
+    assert "WHICH = paper_2048: must be 1024, 4096, all or one of paper_1024 defaults_1024" in done.stderr
+    assert len(calls_of(log)) == 1  # nothing ran
