@@ -1,6 +1,7 @@
 """The paper pipeline end to end on a tiny plan: every stage, every figure and table, resuming."""
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -9,7 +10,8 @@ import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
-from granacoustics.paper.figures import FIGURES, speeds
+from granacoustics.paper import pipeline
+from granacoustics.paper.figures import FIGURES, PAPER_SUMMARY, speeds
 from granacoustics.paper.pipeline import EXPERIMENTS, STAGES, Plan, load_plan, run_paper
 
 TINY = dict(
@@ -82,6 +84,27 @@ def test_a_finished_pipeline_resumes_without_running_again(paper):
     assert again == summary
     assert [p.stat().st_mtime_ns for p in recordings] == stamps
     assert [(out / mode / "catalog.json").read_text() for mode in ("compression", "extension")] == catalogs
+
+
+def test_a_pipeline_stopped_while_drawing_is_not_finished_and_its_rerun_times_every_stage(paper, tmp_path, monkeypatch):
+    out, summary = paper
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    (copy / PAPER_SUMMARY).unlink()
+    timings = json.loads((copy / "timings.json").read_text())
+    (copy / "timings.json").write_text(json.dumps({k: v for k, v in timings.items() if k not in ("measure", "draw")}))
+
+    def broken(_out):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(pipeline, "write_figures", broken)
+    with pytest.raises(OSError, match="disk full"):
+        run_paper(copy, Plan(**TINY), overrides=FAST, quiet=True)
+    assert not (copy / PAPER_SUMMARY).exists()  # a study would not take it as finished
+    monkeypatch.undo()
+    assert run_paper(copy, Plan(**TINY), overrides=FAST, quiet=True) == summary
+    assert json.loads((copy / PAPER_SUMMARY).read_text()) == json.loads((out / PAPER_SUMMARY).read_text())
+    assert set(json.loads((copy / "timings.json").read_text())) == set(STAGES)
 
 
 def test_another_plan_in_the_same_directory_is_refused(paper):

@@ -360,6 +360,8 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
         summary = measure(out, plan, recordings)
     with stages.stage("draw"):
         write_figures(out)
+    # last: the summary marks the packing finished (ensemble.finished_seeds), every stage done and timed
+    (out / PAPER_SUMMARY).write_text(json.dumps(summary, indent=1))
     return summary
 
 
@@ -417,7 +419,7 @@ def run_sweeps(out, plan, sweeps, quiet):
 
 def measure(out, plan, recordings):
     """The pulse speed of every recording (measurements.json), Tables 2 and 5 (tables/),
-    and the summary (summary.json), which it returns."""
+    and the summary, which it returns (run_paper writes it)."""
     speeds = {mode: {} for mode, _ in recordings}
     for (mode, name), paths in recordings.items():
         if name not in ("centre", "centre_undeformed", "sliding"):
@@ -447,5 +449,4 @@ def measure(out, plan, recordings):
             for cx, cy in [centre_speeds(paths)]
         },
     }
-    (out / PAPER_SUMMARY).write_text(json.dumps(summary, indent=1))
     return summary
