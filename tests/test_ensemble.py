@@ -244,6 +244,10 @@ def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_
     assert json.loads((kept / ENSEMBLE).read_text()) == json.loads(json.dumps(result))
     # the runs are lost: a new run directory takes the kept packings as finished, runs none
     again = tmp_path / "new_runs"
+    assert [state for _, state, _ in seed_status(again, SEEDS, kept)] == ["kept", "kept"]
+    status = [sys.executable, "-m", "granacoustics.cli", "paper", "--out", again, "--seeds", "1", "--status"]
+    done = subprocess.run([*status, "--results", kept], capture_output=True, text=True, timeout=120)
+    assert done.stdout == f"seed 1: finished in {kept} (its results alone; a run takes them from there)\n", done.stderr
     assert run_ensemble(again, PLAN, SEEDS, overrides=FAST, quiet=True, results=kept)["table2"] == result["table2"]
     assert not list(again.glob("seed_*/compression")) and finished_seeds(again).keys() == set(SEEDS)
     # a packing finished in both with other results: each side keeps its own, with a warning

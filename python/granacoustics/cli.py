@@ -233,8 +233,10 @@ def _paper(args):
 
         if args.seeds is None:
             raise ParameterError("--status: give the --seeds to report on")
-        for seed, state, done in seed_status(args.out, parse_seeds(args.seeds)):
-            stages = f" (stages done: {', '.join(done)})" if done and state != "finished" else ""
+        for seed, state, done in seed_status(args.out, parse_seeds(args.seeds), args.results):
+            stages = f" (stages done: {', '.join(done)})" if done and state not in ("finished", "kept") else ""
+            if state == "kept":
+                state = f"finished in {args.results} (its results alone; a run takes them from there)"
             reached = deform_progress(seed_directory(args.out, seed)) if "deform" not in done else {}
             deforming = "".join(f"; {mode} at strain {strain:.3g}" for mode, strain in reached.items())
             if _first_rank():

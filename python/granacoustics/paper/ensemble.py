@@ -108,9 +108,10 @@ def held_by_another(directory):
         return False
 
 
-def seed_status(out, seeds):
-    """[(seed, state, stages done)] of each packing: "finished", "running" (another process
-    holds it), "stopped" (begun, not held: a run resumes it) or "not started"."""
+def seed_status(out, seeds, results=None):
+    """[(seed, state, stages done)] of each packing: "finished", "kept" (finished in
+    `results` alone: a run takes it from there), "running" (another process holds it),
+    "stopped" (begun, not held: a run resumes it) or "not started"."""
     rows = []
     for seed in seeds:
         directory = seed_directory(out, seed)
@@ -118,6 +119,8 @@ def seed_status(out, seeds):
         done = [s for s in STAGES if s in json.loads(timings.read_text())] if timings.exists() else []
         if (directory / PAPER_SUMMARY).exists():
             state = "finished"
+        elif results is not None and (seed_directory(results, seed) / PAPER_SUMMARY).exists():
+            state, done = "kept", list(STAGES)
         elif held_by_another(directory):
             state = "running"
         else:
