@@ -403,7 +403,7 @@ def main(argv=None):
         "--results",
         type=Path,
         help="with --seeds: a second directory (e.g. in a repository) of the packings' results without their "
-        "runs, a few hundred kB each: a packing finished there is taken as finished in OUT, and each that "
+        "runs, about 25 kB each: a packing finished there is taken as finished in OUT, and each that "
         "finishes in OUT is copied there",
     )
     paper.add_argument("--status", action="store_true", help="with --seeds: where each packing is; runs nothing")

@@ -3,8 +3,8 @@ packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its o
 over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
 each state's sign gap and its sliding contacts (per grain, by orientation), and the
 stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
-(DIR/ensemble.json, DIR/tables/). A packing's results without its runs (RESULTS, a few
-hundred kB) can be kept in a second directory (`--results`, e.g. in a repository) where
+(DIR/ensemble.json, DIR/tables/). A packing's results without its runs (RESULTS, some 25
+kB) can be kept in a second directory (`--results`, e.g. in a repository) where
 the runs themselves may be lost: copy_results. Several processes may work on one DIR at once: each
 takes the packings no other process holds (a lock per packing), so a study can run as
 two commands on two cores, or be stopped and resumed packing by packing. In an MPI job
