@@ -237,8 +237,8 @@ def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_
     # a study keeping its results elsewhere: the finished packings are copied there as they are
     run_ensemble(out, PLAN, SEEDS, overrides=FAST, quiet=True, results=kept)
     for seed in SEEDS:
-        files = sorted(p.name for p in seed_directory(kept, seed).iterdir())
-        assert files == sorted(RESULTS)  # no checkpoint, state or recording
+        files = sorted(p.name for p in seed_directory(kept, seed).iterdir() if not p.name.startswith("."))
+        assert files == sorted(RESULTS)  # no checkpoint, state or recording (the lock aside)
         assert sum(p.stat().st_size for p in seed_directory(kept, seed).iterdir()) < 1_000_000
     # its ensemble, from the results alone, is the runs' ensemble
     assert json.loads((kept / ENSEMBLE).read_text()) == json.loads(json.dumps(result))
@@ -250,7 +250,12 @@ def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_
     assert done.stdout == f"seed 1: finished in {kept} (its results alone; a run takes them from there)\n", done.stderr
     assert run_ensemble(again, PLAN, SEEDS, overrides=FAST, quiet=True, results=kept)["table2"] == result["table2"]
     assert not list(again.glob("seed_*/compression")) and finished_seeds(again).keys() == set(SEEDS)
-    # a packing finished in both with other results: each side keeps its own, with a warning
+    # finished in both with other timings (another run of the same packing): nothing to say
+    timings = seed_directory(kept, SEEDS[0]) / "timings.json"
+    timings.write_text(json.dumps({stage: 1.0 for stage in json.loads(timings.read_text())}))
+    with caplog.at_level(logging.WARNING):
+        assert copy_results(out, kept, SEEDS) == [] and not caplog.text
+    # with other measurements: each side keeps its own, with a warning
     summary = seed_directory(kept, SEEDS[0]) / PAPER_SUMMARY
     summary.write_text(summary.read_text() + "\n")
     before = summary.read_bytes()
@@ -267,6 +272,32 @@ def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_
         done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert done.stdout.strip() == f"[{SEEDS[0]}]" and "another process is running" in done.stderr
     assert not (seed_directory(running, SEEDS[1]) / PAPER_SUMMARY).exists()
+
+
+def test_kept_results_of_another_plan_or_not_whole_are_refused_and_the_other_packings_go_on(ensemble, tmp_path):
+    out, result = ensemble
+    kept = tmp_path / "results"
+    assert copy_results(out, kept, SEEDS) == list(SEEDS)
+    plan = seed_directory(kept, SEEDS[1]) / "plan.json"
+    plan.write_text(json.dumps({**json.loads(plan.read_text()), "strain": 0.02}))
+    partial = seed_directory(kept, 7)
+    partial.mkdir()
+    (partial / PAPER_SUMMARY).write_text((seed_directory(kept, SEEDS[0]) / PAPER_SUMMARY).read_text())
+    runs = tmp_path / "runs"
+    with pytest.raises(ParameterError) as stopped:
+        run_ensemble(runs, PLAN, (SEEDS[0], SEEDS[1], 7), overrides=FAST, quiet=True, results=kept)
+    message = str(stopped.value)
+    assert f"seeds [{SEEDS[1]}, 7] stopped" in message and "made with another plan; use another --results" in message
+    assert "seed 7: " in message and "holds no plan.json, scene.toml, timings.json, measurements.json" in message
+    # neither was run (nothing but the lock in the run directory), and the whole one was taken
+    assert finished_seeds(runs).keys() == {SEEDS[0]}
+    assert not list(runs.glob("seed_*/compression")) and not (seed_directory(runs, 7) / PAPER_SUMMARY).exists()
+    # a results directory that cannot be written is refused before anything runs
+    blocked = tmp_path / "file"
+    blocked.write_text("")
+    with pytest.raises(ParameterError, match="results = .*file"):
+        run_ensemble(tmp_path / "other_runs", PLAN, SEEDS, overrides=FAST, quiet=True, results=blocked / "kept")
+    assert not (tmp_path / "other_runs").exists()
 
 
 def test_results_are_refused_without_seeds_or_as_the_run_directory(tmp_path):
@@ -524,12 +555,18 @@ def test_an_mpi_job_runs_a_share_of_the_packings_on_each_rank(ensemble, tmp_path
     mpiexec = Path(sys.executable).parent / "mpiexec"
     command = [mpiexec, "-n", "2", sys.executable, "-m", "granacoustics.cli", "paper", "--plan", plan, "--scene", scene]
     seeds = ",".join(map(str, SEEDS))
+    kept = tmp_path / "kept"
     done = subprocess.run(
-        [*command, "--out", tmp_path / "out", "--seeds", seeds, "--quiet"], capture_output=True, text=True, timeout=900
+        [*command, "--out", tmp_path / "out", "--seeds", seeds, "--results", kept, "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=900,
     )
     assert done.returncode == 0, done.stderr
     printed = json.loads(done.stdout)  # printed once, by rank 0
     assert printed["seeds"] == list(SEEDS) and printed["table2"] == result["table2"]
+    # each rank kept its packing's results, and their ensemble is the job's
+    assert json.loads((kept / ENSEMBLE).read_text())["table2"] == result["table2"]
     # a packing refused on one rank (seed 2: its timestep exceeds the record interval) is told in
     # one line by the job, and the ensemble keeps the finished packings
     done = subprocess.run(

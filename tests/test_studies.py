@@ -46,23 +46,28 @@ def test_only_measured_packings_lose_their_recordings_and_keep_the_rest(tmp_path
 
 @pytest.fixture
 def fake_checkout(tmp_path):
-    """studies/ in a checkout whose granacoustics logs its arguments (one line per call)."""
-    root = tmp_path / "checkout"
+    """studies/ in a checkout (a space in its path) whose granacoustics logs its arguments,
+    one line per call, each argument on a line of its own after a blank one."""
+    root = tmp_path / "a checkout"
     shutil.copytree(STUDIES, root / "studies")
     (root / ".venv" / "bin").mkdir(parents=True)
     fake = root / ".venv" / "bin" / "granacoustics"
-    fake.write_text(f'#!/bin/bash\necho "$*" >> {tmp_path / "calls"}\n')
+    fake.write_text(
+        f'#!/bin/bash\nprintf "\\n" >> "{tmp_path / "calls"}"\nprintf "%s\\n" "$@" >> "{tmp_path / "calls"}"\n'
+    )
     fake.chmod(0o755)
     return root, tmp_path / "calls"
 
 
 def calls_of(log):
-    """[(--out's last part, --grains, --seeds, --results)] of each logged call."""
+    """[(--out's last part, --grains, --seeds, --results, --scene)] of each logged call."""
     found = []
-    for line in log.read_text().splitlines():
-        words = line.split()
+    for call in log.read_text().split("\n\n"):
+        words = call.strip("\n").split("\n")
         option = {words[k]: words[k + 1] for k in range(len(words) - 1) if words[k].startswith("--")}
-        found.append((Path(option["--out"]).name, option["--grains"], option["--seeds"], option["--results"]))
+        found.append(
+            (Path(option["--out"]).name, option["--grains"], option["--seeds"], option["--results"], option["--scene"])
+        )
     return found
 
 
@@ -79,6 +84,10 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     kept = root / "studies" / "results"
     assert calls[0][3] == str(kept / "reproduction" / "paper_1024")
     assert calls[1][3] == str(kept / "slip_activation" / "tau_10_1024")
+    # each scene whole, whatever the checkout's path
+    assert calls[0][4] == str(root / "scenes" / "paper.toml")
+    assert calls[-4][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
+    assert calls[1][4] == str(root / "studies" / "slip_activation" / "scenes" / "tau_10.toml")
 
 
 def test_one_model_is_run_by_name_and_an_unknown_one_is_refused_naming_the_choices(fake_checkout, tmp_path):
@@ -87,7 +96,8 @@ def test_one_model_is_run_by_name_and_an_unknown_one_is_refused_naming_the_choic
     env = {**os.environ, "RESULTS": str(tmp_path / "kept")}
     done = subprocess.run(["bash", script, tmp_path / "runs", "paper_4096"], capture_output=True, env=env, timeout=60)
     assert done.returncode == 0, done.stderr
-    assert calls_of(log) == [("paper_4096", "4096", "1-2", str(tmp_path / "kept" / "reproduction" / "paper_4096"))]
+    kept = str(tmp_path / "kept" / "reproduction" / "paper_4096")
+    assert calls_of(log) == [("paper_4096", "4096", "1-2", kept, str(root / "scenes" / "paper.toml"))]
     done = subprocess.run(["bash", script, tmp_path / "runs", "paper_2048"], capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and done.stderr.count("\n") == 1
     assert "WHICH = paper_2048: must be 1024, 4096, all or one of paper_1024 defaults_1024" in done.stderr

@@ -17,13 +17,13 @@ root=$(cd "$here/../.." && pwd)
 runs=${1:-$(dirname "$root")/runs/reproduction}
 results=${RESULTS:-$root/studies/results}/reproduction
 which=${2:-all}
-# NAME SCENE GRAINS SEEDS, in the order they are wanted
-models="paper $root/scenes/paper.toml 1024 1-4
-defaults $here/scenes/defaults.toml 1024 1-4
-paper_rolling_0.01 $here/scenes/paper_rolling_0.01.toml 1024 1-4
-paper_rolling_0.05 $here/scenes/paper_rolling_0.05.toml 1024 1-4
-paper_dt_tc23 $here/scenes/paper_dt_tc23.toml 1024 1-4
-paper $root/scenes/paper.toml 4096 1-2"
+# NAME SCENE GRAINS SEEDS, in the order they are wanted; SCENE from the checkout's root
+models="paper scenes/paper.toml 1024 1-4
+defaults studies/reproduction/scenes/defaults.toml 1024 1-4
+paper_rolling_0.01 studies/reproduction/scenes/paper_rolling_0.01.toml 1024 1-4
+paper_rolling_0.05 studies/reproduction/scenes/paper_rolling_0.05.toml 1024 1-4
+paper_dt_tc23 studies/reproduction/scenes/paper_dt_tc23.toml 1024 1-4
+paper scenes/paper.toml 4096 1-2"
 chosen=$(echo "$models" | while read -r name scene grains seeds; do
     case $which in all | "$grains" | "${name}_$grains") echo "$name $scene $grains $seeds" ;; esac
 done)
@@ -43,7 +43,7 @@ study() {    # NAME SCENE GRAINS SEEDS; a model with a refused packing does not 
 }
 
 while read -r name scene grains seeds; do
-    study "$name" "$scene" "$grains" "$seeds"
+    study "$name" "$root/$scene" "$grains" "$seeds"
 done <<< "$chosen"
 echo "$(date -u +%FT%TZ) done (status $status)" >&2
 exit $status

@@ -19,7 +19,7 @@ import logging
 import math
 import os
 import re
-import shutil
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 
@@ -37,7 +37,18 @@ from ..storage.catalog import Catalog
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
-from .pipeline import EXPERIMENTS, MODES, SCENE, STAGES, TIMINGS, markdown_table, run_paper, with_overrides
+from .pipeline import (
+    EXPERIMENTS,
+    MODES,
+    SCENE,
+    STAGES,
+    TIMINGS,
+    check_choices,
+    markdown_table,
+    paper_scene,
+    run_paper,
+    with_overrides,
+)
 
 ENSEMBLE = "ensemble.json"
 FABRIC = "fabric.json"  # a packing's sliding contacts (fabric_of), kept beside its summary
@@ -45,6 +56,7 @@ BIAXIAL = "biaxial.json"  # its biaxial runs in short (biaxial_of), kept beside 
 # all that the ensemble and the reports read of a finished packing (its summary last: it
 # marks the packing finished), without its checkpoints, states and recordings
 RESULTS = (PLAN, SCENE, TIMINGS, MEASUREMENTS, FABRIC, BIAXIAL, PAPER_SUMMARY)
+MEASURED = (MEASUREMENTS, FABRIC, PAPER_SUMMARY)  # of these, what two finished copies must share
 LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)
 ORIENTATIONS = (0.0, 0.25 * math.pi, -0.25 * math.pi, 0.5 * math.pi)
@@ -185,29 +197,55 @@ def run_packings(out, plan, seeds, scene_path=None, overrides=None, quiet=False,
     whether any failed rather than being refused). A finished packing (its summary) is left
     as it is: its measurements are not taken again, and its recordings, if a study removed
     them (every replay is bitwise the same from the checkpoints it keeps), are not made
-    again; remove its summary to measure it again. With `results`, the packings finished
-    there are copied here first, and each finished here is copied there."""
+    again; remove its summary to measure it again. With `results`, a packing finished
+    there (of this plan and scene, else refused) is copied here instead of run, and each
+    finished here is copied there, the ensemble of `results` made again after each copy."""
     stopped, failed = {}, False
     if results is not None:
-        copy_results(results, out, seeds)
+        _check_writable(results)
     for seed in seeds:
         directory = seed_directory(out, seed)
-        if not (directory / PAPER_SUMMARY).exists():
-            with claimed(directory) as mine:
-                if not mine:
-                    log.warning("seed %d: another process is running its pipeline; left to it", seed)
-                    continue
-                try:
-                    run_paper(directory, plan, scene_path, with_overrides(overrides or {}, "grains", seed=seed), quiet)
-                except ParameterError as error:
-                    log.error("seed %d stopped: %s", seed, error)
-                    stopped[seed] = str(error)
-                except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
-                    log.exception("seed %d failed", seed)
-                    stopped[seed], failed = f"{type(error).__name__}: {error}", True
-        if results is not None:
-            copy_results(out, results, [seed])  # finished now or before
+        seed_overrides = with_overrides(overrides or {}, "grains", seed=seed)
+        try:
+            kept = seed_directory(results, seed) if results is not None else None
+            if kept is not None and (kept / PAPER_SUMMARY).exists() and not (directory / PAPER_SUMMARY).exists():
+                check_choices(kept, plan, paper_scene(plan, scene_path, seed_overrides), "use another --results")
+                copy_results(results, out, [seed])
+            if not (directory / PAPER_SUMMARY).exists():
+                with claimed(directory) as mine:
+                    if not mine:
+                        log.warning("seed %d: another process is running its pipeline; left to it", seed)
+                        continue
+                    run_paper(directory, plan, scene_path, seed_overrides, quiet)
+            if results is not None and copy_results(out, results, [seed]):
+                _aggregate_kept(results)
+        except ParameterError as error:
+            log.error("seed %d stopped: %s", seed, error)
+            stopped[seed] = str(error)
+        except Exception as error:  # noqa: BLE001 - any failure of one packing: the others go on
+            log.exception("seed %d failed", seed)
+            stopped[seed], failed = f"{type(error).__name__}: {error}", True
     return stopped, failed
+
+
+def _check_writable(directory):
+    """Refuse, before any run, a results directory that cannot be made or written."""
+    try:
+        Path(directory).mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ParameterError(f"results = {directory}: {error.strerror}") from None
+    if not os.access(directory, os.W_OK):
+        raise ParameterError(f"results = {directory}: not a directory that can be written")
+
+
+def _aggregate_kept(results):
+    """The ensemble of `results`; a warning, not a stop, where it cannot be made (packings
+    of several plans kept side by side, or one without its whole results): the packings
+    themselves are kept."""
+    try:
+        aggregate(results)
+    except (ParameterError, OSError) as error:
+        log.warning("results = %s: no ensemble made: %s", results, error)
 
 
 def _concluded(out, stops, results=None):
@@ -216,7 +254,7 @@ def _concluded(out, stops, results=None):
     stopped, failed = stops
     result = aggregate(out) if finished_seeds(out) or not stopped else None
     if results is not None and finished_seeds(results):
-        aggregate(results)
+        _aggregate_kept(results)
     if stopped:
         reasons = "; ".join(f"seed {seed}: {message}" for seed, message in sorted(stopped.items()))
         kept = f" (the finished packings are in {out / ENSEMBLE})" if result is not None else ""
@@ -306,7 +344,7 @@ def fabric_of(directory):
                 "near": sliding_fraction_near(angles, sliding, ORIENTATIONS).tolist(),
                 "bins": sliding_fraction(angles, sliding, ORIENTATION_BINS)[1].tolist(),
             }
-    path.write_text(json.dumps(fabric, indent=1))
+    _write_whole(path, json.dumps(fabric, indent=1))
     return fabric
 
 
@@ -338,45 +376,65 @@ def biaxial_of(directory):
             "timed_steps": steps,
             "timed_cpu_seconds": seconds,
         }
-    path.write_text(json.dumps(biaxial, indent=1))
+    _write_whole(path, json.dumps(biaxial, indent=1))
     return biaxial
 
 
 def copy_results(source, target, seeds):
     """Copy the results (RESULTS) of each of `seeds` that finished under `source` (a
-    `--seeds` directory) into `target`'s directory of that seed, unless it finished there
-    too (kept as it is; a warning if the two differ) or another process runs it there. A
-    copied packing counts as finished in target's ensemble and is not run again there, with
-    none of its runs: a study keeps its results where its runs may be lost. Each file goes
-    in whole (a temporary file renamed), the summary last. Returns the seeds copied."""
+    `--seeds` directory) into `target`'s directory of that seed, under its lock, unless it
+    finished there too (kept as it is; a warning if its measurements differ) or another
+    process holds it. A copied packing counts as finished in target's ensemble and is not
+    run again there, with none of its runs: a study keeps its results where its runs may
+    be lost. Each file goes in whole (a temporary file renamed), the summary last. A
+    finished packing without its whole results (and without the runs that make its sliding
+    contacts and curves) is refused, naming what it lacks. Returns the seeds copied."""
     copied = []
     for seed in seeds:
         have, want = seed_directory(source, seed), seed_directory(target, seed)
         if not (have / PAPER_SUMMARY).exists():
             continue
-        fabric_of(have), biaxial_of(have)  # made once if the runs are there
-        if (want / PAPER_SUMMARY).exists():
-            differ = [n for n in RESULTS if (want / n).read_bytes() != (have / n).read_bytes()]
-            if differ:
-                log.warning(
-                    "seed %d: finished in %s and in %s with other %s; %s's kept",
-                    seed,
-                    source,
-                    target,
-                    ", ".join(differ),
-                    target,
-                )
-            continue
-        if held_by_another(want):
-            log.warning("seed %d: another process is running its pipeline in %s; not copied there", seed, target)
-            continue
-        want.mkdir(parents=True, exist_ok=True)
-        for name in RESULTS:
-            partial = want / f".{name}.partial"
-            shutil.copyfile(have / name, partial)
-            os.replace(partial, want / name)
+        runs = (have / "compression").is_dir()  # what fabric_of and biaxial_of make their files from
+        lacking = [n for n in RESULTS if not (have / n).exists() and not (runs and n in (FABRIC, BIAXIAL))]
+        if lacking:
+            raise ParameterError(f"{have} is finished but holds no {', '.join(lacking)}: not whole results")
+        fabric_of(have), biaxial_of(have)  # made once from the runs where missing
+        with claimed(want) as mine:
+            if not mine:
+                log.warning("seed %d: another process is running its pipeline in %s; not copied there", seed, target)
+                continue
+            if (want / PAPER_SUMMARY).exists():
+                differ = [
+                    n for n in MEASURED if not (want / n).exists() or (want / n).read_bytes() != (have / n).read_bytes()
+                ]
+                if differ:
+                    log.warning(
+                        "seed %d: finished in %s and in %s with other %s; %s's kept",
+                        seed,
+                        source,
+                        target,
+                        ", ".join(differ),
+                        target,
+                    )
+                continue
+            for name in RESULTS:
+                _write_whole(want / name, (have / name).read_bytes())
         copied.append(seed)
     return copied
+
+
+def _write_whole(path, data):
+    """Write `data` (str or bytes) to `path` through a temporary file of its own beside it,
+    renamed: a reader in another process sees the old file or the new one, never a part."""
+    data = data.encode() if isinstance(data, str) else data
+    handle, partial = tempfile.mkstemp(dir=Path(path).parent, prefix=f".{Path(path).name}.")
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(data)
+        os.replace(partial, path)
+    except BaseException:
+        Path(partial).unlink(missing_ok=True)
+        raise
 
 
 def finished_seeds(out):
@@ -452,7 +510,7 @@ def aggregate(out):
         "orientations": list(ORIENTATIONS),
         "pulse_speeds": speeds,
     }
-    (out / ENSEMBLE).write_text(json.dumps(result, indent=1))
+    _write_whole(out / ENSEMBLE, json.dumps(result, indent=1))
     write_ensemble_tables(out / "tables", result)
     return result
 

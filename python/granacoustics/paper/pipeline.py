@@ -335,7 +335,7 @@ def run_paper(out, plan=Plan(), scene_path=None, overrides=None, quiet=False):
     """Every stage of the pipeline not done yet; returns the summary."""
     out = Path(out)
     overrides = with_overrides(overrides or {}, "grains", n_grains=plan.grains)
-    scene = load_scene(scene_path, overrides=overrides)
+    scene = paper_scene(plan, scene_path, overrides)
     _check_record_interval(scene)
     _keep_choices(out, plan, scene)
     stages = _Stages(out, quiet)
@@ -377,22 +377,33 @@ def _check_record_interval(scene):
         )
 
 
+def paper_scene(plan, scene_path=None, overrides=None):
+    """The scene of a pipeline of `plan`: the scene file (or the paper's defaults) with
+    `overrides` and the plan's grains."""
+    return load_scene(scene_path, overrides=with_overrides(overrides or {}, "grains", n_grains=plan.grains))
+
+
+def check_choices(directory, plan, scene, remedy="use another --out"):
+    """Refuse, in one line ending with `remedy`, a plan or a scene that differs from those
+    `directory` was made with (where it holds them)."""
+    saved_plan, saved_scene = Path(directory) / PLAN, Path(directory) / SCENE
+    if saved_plan.exists():
+        made = json.loads(saved_plan.read_text())
+        # the number of workers changes how fast, not what: a resumed run may use others
+        if {**made, "workers": plan.workers} != json.loads(json.dumps(asdict(plan))):
+            raise ParameterError(f"{saved_plan}: this directory was made with another plan; {remedy}")
+    if saved_scene.exists() and (differences := scene.differences(load_scene(saved_scene))):
+        listed = ", ".join(f"{key} = {new!r} (the directory's: {old!r})" for key, (new, old) in differences.items())
+        raise ParameterError(f"{saved_scene}: this directory was made with another scene: {listed}; {remedy}")
+
+
 def _keep_choices(out, plan, scene):
     """Write the plan and the scene into `out`, or refuse ones that differ from those `out`
     was made with (both checked before either is written)."""
     out.mkdir(parents=True, exist_ok=True)
-    saved_plan, saved_scene = out / PLAN, out / SCENE
-    chosen = json.loads(json.dumps(asdict(plan)))
-    if saved_plan.exists():
-        made = json.loads(saved_plan.read_text())
-        # the number of workers changes how fast, not what: a resumed run may use others
-        if {**made, "workers": plan.workers} != chosen:
-            raise ParameterError(f"{saved_plan}: this directory was made with another plan; use another --out")
-    if saved_scene.exists() and (differences := scene.differences(load_scene(saved_scene))):
-        listed = ", ".join(f"{key} = {new!r} (the directory's: {old!r})" for key, (new, old) in differences.items())
-        raise ParameterError(f"{saved_scene}: this directory was made with another scene: {listed}; use another --out")
-    saved_plan.write_text(json.dumps(chosen, indent=1))
-    saved_scene.write_text(scene.to_toml())
+    check_choices(out, plan, scene)
+    (out / PLAN).write_text(json.dumps(asdict(plan), indent=1))
+    (out / SCENE).write_text(scene.to_toml())
 
 
 def run_sweeps(out, plan, sweeps, quiet):
