@@ -585,7 +585,16 @@ void PairGranHookeDisk::too_many_neighbours(int a)
 void PairGranHookeDisk::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  // the loops for what the scene and the step ask for: rolling resistance, the virial
+  if (rolling)
+    evflag ? eval<true, true>() : eval<true, false>();
+  else
+    evflag ? eval<false, true>() : eval<false, false>();
+  pending = true;
+}
 
+template <bool ROLLING, bool EVFLAG> void PairGranHookeDisk::eval()
+{
   // LAMMPS's per-atom arrays are contiguous, 3 values per atom: one load per value
   const double *x = atom->x[0];
   const double *v = atom->v[0];
@@ -619,7 +628,7 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
         // an open pair forgets its spring (read, write rarely)
         double *h = &hi[2 * jj];
         if (h[0] != 0.0 || h[1] != 0.0) h[0] = h[1] = 0.0;
-        if (rolling && rolls[first + jj] != 0.0) rolls[first + jj] = 0.0;
+        if (ROLLING && rolls[first + jj] != 0.0) rolls[first + jj] = 0.0;
         continue;
       }
       const int c = batch.size++;
@@ -637,12 +646,11 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
       batch.wj[c] = omega[3 * j + 2];
       batch.hx[c] = hi[2 * jj];
       batch.hy[c] = hi[2 * jj + 1];
-      batch.roll[c] = rolling ? rolls[first + jj] : 0.0;
-      if (batch.size == BATCH) apply_batch(batch, law);
+      if (ROLLING) batch.roll[c] = rolls[first + jj];
+      if (batch.size == BATCH) apply_batch<ROLLING, EVFLAG>(batch, law);
     }
   }
-  apply_batch(batch, law);
-  pending = true;
+  apply_batch<ROLLING, EVFLAG>(batch, law);
 }
 
 /* ----------------------------------------------------------------------
@@ -650,14 +658,10 @@ void PairGranHookeDisk::compute(int eflag, int vflag)
    disks (on j if it is owned: newton pair off) and their springs back
 ------------------------------------------------------------------------- */
 
-void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
+template <bool ROLLING, bool EVFLAG> void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
 {
   // set-up recomputes forces without advancing or slipping the springs, as LAMMPS's granular styles
-  const bool advance = update->setupflag == 0;
-  if (rolling)
-    evaluate_any<true>(batch, law, advance);
-  else
-    evaluate_any<false>(batch, law, advance);
+  evaluate_any<ROLLING>(batch, law, update->setupflag == 0);
   double *f = atom->f[0];
   double *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
@@ -674,8 +678,8 @@ void PairGranHookeDisk::apply_batch(ContactBatch &batch, const ContactLaw &law)
     }
     springs[2 * batch.entry[c]] = batch.hx[c];
     springs[2 * batch.entry[c] + 1] = batch.hy[c];
-    if (rolling) rolls[batch.entry[c]] = batch.roll[c];
-    if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, batch.dx[c], batch.dy[c], 0.0);
+    if (ROLLING) rolls[batch.entry[c]] = batch.roll[c];
+    if (EVFLAG) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, 0.0, batch.dx[c], batch.dy[c], 0.0);
   }
   batch.size = 0;
 }

@@ -73,7 +73,8 @@ class PairGranHookeDisk : public Pair {
   void list_partners(std::vector<int> &count);
   void carry_springs(const std::vector<int> &count);
   void too_many_neighbours(int);
-  void apply_batch(ContactBatch &, const ContactLaw &);
+  template <bool ROLLING, bool EVFLAG> void eval();
+  template <bool ROLLING, bool EVFLAG> void apply_batch(ContactBatch &, const ContactLaw &);
 };
 
 }    // namespace LAMMPS_NS
