@@ -17,6 +17,13 @@
    skin, so LAMMPS's own check can run rarely. In a loaded packing, where
    the fastest grains move steadily with a wall, the bound is close to their
    true displacement and costs few builds more.
+
+   merge_kicks yes: Velocity Verlet reads the forces twice, in a half-kick
+   at the end of a step and in the next step's first one; between the two,
+   only the outputs and the fixes at the end of a step look at the atoms.
+   On the steps where none of them is due (and not at a run's last step)
+   the fix does both half-kicks and the drift in one pass, a pass over the
+   atoms fewer: each atom's operations are the same, in the same order.
 ------------------------------------------------------------------------- */
 
 #include "fix_nve_disk.h"
@@ -25,8 +32,10 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 #include "vector_clones.h"
 
@@ -42,19 +51,29 @@ static constexpr double INERTIA = 0.5;
 /* ---------------------------------------------------------------------- */
 
 FixNVEDisk::FixNVEDisk(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), reneighbor(false), awaiting_setup(false), moved(0.0)
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), reneighbor(false), merge_kicks(false), kicked_ahead(false),
+    ahead_fastest_squared(0.0), merged_steps(0), awaiting_setup(false), moved(0.0)
 {
-  for (int iarg = 3; iarg < narg;) iarg += parse_reneighbor(narg - iarg, &arg[iarg], "fix nve/disk");
+  for (int iarg = 3; iarg < narg;) iarg += parse_keyword(narg - iarg, &arg[iarg], "fix nve/disk");
   if (domain->dimension != 2) error->all(FLERR, "Fix nve/disk requires a 2d simulation");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix nve/disk requires atom style sphere");
   time_integrate = 1;
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 2;
+  size_vector = 3;
   global_freq = 1;
   extscalar = 1;
-  extvector = 1;
+  // the energies are extensive, the count of merged steps (the same on every rank) is not
+  extvector = -1;
+  extlist = new int[3]{1, 1, 0};
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixNVEDisk::~FixNVEDisk()
+{
+  delete[] extlist;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -65,14 +84,23 @@ int FixNVEDisk::setmask()
 }
 
 /* ----------------------------------------------------------------------
-   `reneighbor yes|no` at the start of arg: the words it took
+   `reneighbor yes|no` or `merge_kicks yes|no` at the start of arg: the words it took
 ------------------------------------------------------------------------- */
 
-int FixNVEDisk::parse_reneighbor(int narg, char **arg, const char *command)
+int FixNVEDisk::parse_keyword(int narg, char **arg, const char *command)
 {
-  if (strcmp(arg[0], "reneighbor") != 0) error->all(FLERR, "Unknown {} keyword: {}", command, arg[0]);
-  if (narg < 2) utils::missing_cmd_args(FLERR, fmt::format("{} reneighbor", command), error);
-  reneighbor = utils::logical(FLERR, arg[1], false, lmp) == 1;
+  const bool renew = strcmp(arg[0], "reneighbor") == 0;
+  if (!renew && strcmp(arg[0], "merge_kicks") != 0) error->all(FLERR, "Unknown {} keyword: {}", command, arg[0]);
+  if (narg < 2) utils::missing_cmd_args(FLERR, fmt::format("{} {}", command, arg[0]), error);
+  const bool yes = utils::logical(FLERR, arg[1], false, lmp) == 1;
+  if (!renew) {
+    if (yes && igroup != 0)
+      error->all(FLERR, "{} merge_kicks yes: the fix must integrate group all, not {}", command, group->names[igroup]);
+    merge_kicks = yes;
+    kicked_ahead = false;
+    return 2;
+  }
+  reneighbor = yes;
   // Neighbor::init, at every run's set-up, lists the fixes that can ask for a build
   force_reneighbor = reneighbor ? 1 : 0;
   awaiting_setup = reneighbor;
@@ -84,8 +112,8 @@ int FixNVEDisk::parse_reneighbor(int narg, char **arg, const char *command)
 
 int FixNVEDisk::modify_param(int narg, char **arg)
 {
-  if (strcmp(arg[0], "reneighbor") != 0) return 0;
-  return parse_reneighbor(narg, arg, "fix_modify nve/disk");
+  if (strcmp(arg[0], "reneighbor") != 0 && strcmp(arg[0], "merge_kicks") != 0) return 0;
+  return parse_keyword(narg, arg, "fix_modify nve/disk");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -99,12 +127,16 @@ void FixNVEDisk::init()
   for (int i = 0; i < atom->nlocal; i++)
     if ((mask[i] & groupbit) && radius[i] == 0.0)
       error->one(FLERR, "Fix nve/disk requires disks of finite size: atom {} has radius 0", atom->tag[i]);
-  if (!reneighbor) return;
-  // the bound sees only the drift of this fix
+  end_of_step_intervals.clear();
+  for (Fix *fix : modify->get_fix_list())
+    if (modify->get_fix_mask(fix) & END_OF_STEP) end_of_step_intervals.push_back(fix->nevery);
+  // the bound sees only the drift of this fix; a kick ahead, only its own kicks
   for (const Fix *fix : modify->get_fix_list())
-    if (fix != this && fix->time_integrate)
-      error->all(FLERR, "Fix nve/disk reneighbor yes: fix {} ({}) also moves atoms; use reneighbor no", fix->id,
-                 fix->style);
+    if ((reneighbor || merge_kicks) && fix != this && fix->time_integrate)
+      error->all(FLERR, "Fix nve/disk {} yes: fix {} ({}) also moves atoms; use {} no",
+                 reneighbor ? "reneighbor" : "merge_kicks", fix->id, fix->style,
+                 reneighbor ? "reneighbor" : "merge_kicks");
+  if (!reneighbor) return;
   if (domain->box_change_size || domain->box_change_shape)
     error->all(FLERR, "Fix nve/disk reneighbor yes requires a box of fixed size and shape; use reneighbor no");
 }
@@ -151,13 +183,16 @@ void FixNVEDisk::setup(int /*vflag*/)
 {
   make_kicks();
   awaiting_setup = false;
+  kicked_ahead = false;
+  merged_steps = 0;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixNVEDisk::initial_integrate(int /*vflag*/)
 {
-  const double fastest_squared = kick<true>();
+  const double fastest_squared = kicked_ahead ? ahead_fastest_squared : kick<Pass::FIRST_HALF_AND_DRIFT>();
+  kicked_ahead = false;
   if (reneighbor) bound_displacement(fastest_squared);
 }
 
@@ -193,7 +228,28 @@ void FixNVEDisk::bound_displacement(double fastest_squared)
 void FixNVEDisk::final_integrate()
 {
   if (neighbor->ago == 0) make_kicks();
-  kick<false>();
+  if (merge_kicks && nothing_reads_before_next_step()) {
+    ahead_fastest_squared = kick<Pass::BOTH_HALVES_AND_DRIFT>();
+    kicked_ahead = true;
+    merged_steps++;
+  } else {
+    kick<Pass::SECOND_HALF>();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   whether nothing looks at the atoms between this step's final_integrate and
+   the next step's initial_integrate: the run goes on, no output is due and
+   no fix acting at the end of steps is
+------------------------------------------------------------------------- */
+
+bool FixNVEDisk::nothing_reads_before_next_step() const
+{
+  const bigint step = update->ntimestep;
+  if (step >= update->laststep || step == output->next) return false;
+  for (const int every : end_of_step_intervals)
+    if (every <= 0 || step % every == 0) return false;
+  return true;
 }
 
 /* ----------------------------------------------------------------------
@@ -215,13 +271,19 @@ struct Drift {
   double fastest_squared;
 };
 
-template <bool DRIFT, bool ALL>
+template <bool DRIFT, bool ALL, bool AHEAD = false>
 inline __attribute__((always_inline)) Drift advance(const DiskArrays &a, int n, int groupbit, double dtv)
 {
   int nonfinite = 0;
   double fastest_squared = 0.0;
   for (int i = 0; i < n; i++) {
     if (!ALL && !(a.mask[i] & groupbit)) continue;
+    if (AHEAD) {
+      // this step's second half-kick, then the next step's first with the same forces
+      a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
+      a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
+      a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
+    }
     a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
     a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
     a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
@@ -246,15 +308,22 @@ GRANACOUSTICS_VECTOR_CLONES Drift kick_all(const DiskArrays &a, int n)
 {
   return advance<false, true>(a, n, 0, 0.0);
 }
+
+GRANACOUSTICS_VECTOR_CLONES Drift kick_kick_and_drift_all(const DiskArrays &a, int n, double dtv)
+{
+  return advance<true, true, true>(a, n, 0, dtv);
+}
 }    // namespace
 
-template <bool DRIFT> double FixNVEDisk::kick()
+template <FixNVEDisk::Pass PASS> double FixNVEDisk::kick()
 {
   const DiskArrays a{atom->x[0], atom->v[0], atom->omega[0], atom->f[0], atom->torque[0], kicks.data(), atom->mask};
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const bool all = igroup == 0;
   Drift drift;
-  if (DRIFT)
+  if (PASS == Pass::BOTH_HALVES_AND_DRIFT)    // merge_kicks: group all
+    drift = kick_kick_and_drift_all(a, nlocal, dtv);
+  else if (PASS == Pass::FIRST_HALF_AND_DRIFT)
     drift = all ? kick_and_drift_all(a, nlocal, dtv) : advance<true, false>(a, nlocal, groupbit, dtv);
   else
     drift = all ? kick_all(a, nlocal) : advance<false, false>(a, nlocal, groupbit, 0.0);
@@ -306,5 +375,6 @@ double FixNVEDisk::compute_scalar()
 
 double FixNVEDisk::compute_vector(int n)
 {
+  if (n == 2) return static_cast<double>(merged_steps);
   return n == 0 ? kinetic_energy<true, false>() : kinetic_energy<false, true>();
 }

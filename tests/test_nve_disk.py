@@ -1,6 +1,8 @@
 """fix nve/disk: the trajectory of nve/sphere disc with enforce2d, bitwise, at less cost; with
 reneighbor yes, neighbour lists built in time without LAMMPS's check at every step."""
 
+import subprocess
+
 import numpy as np
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR
@@ -10,7 +12,7 @@ from granacoustics.engine.walls import wall_fix_command
 from granacoustics.errors import LammpsError
 from granacoustics.model.params import ContactParameters
 from granacoustics.model.units import contact_law, disk_masses
-from test_pair_disk import DISK, FINISH, LOAD, STEPPING, run_deck, start  # noqa: F401
+from test_pair_disk import DISK, FINISH, LMP, LOAD, STEPPING, run_deck, start  # noqa: F401
 from test_walls import confined_scene
 
 STOCK = "fix             plane all enforce2d\nfix             integrate all nve/sphere disc\n"
@@ -29,17 +31,86 @@ def test_moves_a_squeezed_spinning_gas_as_nve_sphere_disc_with_enforce2d(start, 
     assert np.array_equal(stock, disk)
 
 
+# the gas in its periodic box, with thermo output every 10 steps and a fix at the end of every
+# 7th (which reads the kinetic energy from the velocities): two runs, the second without set-up
+MERGE = """
+fix             integrate all nve/disk merge_kicks {merge}
+neighbor        0.3 bin
+neigh_modify    delay 0 every 1 check yes
+timestep        0.002
+fix             every7 all ave/time 7 1 7 f_integrate file {energies} format %.17g
+thermo_style    custom step f_integrate f_integrate[1] f_integrate[2] f_integrate[3]
+thermo_modify   format float %.17g
+thermo          10
+run             100
+run             33 pre no
+write_dump      all custom {dump} id x y vx vy omegaz fx fy tqz modify format float %.17g sort id
+"""
+
+
+def thermo_lines(stdout):
+    """Every thermo line of a LAMMPS screen output, as rows of numbers."""
+    rows, inside = [], False
+    for line in stdout.splitlines():
+        if line.split()[:1] == ["Step"]:
+            inside = True
+        elif line.startswith("Loop time"):
+            inside = False
+        elif inside:
+            rows.append([float(word) for word in line.split()])
+    return np.array(rows)
+
+
+def test_merged_kicks_give_the_same_trajectory_and_outputs_bitwise_on_every_step_nothing_reads(start, tmp_path):  # noqa: F811
+    results = {}
+    for merge in ("no", "yes"):
+        deck = tmp_path / f"in.{merge}"
+        dump = tmp_path / f"{merge}.dump"
+        energies = tmp_path / f"{merge}.energies"
+        deck.write_text(
+            LOAD.replace("{data}", str(start)) + DISK + MERGE.format(merge=merge, dump=dump, energies=energies)
+        )
+        command = [str(LMP), "-in", str(deck), "-log", "none", "-nocite"]
+        done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        results[merge] = np.loadtxt(dump, skiprows=9), thermo_lines(done.stdout), np.loadtxt(energies)
+    (separate, separate_thermo, separate_energies), (merged, merged_thermo, merged_energies) = results.values()
+    assert np.array_equal(separate, merged) and np.abs(merged[:, 3:5]).max() > 0.1  # a moving gas
+    # the outputs and the end-of-step fix saw the same velocities (all but the merge count)
+    assert np.array_equal(separate_thermo[:, :-1], merged_thermo[:, :-1]) and len(merged_thermo) == 16
+    assert np.array_equal(separate_energies, merged_energies) and len(merged_energies) == 133 // 7 + 1
+    # merged: every step of the runs but the last, the thermo steps and the fix's steps
+    first = [n for n in range(1, 100) if n % 10 and n % 7]
+    second = [n for n in range(101, 133) if n % 10 and n % 7]
+    assert separate_thermo[:, -1].max() == 0.0
+    assert merged_thermo[10, -1] == len(first) and merged_thermo[-1, -1] == len(first) + len(second)
+
+
 @pytest.mark.parametrize(
     "arguments, message",
     [
         (("disc",), "Unknown fix nve/disk keyword: disc"),
         (("reneighbor",), "fix nve/disk reneighbor"),
         (("reneighbor", "maybe"), "maybe"),
+        (("merge_kicks",), "fix nve/disk merge_kicks"),
+        (("merge_kicks", "perhaps"), "perhaps"),
     ],
 )
 def test_refuses_arguments(arguments, message):
     with confined_scene()[0] as session, pytest.raises(LammpsError, match=message):
         session.command("fix", "integrate", "all", "nve/disk", *arguments)
+
+
+def test_merged_kicks_are_refused_for_a_part_of_the_atoms_or_beside_another_integrator():
+    with confined_scene()[0] as session:
+        session.command("group", "some", "id", "1:5")
+        with pytest.raises(LammpsError, match="merge_kicks yes: the fix must integrate group all, not some"):
+            session.command("fix", "integrate", "some", "nve/disk", "merge_kicks", "yes")
+        session.commands(("fix", "integrate", "all", "nve/disk", "merge_kicks", "yes"), ("fix", "other", "some", "nve"))
+        with pytest.raises(LammpsError, match="fix other \\(nve\\) also moves atoms; use merge_kicks no"):
+            session.run(1)
+        session.command("fix_modify", "integrate", "merge_kicks", "no")
+        session.run(1)
 
 
 @pytest.mark.parametrize(
