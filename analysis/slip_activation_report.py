@@ -69,6 +69,8 @@ def main():
         parser.error(f"--tau0 {args.tau0}: no seed_*/scene.toml, whose times tau eps' needs")
     refuse_unwritable(parser, "--out", args.out, directory=True)
     ensembles = load(args.runs, args.tau0)
+    if len(ensembles) < 2:
+        parser.error(f"--runs {args.runs}: no tau_T_{ensembles[0.0]['grains']}/{ENSEMBLE} yet to set beside tau = 0")
     taus = list(ensembles)
     reference = ensembles[0.0]
     mode, amplitudes = args.mode, reference["amplitudes"]

@@ -506,6 +506,16 @@ def test_a_report_without_its_runs_is_one_line(script, tmp_path):
     assert "Traceback" not in done.stderr
 
 
+def test_the_slip_activation_report_before_any_tau_has_finished_is_one_line(ensemble, tmp_path):
+    out, _ = ensemble
+    (tmp_path / "runs" / "tau_10_64").mkdir(parents=True)  # begun, no ensemble yet
+    path = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
+    command = [sys.executable, path, "--runs", tmp_path / "runs", "--tau0", out, "--out", tmp_path / "page"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "no tau_T_64/ensemble.json yet" in done.stderr and "Traceback" not in done.stderr
+    assert not list((tmp_path / "page").glob("*"))
+
+
 @pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])
 @pytest.mark.parametrize("out", ["{tmp}/page.md/below", "{tmp}/page.md/deeper/below"])
 def test_a_report_refuses_an_out_it_cannot_write_in_one_line(ensemble, tmp_path, script, out):
