@@ -72,6 +72,22 @@ def test_prepare_is_reproducible_bitwise(scene, packing, tmp_path):
     assert again["walls"] == packing[1]["walls"]
 
 
+def test_a_scene_with_slip_activation_makes_the_packing_of_the_papers_rule_bitwise(tmp_path):
+    # made without friction: no tangential force, not one that fades over tau (Eq. 13)
+    grains = {"grains": {"n_grains": 64}}
+    made = {}
+    for name, contact in (
+        ("paper", {"slip_rule": "paper"}),
+        ("activation", {"slip_rule": "activation", "slip_time": 10.0}),
+    ):
+        scene = load_scene(overrides={**grains, "contact": contact})
+        made[name] = prepare(scene, tmp_path / name, quiet=True), restart_positions(tmp_path / name / PACKING)
+        assert load_scene(tmp_path / name / "scene.toml").contact.slip_rule == contact["slip_rule"]  # the scene's own
+    (paper, (paper_x, paper_r)), (activation, (activation_x, activation_r)) = made["paper"], made["activation"]
+    assert np.array_equal(paper_x, activation_x) and np.array_equal(paper_r, activation_r)
+    assert paper["settle_time"] == activation["settle_time"] and paper["walls"] == activation["walls"]
+
+
 @pytest.fixture(scope="module")
 def compression(scene, packing, tmp_path_factory):
     directory = tmp_path_factory.mktemp("compression") / "run"

@@ -114,7 +114,7 @@ def prepare(scene, directory, quiet=False):
         )
     check_run_memory(scene.grains.n_grains)
     directory.mkdir(parents=True, exist_ok=True)
-    frictionless = contact_law(replace(scene.contact, mu=0.0), scene.masses, scene.units)
+    frictionless = contact_law(construction_contact(scene.contact), scene.masses, scene.units)
     data = directory / "gas.data"
     with Session() as session:
         # under mpirun every rank runs this; rank 0 writes the files
@@ -148,6 +148,17 @@ def prepare(scene, directory, quiet=False):
             write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
         session.barrier()  # the files are complete before any rank returns
     return result
+
+
+def construction_contact(contact):
+    """The contact law a packing is made with: the scene's without friction (mu = 0), where no
+    contact carries a tangential force. Under slip activation (Eq. 13) a spring beyond the
+    cap relaxes over its time instead of at once, which at mu = 0 would be friction that
+    fades over tau: the packing is made with the paper's rule instead, so that it is the
+    packing of the same seed under the paper's model."""
+    if contact.slip_rule == "activation":
+        return replace(contact, mu=0.0, slip_rule="paper", slip_time=0.0)
+    return replace(contact, mu=0.0)
 
 
 def _gas(scene, data, session):
