@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 
 from _runs import refuse_unwritable  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
-from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text  # noqa: E402
+from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text, paired_difference  # noqa: E402
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
@@ -51,6 +51,15 @@ def curve_departure(curve, reference):
     difference = np.abs(np.asarray(curve["mean"]) - np.asarray(reference["mean"]))
     finite = np.isfinite(difference) & (spread > 0)
     return float(np.max(difference[finite] / spread[finite])) if finite.any() else float("nan")
+
+
+def sliding_change(ensemble, reference, mode):
+    """The Table 2 sliding-contact row of `ensemble` minus that of tau = 0, taken packing by
+    packing over the seeds both have (a seed's packing is the same under either rule: it is
+    made without friction), as "mean ± error, mean ± error (K packings)"."""
+    row, base = ensemble["table2"][mode]["sliding_contacts"], reference["table2"][mode]["sliding_contacts"]
+    mean, error, shared = paired_difference(row["packings"], ensemble["seeds"], base["packings"], reference["seeds"])
+    return ", ".join(mean_error_text(m, e) for m, e in zip(mean, error)) + f" ({len(shared)} packings)"
 
 
 def main():
@@ -134,10 +143,15 @@ def main():
         rows.append(
             [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
             + [mean_error_text(g, e, digits=4) for g, e in zip(gaps[i], gap_errors[i])]
-            + ["kept" if departure <= 1.0 else "departs", "present" if present.any() else "gone"]
+            + [
+                sliding_change(ensemble, reference, mode) if tau > 0 else "",
+                "kept" if departure <= 1.0 else "departs",
+                "present" if present.any() else "gone",
+            ]
         )
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
-    header += [f"sign gap ±{a:g}" for a in smallest] + ["stress curve", "sign gap"]
+    header += [f"sign gap ±{a:g}" for a in smallest]
+    header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing", "stress curve", "sign gap"]
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",
         "",

@@ -476,6 +476,11 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     runs = tmp_path / "runs"
     shutil.copytree(out, runs / "tau_10_64")  # the same packings again: nothing departs
     shutil.copytree(out, runs / "tau_100_128")  # a sweep at another size: not this one's
+    # but each packing's sliding row at p_a > 0 is 0.05 lower: the paired change says so exactly
+    moved = json.loads((runs / "tau_10_64" / ENSEMBLE).read_text())
+    for values in moved["table2"]["compression"]["sliding_contacts"]["packings"]:
+        values[1] -= 0.05
+    (runs / "tau_10_64" / ENSEMBLE).write_text(json.dumps(moved))
     script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
     done = subprocess.run(
         [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "page"],
@@ -492,6 +497,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     # tau eps': tau = 10 t_a times the fixture's strain rate
     scene = load_scene(next(out.glob("seed_*/scene.toml")))
     assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")
+    assert "| +0.000 ± 0.000, -0.050 ± 0.000 (2 packings) |" in rows[1]
     assert not any(line.startswith("| 100 ") for line in (tmp_path / "page" / "numbers.md").read_text().splitlines())
 
 
