@@ -11,7 +11,8 @@ spread over the packings, one per tau), sound.png (the static state's sign gap a
 smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's speed
 against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
 stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
-standard errors), with tau also in units of the imposed strain rate's time (tau eps').
+standard errors over the packings and two fit resolutions of one packing's gap), with tau
+also in units of the imposed strain rate's time (tau eps').
 """
 
 import argparse
@@ -51,6 +52,13 @@ def curve_departure(curve, reference):
     difference = np.abs(np.asarray(curve["mean"]) - np.asarray(reference["mean"]))
     finite = np.isfinite(difference) & (spread > 0)
     return float(np.max(difference[finite] / spread[finite])) if finite.any() else float("nan")
+
+
+def sign_gap_present(gap, error, resolution):
+    """Whether a mean sign gap is beyond two standard errors over the packings and two
+    resolutions of one packing's gap: one below what a packing's strip fits resolve is no gap,
+    however many packings agree on it. Arrays of one shape in, booleans out."""
+    return np.abs(gap) > 2 * np.maximum(error, resolution)
 
 
 def sliding_change(ensemble, reference, mode):
@@ -109,8 +117,9 @@ def main():
     state, rows = f"{mode} static", []
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), layout="constrained")
     gaps = np.array([[e["sign_gap"][state]["mean"][k] for k in range(len(smallest))] for e in ensembles.values()])
-    gap_errors = np.array(
-        [[e["sign_gap"][state]["error"][k] for k in range(len(smallest))] for e in ensembles.values()]
+    gap_errors, gap_resolutions = (
+        np.array([[e["sign_gap"][state][key][k] for k in range(len(smallest))] for e in ensembles.values()])
+        for key in ("error", "resolution")
     )
     for k, a in enumerate(smallest):
         axes[0].errorbar(x, gaps[:, k], 2 * gap_errors[:, k], marker="o", capsize=2, label=f"p_a = ±{a:g}")
@@ -139,10 +148,13 @@ def main():
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
     for i, (tau, ensemble) in enumerate(ensembles.items()):
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
-        present = np.abs(gaps[i]) > 2 * gap_errors[i]
+        present = sign_gap_present(gaps[i], gap_errors[i], gap_resolutions[i])
         rows.append(
             [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
-            + [mean_error_text(g, e, digits=4) for g, e in zip(gaps[i], gap_errors[i])]
+            + [
+                f"{mean_error_text(g, e, digits=4)}; resolution {r:.4f}"
+                for g, e, r in zip(gaps[i], gap_errors[i], gap_resolutions[i])
+            ]
             + [
                 sliding_change(ensemble, reference, mode) if tau > 0 else "",
                 "kept" if departure <= 1.0 else "departs",
@@ -157,7 +169,8 @@ def main():
         "",
         f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}`.",
         "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
-        "sign gap present: beyond two standard errors at one of the small amplitudes at least.",
+        "sign gap present: beyond two standard errors over the packings and two resolutions (the two speeds'",
+        "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least.",
         "",
         markdown_table(header, rows),
     ]

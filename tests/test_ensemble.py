@@ -134,7 +134,9 @@ def test_the_sign_gap_is_in_units_of_the_undeformed_speed():
             "static": {"+1.000e-09": [0.6, 0.01], "-1.000e-09": [0.5, 0.01]},
         }
     }
-    assert sign_gaps(measured, [1e-9]) == pytest.approx([0.125])
+    gap, resolution = sign_gaps(measured, [1e-9])
+    assert gap == pytest.approx([0.125])
+    assert resolution == pytest.approx([np.sqrt(2) * 0.01 / 0.8])  # two fit errors of 0.01 v_a
 
 
 def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensemble):
@@ -152,6 +154,8 @@ def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensem
         parts = sum(np.array(rows[k]["mean"]) for k in ("loss_of_contacts", "sliding_contacts", "strain_rate"))
         assert np.allclose(parts, rows["total"]["mean"])
     assert set(result["sign_gap"]) >= {"compression static", "extension static", "compression deforming"}
+    for gap in result["sign_gap"].values():
+        assert len(gap["resolution"]) == len(gap["mean"]) and min(gap["resolution"]) > 0
     assert json.loads((out / ENSEMBLE).read_text())["table5"] == result["table5"]
     assert "± " in (out / "tables" / "table2_ensemble.md").read_text()
 
@@ -481,6 +485,14 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     for values in moved["table2"]["compression"]["sliding_contacts"]["packings"]:
         values[1] -= 0.05
     (runs / "tau_10_64" / ENSEMBLE).write_text(json.dumps(moved))
+    # two more taus whose static sign gaps every packing agrees on (error 0): below one packing's
+    # resolution, a gap is gone; beyond two resolutions, present
+    for tau, scale in (("1000", 1.5), ("10000", 2.5)):
+        gapped = json.loads((out / ENSEMBLE).read_text())
+        gap = gapped["sign_gap"]["compression static"]
+        gap["mean"], gap["error"] = [scale * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])
+        shutil.copytree(out, runs / f"tau_{tau}_64")
+        (runs / f"tau_{tau}_64" / ENSEMBLE).write_text(json.dumps(gapped))
     script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
     done = subprocess.run(
         [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "page"],
@@ -499,6 +511,12 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")
     assert "| +0.000 ± 0.000, -0.050 ± 0.000 (2 packings) |" in rows[1]
     assert not any(line.startswith("| 100 ") for line in (tmp_path / "page" / "numbers.md").read_text().splitlines())
+    verdicts = {
+        line.split(" |")[0][2:]: line.rstrip(" |").rsplit("| ", 1)[1]
+        for line in (tmp_path / "page" / "numbers.md").read_text().splitlines()
+        if line.startswith("| 1000")
+    }
+    assert verdicts == {"1000": "gone", "10000": "present"}
 
 
 @pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])

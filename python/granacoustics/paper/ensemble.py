@@ -308,12 +308,18 @@ def independent_difference(values, baseline):
 
 
 def sign_gaps(measured, amplitudes, mode="compression", state="static"):
-    """(c(+p_a) - c(-p_a)) / c0(+p_a) at each |p_a| of `amplitudes`: a state's speed
-    asymmetry in units of the undeformed packing's speed (c0 from the compression run's
-    undeformed sweep), from one packing's measurements.json as read."""
+    """(gaps, resolutions) at each |p_a| of `amplitudes`, two arrays of shape (A,), from one
+    packing's measurements.json as read: the gap (c(+p_a) - c(-p_a)) / c0(+p_a), a state's
+    speed asymmetry in units of the undeformed packing's speed (c0 from the compression run's
+    undeformed sweep), and its resolution, the two speeds' strip-fit errors added in
+    quadrature over c0 (taken as independent: an upper bound, the two pulses cross the same
+    grains)."""
     speeds, c0 = measured[mode][state], measured["compression"]["undeformed"]
     keys = [(amplitude_key(a), amplitude_key(-a)) for a in amplitudes]
-    return np.array([(speeds[plus][0] - speeds[minus][0]) / c0[plus][0] for plus, minus in keys])
+    plus = np.array([speeds[k] for k, _ in keys])  # (A, 2): speed and its fit error
+    minus = np.array([speeds[k] for _, k in keys])
+    undeformed = np.array([c0[k][0] for k, _ in keys])
+    return (plus[:, 0] - minus[:, 0]) / undeformed, np.hypot(plus[:, 1], minus[:, 1]) / undeformed
 
 
 def _speed_keys(measured):
@@ -473,12 +479,11 @@ def aggregate(out):
     for mode, state, a in sorted(keys):
         speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings([m[mode][state][a][0] for m in measured])
     states = sorted({s for mode, s, _ in keys if mode == "compression" and s != "undeformed"})
-    gaps = {
-        f"{mode} {state}": over_packings([sign_gaps(m, plan["amplitudes"], mode, state) for m in measured])
-        for mode in MODES
-        for state in states
-        if all(state in m.get(mode, {}) for m in measured)
-    }
+    gaps = {}
+    for mode in MODES:
+        for state in (s for s in states if all(s in m.get(mode, {}) for m in measured)):
+            gap, resolution = zip(*(sign_gaps(m, plan["amplitudes"], mode, state) for m in measured))
+            gaps[f"{mode} {state}"] = {**over_packings(gap), "resolution": np.mean(resolution, axis=0).tolist()}
     fabrics = [fabric_of(d) for d in seeds.values()]
     fabric = {
         name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
