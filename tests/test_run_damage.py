@@ -19,7 +19,7 @@ from granacoustics.runs.probes import Signal
 from granacoustics.runs.repair import check_catalog, rebuild_catalog
 from granacoustics.runs.replay import replay
 from granacoustics.runs.states import make_state
-from granacoustics.storage.catalog import CATALOG, Catalog
+from granacoustics.storage.catalog import CATALOG, Catalog, write_atomically
 from granacoustics.storage.series import read_attributes
 
 from conftest import run_lmp
@@ -174,3 +174,25 @@ def test_the_pipeline_refuses_another_scene_in_a_used_directory(tmp_path):
     _keep_choices(tmp_path, plan, load_scene(overrides={"grains": {"n_grains": 64}}))  # the same: resumed
     with pytest.raises(ParameterError, match=r"another scene: contact.mu = 0.5 \(the directory's: 0.2\)"):
         _keep_choices(tmp_path, plan, load_scene(overrides={"grains": {"n_grains": 64}, "contact": {"mu": 0.5}}))
+
+
+def test_two_writers_of_one_file_each_write_their_own_and_a_failed_write_leaves_the_old(tmp_path):
+    path = tmp_path / "ensemble.json"
+    path.write_text("old")
+
+    def write_while_another_writes(tmp):
+        tmp.write_text("first, half")
+        write_atomically(path, lambda other: other.write_text("second"))  # another process, meanwhile
+        assert tmp.read_text() == "first, half"  # its file was not this one
+        tmp.write_text("first")
+
+    write_atomically(path, write_while_another_writes)
+    assert path.read_text() == "first" and sorted(p.name for p in tmp_path.iterdir()) == ["ensemble.json"]
+
+    def fails(tmp):
+        tmp.write_text("part")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        write_atomically(path, fails)
+    assert path.read_text() == "first" and sorted(p.name for p in tmp_path.iterdir()) == ["ensemble.json"]

@@ -14,12 +14,13 @@ on its own, one LAMMPS per rank (run_ensemble_on_ranks).
 
 import contextlib
 import fcntl
+import functools
 import json
 import logging
 import math
 import os
 import re
-import tempfile
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -33,7 +34,7 @@ from ..measure.strain import on_strain_grid, stress_ratio
 from ..model.params import check_count
 from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
-from ..storage.catalog import Catalog
+from ..storage.catalog import Catalog, write_atomically
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
@@ -350,7 +351,7 @@ def fabric_of(directory):
                 "near": sliding_fraction_near(angles, sliding, ORIENTATIONS).tolist(),
                 "bins": sliding_fraction(angles, sliding, ORIENTATION_BINS)[1].tolist(),
             }
-    _write_whole(path, json.dumps(fabric, indent=1))
+    write_atomically(path, lambda tmp: tmp.write_text(json.dumps(fabric, indent=1)))
     return fabric
 
 
@@ -382,7 +383,7 @@ def biaxial_of(directory):
             "timed_steps": steps,
             "timed_cpu_seconds": seconds,
         }
-    _write_whole(path, json.dumps(biaxial, indent=1))
+    write_atomically(path, lambda tmp: tmp.write_text(json.dumps(biaxial, indent=1)))
     return biaxial
 
 
@@ -424,23 +425,9 @@ def copy_results(source, target, seeds):
                     )
                 continue
             for name in RESULTS:
-                _write_whole(want / name, (have / name).read_bytes())
+                write_atomically(want / name, functools.partial(shutil.copyfile, have / name))
         copied.append(seed)
     return copied
-
-
-def _write_whole(path, data):
-    """Write `data` (str or bytes) to `path` through a temporary file of its own beside it,
-    renamed: a reader in another process sees the old file or the new one, never a part."""
-    data = data.encode() if isinstance(data, str) else data
-    handle, partial = tempfile.mkstemp(dir=Path(path).parent, prefix=f".{Path(path).name}.")
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-        os.replace(partial, path)
-    except BaseException:
-        Path(partial).unlink(missing_ok=True)
-        raise
 
 
 def finished_seeds(out):
@@ -515,7 +502,7 @@ def aggregate(out):
         "orientations": list(ORIENTATIONS),
         "pulse_speeds": speeds,
     }
-    _write_whole(out / ENSEMBLE, json.dumps(result, indent=1))
+    write_atomically(out / ENSEMBLE, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
     write_ensemble_tables(out / "tables", result)
     return result
 

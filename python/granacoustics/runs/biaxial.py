@@ -464,7 +464,7 @@ class BiaxialTest:
         if series is not None:
             series.commit()  # the rows up to the checkpoint are on disk before it
         # write_restart is collective; the writer renames the file and hashes it
-        write_atomically(path, session.write_restart, commit=self.writer)
+        write_atomically(path, session.write_restart, commit=self.writer, collective=True)
         set_up_again(session)
         walls = wall_state(session, "walls")
         self.catalog.add(

@@ -137,7 +137,7 @@ def prepare(scene, directory, quiet=False):
         session.command("unfix", "calm")
         session.run(0)
         settle.progress.close()
-        write_atomically(directory / PACKING, session.write_restart, commit=session.writer)
+        write_atomically(directory / PACKING, session.write_restart, commit=session.writer, collective=True)
         result = summary(session, scene.diameters)
         result.update(restart=PACKING, sha256=None, settle_time=settle.checks * scene.prepare.check_interval)
         if session.writer:

@@ -142,7 +142,7 @@ def make_state(run, name, options=None, **fields):
         path = run / "states" / f"{name}.restart"
         path.parent.mkdir(exist_ok=True)
         # write_restart is collective (under mpirun): rank 0 renames, hashes and enters it
-        write_atomically(path, session.write_restart, commit=session.writer)
+        write_atomically(path, session.write_restart, commit=session.writer, collective=True)
         walls = wall_state(session, "walls")
         states.add(
             {

@@ -8,6 +8,7 @@ import fcntl
 import hashlib
 import json
 import os
+import secrets
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -16,20 +17,29 @@ from ..errors import ParameterError
 CATALOG = "catalog.json"
 
 
-def write_atomically(path, write, commit=True):
+def write_atomically(path, write, commit=True, collective=False):
     """Write through a temporary file in the same directory, then rename over `path`:
-    a crash leaves either the old file or the new one, never half of one.
+    a reader, or a crash, sees the old file or the new one, never half of one.
 
-    commit=False: only take part in `write` (a collective LAMMPS write_restart on a
-    rank that does not write files); the writing rank renames."""
+    The temporary file's name is this process's own (two processes writing one path do
+    not write into each other's file) and ends in .tmp. collective=True: `write` is a
+    collective LAMMPS write_restart, for which every rank names the same file
+    (`path`.tmp); commit=False: only take part in it (a rank that does not write files),
+    the writing rank renames."""
     path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    write(tmp)
-    if not commit:
-        return
-    with open(tmp, "rb") as f:
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    suffix = "" if collective else f".{os.getpid()}-{secrets.token_hex(4)}"
+    tmp = path.with_name(f"{path.name}{suffix}.tmp")
+    try:
+        write(tmp)
+        if not commit:
+            return
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if not collective:
+            tmp.unlink(missing_ok=True)
+        raise
 
 
 def sha256(path):
