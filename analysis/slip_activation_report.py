@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 
 from _runs import refuse_unwritable  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
-from granacoustics.paper.ensemble import ENSEMBLE, mean_error_text, paired_difference  # noqa: E402
+from granacoustics.paper.ensemble import ENSEMBLE, NOISY_FIT, mean_error_text, paired_difference  # noqa: E402
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
@@ -164,6 +164,14 @@ def main():
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
     header += [f"sign gap ±{a:g}" for a in smallest]
     header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing", "stress curve", "sign gap"]
+    # fits whose arrival times are not a front's, in either mode: they stay in the means above
+    noisy = [
+        f"- tau = {tau:g}, seed {seed}: {fit['mode']} {fit['state']} p_a = {fit['amplitude']}, "
+        f"{fit['speed']:.3f} ± {fit['error']:.3f} v_a (its sweep's median error {fit['sweep_error']:.3f})"
+        for tau, ensemble in ensembles.items()
+        for seed, fits in ensemble["noisy_fits"].items()
+        for fit in fits
+    ]
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",
         "",
@@ -173,6 +181,11 @@ def main():
         "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least.",
         "",
         markdown_table(header, rows),
+        "",
+        f"Fits whose error is over {NOISY_FIT:g} times their sweep's median, in either mode (arrival times",
+        "that are not a front's, e.g. of an event the pulse sets off; they stay in the means above):",
+        "",
+        *(noisy or ["- none"]),
     ]
     (args.out / "numbers.md").write_text("\n".join(text) + "\n")
     print(args.out)

@@ -24,6 +24,7 @@ from granacoustics.paper.ensemble import (
     finished_seeds,
     independent_difference,
     mean_and_error,
+    noisy_fits,
     paired_difference,
     parse_seeds,
     run_ensemble,
@@ -139,6 +140,17 @@ def test_the_sign_gap_is_in_units_of_the_undeformed_speed():
     assert resolution == pytest.approx([np.sqrt(2) * 0.01 / 0.8])  # two fit errors of 0.01 v_a
 
 
+def test_a_fit_ten_times_noisier_than_its_sweep_is_named_and_no_other():
+    sweep = {f"{sign}1.000e-{k:02d}": [0.9, 0.002] for sign in "+-" for k in (8, 9, 10)}
+    measured = {"extension": {"static": {**sweep, "+1.000e-10": [1.7, 0.28]}, "wavelet": {"+1.000e-10": [0.6, 0.05]}}}
+    measured["extension"]["wavelet"]["-1.000e-10"] = [0.6, 0.04]  # a sweep noisy throughout is its own measure
+    assert noisy_fits(measured) == [
+        dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+    ]
+    measured["extension"]["static"]["+1.000e-10"] = [0.9, 0.019]  # under ten times the median
+    assert noisy_fits(measured) == []
+
+
 def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensemble):
     out, result = ensemble
     assert result["seeds"] == list(SEEDS) and result["packings"] == 2
@@ -154,6 +166,7 @@ def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensem
         parts = sum(np.array(rows[k]["mean"]) for k in ("loss_of_contacts", "sliding_contacts", "strain_rate"))
         assert np.allclose(parts, rows["total"]["mean"])
     assert set(result["sign_gap"]) >= {"compression static", "extension static", "compression deforming"}
+    assert set(result["noisy_fits"]) == {str(s) for s in SEEDS}
     for gap in result["sign_gap"].values():
         assert len(gap["resolution"]) == len(gap["mean"]) and min(gap["resolution"]) > 0
     assert json.loads((out / ENSEMBLE).read_text())["table5"] == result["table5"]
@@ -484,6 +497,9 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     moved = json.loads((runs / "tau_10_64" / ENSEMBLE).read_text())
     for values in moved["table2"]["compression"]["sliding_contacts"]["packings"]:
         values[1] -= 0.05
+    # and a fit that times no front, which the page names
+    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+    moved["noisy_fits"] = {"1": [event]}
     (runs / "tau_10_64" / ENSEMBLE).write_text(json.dumps(moved))
     # two more taus whose static sign gaps every packing agrees on (error 0): below one packing's
     # resolution, a gap is gone; beyond two resolutions, present
@@ -517,6 +533,9 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
         if line.startswith("| 1000")
     }
     assert verdicts == {"1000": "gone", "10000": "present"}
+    page = (tmp_path / "page" / "numbers.md").read_text()
+    assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
+    assert page.count("- tau = ") == 1  # the fixture's own fits are fronts
 
 
 @pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])

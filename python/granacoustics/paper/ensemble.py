@@ -323,6 +323,27 @@ def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     return (plus[:, 0] - minus[:, 0]) / undeformed, np.hypot(plus[:, 1], minus[:, 1]) / undeformed
 
 
+NOISY_FIT = 10.0  # a fit this many times noisier than its sweep's median times no front
+
+
+def noisy_fits(measured, factor=NOISY_FIT):
+    """The pulse speeds of one packing's measurements.json (as read) whose strip-fit error
+    exceeds `factor` times the median error of their sweep (one mode and state, every p_a):
+    arrival times that are not a front's, e.g. of an event the pulse sets off, which the
+    peak rule times instead of the pulse. A list of dicts: mode, state, amplitude (the key),
+    speed, error, sweep_error (the median)."""
+    found = []
+    for mode, states in measured.items():
+        for state, by_amplitude in states.items():
+            sweep_error = float(np.median([error for _, error in by_amplitude.values()]))
+            found += [
+                dict(mode=mode, state=state, amplitude=a, speed=speed, error=error, sweep_error=sweep_error)
+                for a, (speed, error) in by_amplitude.items()
+                if error > factor * sweep_error
+            ]
+    return found
+
+
 def _speed_keys(measured):
     """(mode, state, p_a key) of every pulse speed in one packing's measurements.json."""
     return [(mode, state, a) for mode, states in measured.items() for state, by_a in states.items() for a in by_a]
@@ -497,6 +518,7 @@ def aggregate(out):
         },
         "table5": {e: over_packings([s["table5"][e] for s in summaries]) for e in EXPERIMENTS},
         "sign_gap": gaps,
+        "noisy_fits": {str(seed): noisy_fits(m) for seed, m in zip(seeds, measured)},
         "sliding": fabric,
         "curves": curves,
         "orientations": list(ORIENTATIONS),
