@@ -323,7 +323,7 @@ def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     return (plus[:, 0] - minus[:, 0]) / undeformed, np.hypot(plus[:, 1], minus[:, 1]) / undeformed
 
 
-NOISY_FIT = 10.0  # a fit this many times noisier than its sweep's median times no front
+NOISY_FIT = 10.0  # a fit this many times noisier than its sweep's median: its arrival times are no front's
 
 
 def noisy_fits(measured, factor=NOISY_FIT):
