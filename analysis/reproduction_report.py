@@ -13,7 +13,8 @@ packing where they share packings (the same seeds and size), else between indepe
 packings (another size); the verdicts of the baseline entry by entry, with the models
 whose change moves a differing entry towards the paper's value beyond two standard
 errors (the measured causes); the static states' sign gap at every amplitude; the
-sliding contacts beside the paper's statements of Sec. 4.5; the compute each packing
+sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
+(noisy_fits); the compute each packing
 took, the biaxial runs' pace and from it the cost of the paper's 128 x 128; and
 OUT_curves.png, each model's stress ratio and M_s against strain.
 """
@@ -28,10 +29,12 @@ from _runs import refuse_unwritable
 from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
+    NOISY_FIT,
     biaxial_of,
     finished_seeds,
     independent_difference,
     mean_error_text,
+    noisy_fit_text,
     paired_difference,
     verdicts,
 )
@@ -334,6 +337,22 @@ def main():
             ["model: state", "M_s per grain", "sliding fraction", "near 0", "near pi/4", "near -pi/4", "near pi/2"],
             rows,
         ),
+    ]
+    # fits whose arrival times are not a front's: they stay in every mean above
+    noisy = [
+        f"- {n}, seed {seed}: {noisy_fit_text(fit)}"
+        for n in names
+        for seed, fits in models[n]["noisy_fits"].items()
+        for fit in fits
+    ]
+    lines += [
+        "",
+        "## Fits that time no front",
+        "",
+        f"Every fit whose error is over {NOISY_FIT:g} times its sweep's median (arrival times that are not a",
+        "front's, e.g. of an event the pulse sets off); they stay in every mean above.",
+        "",
+        *(noisy or ["- none"]),
     ]
     figure = args.out.with_name(args.out.stem + "_curves.png")
     curves_figure(models, names).savefig(figure, dpi=110)

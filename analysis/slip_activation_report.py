@@ -28,7 +28,13 @@ import numpy as np  # noqa: E402
 
 from _runs import refuse_unwritable  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
-from granacoustics.paper.ensemble import ENSEMBLE, NOISY_FIT, mean_error_text, paired_difference  # noqa: E402
+from granacoustics.paper.ensemble import (  # noqa: E402
+    ENSEMBLE,
+    NOISY_FIT,
+    mean_error_text,
+    noisy_fit_text,
+    paired_difference,
+)
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 
@@ -166,8 +172,7 @@ def main():
     header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing", "stress curve", "sign gap"]
     # fits whose arrival times are not a front's, in either mode: they stay in the means above
     noisy = [
-        f"- tau = {tau:g}, seed {seed}: {fit['mode']} {fit['state']} p_a = {fit['amplitude']}, "
-        f"{fit['speed']:.3f} ± {fit['error']:.3f} v_a (its sweep's median error {fit['sweep_error']:.3f})"
+        f"- tau = {tau:g}, seed {seed}: {noisy_fit_text(fit)}"
         for tau, ensemble in ensembles.items()
         for seed, fits in ensemble["noisy_fits"].items()
         for fit in fits

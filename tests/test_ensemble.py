@@ -371,6 +371,8 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     shifted = json.loads((runs / "shifted_64" / ENSEMBLE).read_text())
     total = shifted["table2"]["compression"]["total"]
     total["packings"] = [[v + (-0.527 - total["mean"][0]) / 2, w] for v, w in total["packings"]]
+    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+    shifted["noisy_fits"]["1"] = [event]  # and one of its fits times no front
     (runs / "shifted_64" / ENSEMBLE).write_text(json.dumps(shifted))
     # another size: its packings are not the baseline's, so the difference is between ensembles
     larger = json.loads((runs / "larger_128" / ENSEMBLE).read_text())
@@ -403,6 +405,10 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
     assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
+    named = [line for line in text.splitlines() if line.startswith("- ") and " v_a (its sweep's median" in line]
+    assert named == [
+        "- shifted_64, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a (its sweep's median error 0.002)"
+    ]
     # the paper's size from the largest model's pace: its packings' timed steps and seconds
     packings = [
         [e["timing"] for mode in ("compression", "extension") for e in Catalog(seed / mode).entries]

@@ -344,6 +344,14 @@ def noisy_fits(measured, factor=NOISY_FIT):
     return found
 
 
+def noisy_fit_text(fit):
+    """One fit of noisy_fits as a line of a report."""
+    return (
+        f"{fit['mode']} {fit['state']} p_a = {fit['amplitude']}, {fit['speed']:.3f} ± {fit['error']:.3f} v_a "
+        f"(its sweep's median error {fit['sweep_error']:.3f})"
+    )
+
+
 def _speed_keys(measured):
     """(mode, state, p_a key) of every pulse speed in one packing's measurements.json."""
     return [(mode, state, a) for mode, states in measured.items() for state, by_a in states.items() for a in by_a]
