@@ -180,7 +180,8 @@ def main():
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",
         "",
-        f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}`.",
+        f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}"
+        + ("`." if mode == "compression" else f" --mode {mode}`."),
         "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
         "sign gap present: beyond two standard errors over the packings and two resolutions (the two speeds'",
         "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least.",

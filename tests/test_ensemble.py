@@ -542,6 +542,12 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     page = (tmp_path / "page" / "numbers.md").read_text()
     assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
     assert page.count("- tau = ") == 1  # the fixture's own fits are fronts
+    # the extension's page says how it was made
+    extension = [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "extension"]
+    done = subprocess.run([*extension, "--mode", "extension"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    page = (tmp_path / "extension" / "numbers.md").read_text()
+    assert page.startswith("# Slip activation: the extension's numbers") and " --mode extension`." in page
 
 
 @pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])
