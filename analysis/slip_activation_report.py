@@ -73,7 +73,8 @@ def sliding_change(ensemble, reference, mode):
     made without friction), as "mean ± error, mean ± error (K packings)"."""
     row, base = ensemble["table2"][mode]["sliding_contacts"], reference["table2"][mode]["sliding_contacts"]
     mean, error, shared = paired_difference(row["packings"], ensemble["seeds"], base["packings"], reference["seeds"])
-    return ", ".join(mean_error_text(m, e) for m, e in zip(mean, error)) + f" ({len(shared)} packings)"
+    packings = f"{len(shared)} packing" + ("s" if len(shared) > 1 else "")
+    return ", ".join(mean_error_text(m, e) for m, e in zip(mean, error)) + f" ({packings})"
 
 
 def main():
@@ -163,8 +164,12 @@ def main():
             ]
             + [
                 sliding_change(ensemble, reference, mode) if tau > 0 else "",
-                "kept" if departure <= 1.0 else "departs",
-                "present" if present.any() else "gone",
+                # one packing has no spread to judge by
+                *(
+                    ("kept" if departure <= 1.0 else "departs", "present" if present.any() else "gone")
+                    if ensemble["packings"] > 1
+                    else ("one packing", "one packing")
+                ),
             ]
         )
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]

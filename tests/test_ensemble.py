@@ -507,12 +507,13 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
     moved["noisy_fits"] = {"1": [event]}
     (runs / "tau_10_64" / ENSEMBLE).write_text(json.dumps(moved))
-    # two more taus whose static sign gaps every packing agrees on (error 0): below one packing's
-    # resolution, a gap is gone; beyond two resolutions, present
-    for tau, scale in (("1000", 1.5), ("10000", 2.5)):
+    # more taus whose static sign gaps every packing agrees on (error 0): below one packing's
+    # resolution, a gap is gone; beyond two, present; with one packing, no verdict at all
+    for tau, scale, packings in (("1000", 1.5, 2), ("10000", 2.5, 2), ("100000", 2.5, 1)):
         gapped = json.loads((out / ENSEMBLE).read_text())
         gap = gapped["sign_gap"]["compression static"]
         gap["mean"], gap["error"] = [scale * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])
+        gapped["packings"] = packings
         shutil.copytree(out, runs / f"tau_{tau}_64")
         (runs / f"tau_{tau}_64" / ENSEMBLE).write_text(json.dumps(gapped))
     script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
@@ -538,7 +539,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
         for line in (tmp_path / "page" / "numbers.md").read_text().splitlines()
         if line.startswith("| 1000")
     }
-    assert verdicts == {"1000": "gone", "10000": "present"}
+    assert verdicts == {"1000": "gone", "10000": "present", "100000": "one packing"}
     page = (tmp_path / "page" / "numbers.md").read_text()
     assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
     assert page.count("- tau = ") == 1  # the fixture's own fits are fronts
