@@ -34,7 +34,7 @@ from granacoustics.paper.ensemble import (
     finished_seeds,
     independent_difference,
     mean_error_text,
-    noisy_fit_text,
+    noisy_fit_lines,
     paired_difference,
     verdicts,
 )
@@ -338,13 +338,6 @@ def main():
             rows,
         ),
     ]
-    # fits whose arrival times are not a front's: they stay in every mean above
-    noisy = [
-        f"- {n}, seed {seed}: {noisy_fit_text(fit)}"
-        for n in names
-        for seed, fits in models[n]["noisy_fits"].items()
-        for fit in fits
-    ]
     lines += [
         "",
         "## Fits that time no front",
@@ -352,7 +345,7 @@ def main():
         f"Every fit whose error is over {NOISY_FIT:g} times its sweep's median (arrival times that are not a",
         "front's, e.g. of an event the pulse sets off); they stay in every mean above.",
         "",
-        *(noisy or ["- none"]),
+        *noisy_fit_lines({n: models[n] for n in names}),
     ]
     figure = args.out.with_name(args.out.stem + "_curves.png")
     curves_figure(models, names).savefig(figure, dpi=110)

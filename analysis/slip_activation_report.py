@@ -32,7 +32,7 @@ from granacoustics.paper.ensemble import (  # noqa: E402
     ENSEMBLE,
     NOISY_FIT,
     mean_error_text,
-    noisy_fit_text,
+    noisy_fit_lines,
     paired_difference,
 )
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
@@ -123,10 +123,9 @@ def main():
     x = np.array([t if t > 0 else min(t for t in taus if t > 0) / 10 for t in taus])  # tau = 0 drawn a decade left
     state, rows = f"{mode} static", []
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), layout="constrained")
-    gaps = np.array([[e["sign_gap"][state]["mean"][k] for k in range(len(smallest))] for e in ensembles.values()])
-    gap_errors, gap_resolutions = (
-        np.array([[e["sign_gap"][state][key][k] for k in range(len(smallest))] for e in ensembles.values()])
-        for key in ("error", "resolution")
+    gaps, gap_errors, gap_resolutions = (
+        np.array([e["sign_gap"][state][key][: len(smallest)] for e in ensembles.values()])
+        for key in ("mean", "error", "resolution")
     )
     for k, a in enumerate(smallest):
         axes[0].errorbar(x, gaps[:, k], 2 * gap_errors[:, k], marker="o", capsize=2, label=f"p_a = ±{a:g}")
@@ -155,7 +154,11 @@ def main():
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
     for i, (tau, ensemble) in enumerate(ensembles.items()):
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
-        present = sign_gap_present(gaps[i], gap_errors[i], gap_resolutions[i])
+        if ensemble["packings"] > 1:
+            curve = "kept" if departure <= 1.0 else "departs"
+            gap = "present" if sign_gap_present(gaps[i], gap_errors[i], gap_resolutions[i]).any() else "gone"
+        else:
+            curve = gap = "one packing"  # no spread to judge by
         rows.append(
             [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
             + [
@@ -164,24 +167,13 @@ def main():
             ]
             + [
                 sliding_change(ensemble, reference, mode) if tau > 0 else "",
-                # one packing has no spread to judge by
-                *(
-                    ("kept" if departure <= 1.0 else "departs", "present" if present.any() else "gone")
-                    if ensemble["packings"] > 1
-                    else ("one packing", "one packing")
-                ),
+                curve,
+                gap,
             ]
         )
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
     header += [f"sign gap ±{a:g}" for a in smallest]
     header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing", "stress curve", "sign gap"]
-    # fits whose arrival times are not a front's, in either mode: they stay in the means above
-    noisy = [
-        f"- tau = {tau:g}, seed {seed}: {noisy_fit_text(fit)}"
-        for tau, ensemble in ensembles.items()
-        for seed, fits in ensemble["noisy_fits"].items()
-        for fit in fits
-    ]
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",
         "",
@@ -196,7 +188,7 @@ def main():
         f"Fits whose error is over {NOISY_FIT:g} times their sweep's median, in either mode (arrival times",
         "that are not a front's, e.g. of an event the pulse sets off; they stay in the means above):",
         "",
-        *(noisy or ["- none"]),
+        *noisy_fit_lines({f"tau = {tau:g}": ensemble for tau, ensemble in ensembles.items()}),
     ]
     (args.out / "numbers.md").write_text("\n".join(text) + "\n")
     print(args.out)

@@ -344,12 +344,17 @@ def noisy_fits(measured, factor=NOISY_FIT):
     return found
 
 
-def noisy_fit_text(fit):
-    """One fit of noisy_fits as a line of a report."""
-    return (
-        f"{fit['mode']} {fit['state']} p_a = {fit['amplitude']}, {fit['speed']:.3f} ± {fit['error']:.3f} v_a "
-        f"(its sweep's median error {fit['sweep_error']:.3f})"
-    )
+def noisy_fit_lines(ensembles):
+    """A report's lines naming the noisy_fits of {label: ensemble}, one a fit ("- LABEL, seed S:
+    MODE STATE p_a = A, speed ± error v_a (its sweep's median error E)"), or "- none"."""
+    lines = [
+        f"- {label}, seed {seed}: {fit['mode']} {fit['state']} p_a = {fit['amplitude']}, "
+        f"{fit['speed']:.3f} ± {fit['error']:.3f} v_a (its sweep's median error {fit['sweep_error']:.3f})"
+        for label, ensemble in ensembles.items()
+        for seed, fits in ensemble["noisy_fits"].items()
+        for fit in fits
+    ]
+    return lines or ["- none"]
 
 
 def _speed_keys(measured):
