@@ -92,10 +92,10 @@ def difference(models, name, baseline, values, baseline_values):
     """(mean, error, how) of a model's entries minus the baseline's: packing by packing if
     both ran the same packings (one size, shared seeds), else between their ensembles."""
     if models[name]["grains"] == models[baseline]["grains"]:
-        mean, error, shared = paired_difference(
+        mean, error, counted = paired_difference(
             values, models[name]["seeds"], baseline_values, models[baseline]["seeds"]
         )
-        return mean, error, f"paired, {len(shared)} packings"
+        return mean, error, f"paired, {np.max(counted)} packings"
     mean, error = independent_difference(values, baseline_values)
     return mean, error, f"independent, {models[name]['packings']} and {models[baseline]['packings']} packings"
 

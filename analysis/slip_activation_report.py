@@ -12,7 +12,9 @@ smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's
 against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
 stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
 standard errors over the packings and two fit resolutions of one packing's gap), with tau
-also in units of the imposed strain rate's time (tau eps').
+also in units of the imposed strain rate's time (tau eps'). The sound leaves out the fits
+that time no front (the ensembles' "fronts"); numbers.md also gives it with every fit kept,
+for the taus that have such fits.
 """
 
 import argparse
@@ -67,14 +69,40 @@ def sign_gap_present(gap, error, resolution):
     return np.abs(gap) > 2 * np.maximum(error, resolution)
 
 
-def sliding_change(ensemble, reference, mode):
-    """The Table 2 sliding-contact row of `ensemble` minus that of tau = 0, taken packing by
-    packing over the seeds both have (a seed's packing is the same under either rule: it is
-    made without friction), as "mean ± error, mean ± error (K packings)"."""
-    row, base = ensemble["table2"][mode]["sliding_contacts"], reference["table2"][mode]["sliding_contacts"]
-    mean, error, shared = paired_difference(row["packings"], ensemble["seeds"], base["packings"], reference["seeds"])
-    packings = f"{len(shared)} packing" + ("s" if len(shared) > 1 else "")
-    return ", ".join(mean_error_text(m, e) for m, e in zip(mean, error)) + f" ({packings})"
+def packings_text(counts):
+    """ "K packings", or "K1, K2 packings" where the entries are over different numbers."""
+    counts = [int(c) for c in np.atleast_1d(counts)]
+    numbers = f"{counts[0]}" if len(set(counts)) == 1 else ", ".join(map(str, counts))
+    return numbers + (" packing" if counts == [1] * len(counts) else " packings")
+
+
+def sliding_change(source, seeds, reference, reference_seeds, mode):
+    """The Table 2 sliding-contact row of `source` (an ensemble, or its "fronts") minus that
+    of tau = 0's, taken packing by packing over the seeds both have (a seed's packing is the
+    same under either rule: it is made without friction), as "mean ± error, mean ± error
+    (K packings)"."""
+    row, base = source["table2"][mode]["sliding_contacts"], reference["table2"][mode]["sliding_contacts"]
+    mean, error, counted = paired_difference(row["packings"], seeds, base["packings"], reference_seeds)
+    return ", ".join(mean_error_text(m, e) for m, e in zip(mean, error)) + f" ({packings_text(counted)})"
+
+
+def sound_cells(source, seeds, reference, reference_seeds, mode, amplitudes):
+    """A row's sound columns for `source` (an ensemble, or its "fronts", against tau = 0's
+    alike): the static sign gap at each of the first `amplitudes` (mean ± error; the
+    resolution; the packings where not all have it) and the sliding row's change; and the
+    gap's verdict: "present" (sign_gap_present) at one of them at least, else "gone" if each
+    has two packings or more, else "one packing" (no spread to judge by)."""
+    gap = source["sign_gap"][f"{mode} static"]
+    mean, error, resolution = (np.asarray(gap[key][:amplitudes]) for key in ("mean", "error", "resolution"))
+    counted = gap.get("counted", [len(seeds)] * amplitudes)[:amplitudes]
+    cells = [
+        f"{mean_error_text(g, e, digits=4)}; resolution {r:.4f}" + ("" if c == len(seeds) else f"; {packings_text(c)}")
+        for g, e, r, c in zip(mean, error, resolution, counted)
+    ]
+    cells.append(sliding_change(source, seeds, reference, reference_seeds, mode))
+    if sign_gap_present(mean, error, resolution).any():
+        return cells, "present"
+    return cells, "gone" if min(counted) > 1 else "one packing"
 
 
 def main():
@@ -95,6 +123,12 @@ def main():
     ensembles = load(args.runs, args.tau0)
     if len(ensembles) < 2:
         parser.error(f"--runs {args.runs}: no tau_T_{ensembles[0.0]['grains']}/{ENSEMBLE} yet to set beside tau = 0")
+    earlier = [f"{tau:g}" for tau, ensemble in ensembles.items() if "fronts" not in ensemble]
+    if earlier:
+        parser.error(
+            f"tau = {', '.join(earlier)}: {ENSEMBLE} from an earlier granacoustics, without the fits that time "
+            "no front left out: run its `granacoustics paper` command again (it aggregates the finished packings)"
+        )
     taus = list(ensembles)
     reference = ensembles[0.0]
     mode, amplitudes = args.mode, reference["amplitudes"]
@@ -120,24 +154,22 @@ def main():
         fig.savefig(args.out / name, dpi=120)
         plt.close(fig)
 
+    # the sound as the fits that time a front give it (a fit that times an event is no speed)
+    fronts = [e["fronts"] for e in ensembles.values()]
     x = np.array([t if t > 0 else min(t for t in taus if t > 0) / 10 for t in taus])  # tau = 0 drawn a decade left
-    state, rows = f"{mode} static", []
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), layout="constrained")
-    gaps, gap_errors, gap_resolutions = (
-        np.array([e["sign_gap"][state][key][: len(smallest)] for e in ensembles.values()])
-        for key in ("mean", "error", "resolution")
-    )
+    gaps, gap_errors = (np.array([f["sign_gap"][f"{mode} static"][key] for f in fronts]) for key in ("mean", "error"))
     for k, a in enumerate(smallest):
         axes[0].errorbar(x, gaps[:, k], 2 * gap_errors[:, k], marker="o", capsize=2, label=f"p_a = ±{a:g}")
     axes[0].set_ylabel("static sign gap (c(+) - c(-)) / c0")
-    sliding = [e["table2"][mode]["sliding_contacts"] for e in ensembles.values()]
+    sliding = [f["table2"][mode]["sliding_contacts"] for f in fronts]
     for k, sign in enumerate(("p_a < 0", "p_a > 0")):
         axes[1].errorbar(
             x, [s["mean"][k] for s in sliding], [2 * s["error"][k] for s in sliding], marker="o", capsize=2, label=sign
         )
     axes[1].set_ylabel("Table 2: sliding contacts")
     amplitude = amplitude_key(reference["table_amplitude"])
-    deforming = [e["pulse_speeds"][mode]["deforming"][amplitude] for e in ensembles.values()]
+    deforming = [f["pulse_speeds"][mode]["deforming"][amplitude] for f in fronts]
     axes[2].errorbar(x, [d["mean"] for d in deforming], [2 * d["error"] for d in deforming], marker="o", capsize=2)
     axes[2].set_ylabel(f"deforming packing's speed (v_a), p_a = {amplitude}")
     for ax in axes:
@@ -145,35 +177,36 @@ def main():
         ax.set_xlabel("tau (t_a); tau = 0 drawn a decade left")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
-    fig.suptitle(f"{mode}: error bars two standard errors")
+    fig.suptitle(f"{mode}: error bars two standard errors; fits that time no front left out")
     fig.savefig(args.out / "sound.png", dpi=120)
     plt.close(fig)
 
     # tau in units of the imposed strain rate's time 1/eps', the other scale of Sec. 5.2
     scene = load_scene(scenes[0])
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
-    for i, (tau, ensemble) in enumerate(ensembles.items()):
+    rows, every_fit = [], []
+    for tau, ensemble in ensembles.items():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
-        if ensemble["packings"] > 1:
-            curve = "kept" if departure <= 1.0 else "departs"
-            gap = "present" if sign_gap_present(gaps[i], gap_errors[i], gap_resolutions[i]).any() else "gone"
-        else:
-            curve = gap = "one packing"  # no spread to judge by
-        rows.append(
-            [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
-            + [
-                f"{mean_error_text(g, e, digits=4)}; resolution {r:.4f}"
-                for g, e, r in zip(gaps[i], gap_errors[i], gap_resolutions[i])
-            ]
-            + [
-                sliding_change(ensemble, reference, mode) if tau > 0 else "",
-                curve,
-                gap,
-            ]
-        )
+        curve = "one packing" if ensemble["packings"] < 2 else "kept" if departure <= 1.0 else "departs"
+        head = [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
+        seeds, reference_seeds = ensemble["seeds"], reference["seeds"]
+        cells, gap = sound_cells(ensemble["fronts"], seeds, reference["fronts"], reference_seeds, mode, len(smallest))
+        rows.append(head + cells[:-1] + ([cells[-1]] if tau > 0 else [""]) + [curve, gap])
+        every_cells, every_gap = sound_cells(ensemble, seeds, reference, reference_seeds, mode, len(smallest))
+        if every_cells != cells:
+            every_fit.append(head[:3] + every_cells[:-1] + ([every_cells[-1]] if tau > 0 else [""]) + [every_gap])
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
-    header += [f"sign gap ±{a:g}" for a in smallest]
-    header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing", "stress curve", "sign gap"]
+    sound_header = [f"sign gap ±{a:g}" for a in smallest]
+    sound_header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing"]
+    every_fit_table = (
+        [
+            "The same with every fit kept, for the taus where that changes them:",
+            "",
+            markdown_table(header[:3] + sound_header + ["sign gap"], every_fit),
+        ]
+        if every_fit
+        else ["With every fit kept the numbers above are the same: no fit that times no front enters them."]
+    )
     text = [
         f"# Slip activation: the {mode}'s numbers against tau",
         "",
@@ -181,12 +214,16 @@ def main():
         + ("`." if mode == "compression" else f" --mode {mode}`."),
         "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
         "sign gap present: beyond two standard errors over the packings and two resolutions (the two speeds'",
-        "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least.",
+        "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least. The sound",
+        f"columns leave out the fits whose error is over {NOISY_FIT:g} times their sweep's median (arrival times",
+        "that are not a front's, e.g. of an event the pulse sets off; listed below): an entry is over the",
+        "packings whose fits all time a front, their number given where it is not all of them.",
         "",
-        markdown_table(header, rows),
+        markdown_table(header + sound_header + ["stress curve", "sign gap"], rows),
         "",
-        f"Fits whose error is over {NOISY_FIT:g} times their sweep's median, in either mode (arrival times",
-        "that are not a front's, e.g. of an event the pulse sets off; they stay in the means above):",
+        *every_fit_table,
+        "",
+        f"Fits whose error is over {NOISY_FIT:g} times their sweep's median, in either mode:",
         "",
         *noisy_fit_lines({f"tau = {tau:g}": ensemble for tau, ensemble in ensembles.items()}),
     ]

@@ -24,6 +24,7 @@ from granacoustics.paper.ensemble import (
     finished_seeds,
     independent_difference,
     mean_and_error,
+    measured_counts,
     noisy_fits,
     paired_difference,
     parse_seeds,
@@ -31,7 +32,9 @@ from granacoustics.paper.ensemble import (
     seed_directory,
     seed_status,
     sign_gaps,
+    tables_of,
     verdicts,
+    without_noisy_fits,
 )
 from granacoustics.paper.figures import PAPER_SUMMARY
 from granacoustics.paper.pipeline import Plan
@@ -68,6 +71,42 @@ def test_the_standard_error_is_the_spread_over_the_root_of_the_count():
     assert np.isnan(mean_and_error([[4.0]])[1]).all()  # one packing: no spread to estimate
 
 
+def test_a_packing_without_a_value_is_left_out_of_that_entry_alone():
+    nan = np.nan
+    values = [[1.0, nan, nan], [3.0, 2.0, nan], [5.0, nan, nan], [7.0, 4.0, nan]]
+    mean, error = mean_and_error(values)
+    # column by column, as over the packings that have a value there
+    assert mean[0] == pytest.approx(4.0) and error[0] == pytest.approx(np.std([1, 3, 5, 7], ddof=1) / 2.0)
+    assert mean[1] == pytest.approx(3.0) and error[1] == pytest.approx(np.std([2, 4], ddof=1) / np.sqrt(2.0))
+    assert np.isnan(mean[2]) and np.isnan(error[2])  # no packing has one
+    assert list(measured_counts(values)) == [4, 2, 0]
+    assert np.isnan(mean_and_error([[1.0, 2.0], [3.0, nan]])[1][1])  # one packing has it: no spread
+
+
+def test_a_fit_that_times_no_front_leaves_the_numbers_made_of_it():
+    sweep = {f"{sign}1.000e-{k:02d}": [0.9, 0.002] for sign in "+-" for k in (9, 10)}
+    measured = {
+        mode: {state: dict(sweep) for state in ("undeformed", "non_sliding", "static", "deforming")}
+        for mode in ("compression", "extension")
+    }
+    measured["extension"]["static"]["+1.000e-09"] = [1.7, 0.28]  # the event
+    fits = noisy_fits(measured)
+    kept = without_noisy_fits(measured, fits)
+    assert measured["extension"]["static"]["+1.000e-09"] == [1.7, 0.28]  # the packing's own stays
+    table2, table5 = tables_of(kept, 1e-9)
+    whole2, whole5 = tables_of(measured, 1e-9)
+    # the static speed at p_a > 0 enters the sliding row and the strain rate's share there
+    for row in ("sliding_contacts", "strain_rate"):
+        assert table2["extension"][row][0] == whole2["extension"][row][0] == 0.0 and np.isnan(
+            table2["extension"][row][1]
+        )
+    assert whole2["extension"]["sliding_contacts"][1] == pytest.approx(0.8 / 0.9)
+    assert table2["extension"]["loss_of_contacts"] == [0.0, 0.0] and table2["compression"] == whole2["compression"]
+    assert np.isnan(table5["static"][1]) and table5["deforming"] == whole5["deforming"]
+    gap, resolution = sign_gaps(kept, [1e-9, 1e-10], "extension")
+    assert np.isnan(gap[0]) and np.isnan(resolution[0]) and gap[1] == 0.0
+
+
 def test_a_timestep_above_the_record_interval_is_refused_before_any_run(tmp_path):
     with pytest.raises(ParameterError, match="grains = 64: the timestep is 0.005094 t_a"):
         run_ensemble(tmp_path, PLAN, (2,), overrides=FAST, quiet=True)
@@ -83,8 +122,8 @@ def test_models_are_compared_packing_by_packing():
     # the same packings under two models: packing-to-packing spread cancels in the difference
     baseline = np.array([1.0, 2.0, 3.0, 4.0])
     variant = baseline[[2, 0, 3]] + np.array([0.1, 0.3, 0.2])  # seeds 3, 1, 4
-    mean, error, shared = paired_difference(variant, [3, 1, 4], baseline, [1, 2, 3, 4])
-    assert shared == [3, 1, 4] and mean == pytest.approx(0.2) and error == pytest.approx(0.1 / np.sqrt(3.0))
+    mean, error, counted = paired_difference(variant, [3, 1, 4], baseline, [1, 2, 3, 4])
+    assert counted == 3 and mean == pytest.approx(0.2) and error == pytest.approx(0.1 / np.sqrt(3.0))
     with pytest.raises(ParameterError, match="no packing in common"):
         paired_difference([1.0], [7], baseline, [1, 2, 3, 4])
 
@@ -171,6 +210,15 @@ def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensem
         assert len(gap["resolution"]) == len(gap["mean"]) and min(gap["resolution"]) > 0
     assert json.loads((out / ENSEMBLE).read_text())["table5"] == result["table5"]
     assert "± " in (out / "tables" / "table2_ensemble.md").read_text()
+    # the pipeline's own tables of each packing, made again from its speeds
+    for s, summary in zip(SEEDS, summaries):
+        measured = json.loads((seed_directory(out, s) / "measurements.json").read_text())
+        assert tables_of(measured, PLAN.table_amplitude) == (summary["table2"], summary["table5"])
+    # the fixture's fits all time a front: the numbers without the noisy ones are the same
+    assert not any(result["noisy_fits"].values())
+    for key in ("table2", "table5", "sign_gap", "pulse_speeds"):
+        assert result["fronts"][key] == result[key]
+    assert (out / "tables" / "sign_gap_fronts_ensemble.md").read_text().startswith("without the fits")
 
 
 def test_the_sliding_contacts_of_each_packing_are_counted_once(ensemble):
@@ -501,19 +549,26 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     shutil.copytree(out, runs / "tau_100_128")  # a sweep at another size: not this one's
     # but each packing's sliding row at p_a > 0 is 0.05 lower: the paired change says so exactly
     moved = json.loads((runs / "tau_10_64" / ENSEMBLE).read_text())
-    for values in moved["table2"]["compression"]["sliding_contacts"]["packings"]:
-        values[1] -= 0.05
-    # and a fit that times no front, which the page names
+    for source in (moved, moved["fronts"]):
+        for values in source["table2"]["compression"]["sliding_contacts"]["packings"]:
+            values[1] -= 0.05
+    # and fits that time no front, which the page names: one in the compression's static state,
+    # with every fit kept a gap of 2.5 resolutions, without it one packing's gap
     event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
-    moved["noisy_fits"] = {"1": [event]}
+    moved["noisy_fits"] = {"1": [event], "4": [{**event, "mode": "compression"}]}
+    gap, fronts_gap = moved["sign_gap"]["compression static"], moved["fronts"]["sign_gap"]["compression static"]
+    gap["mean"], gap["error"] = [2.5 * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])
+    fronts_gap["mean"], fronts_gap["error"] = [0.5 * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])
+    fronts_gap["error"][0], fronts_gap["counted"] = np.nan, [1] + [2] * (len(gap["mean"]) - 1)
     (runs / "tau_10_64" / ENSEMBLE).write_text(json.dumps(moved))
     # more taus whose static sign gaps every packing agrees on (error 0): below one packing's
     # resolution, a gap is gone; beyond two, present; with one packing, no verdict at all
     for tau, scale, packings in (("1000", 1.5, 2), ("10000", 2.5, 2), ("100000", 2.5, 1)):
         gapped = json.loads((out / ENSEMBLE).read_text())
-        gap = gapped["sign_gap"]["compression static"]
-        gap["mean"], gap["error"] = [scale * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])
-        gapped["packings"] = packings
+        gap = gapped["fronts"]["sign_gap"]["compression static"]
+        spread = 0.0 if packings > 1 else np.nan  # one packing has none
+        gap["mean"], gap["error"] = [scale * r for r in gap["resolution"]], [spread] * len(gap["resolution"])
+        gapped["packings"], gapped["seeds"] = packings, gapped["seeds"][:packings]
         shutil.copytree(out, runs / f"tau_{tau}_64")
         (runs / f"tau_{tau}_64" / ENSEMBLE).write_text(json.dumps(gapped))
     script = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
@@ -526,8 +581,10 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert done.returncode == 0, done.stderr
     for figure in ("stress_ratio.png", "sliding_contacts.png", "sound.png"):
         assert (tmp_path / "page" / figure).stat().st_size > 0
-    rows = [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 0 ")]
-    rows += [line for line in (tmp_path / "page" / "numbers.md").read_text().splitlines() if line.startswith("| 10 ")]
+    main_table = (tmp_path / "page" / "numbers.md").read_text().split("with every fit kept")[0].splitlines()
+    rows = [line for line in main_table if line.startswith("| 0 ")] + [
+        line for line in main_table if line.startswith("| 10 ")
+    ]
     assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
     # tau eps': tau = 10 t_a times the fixture's strain rate
     scene = load_scene(next(out.glob("seed_*/scene.toml")))
@@ -542,7 +599,13 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert verdicts == {"1000": "gone", "10000": "present", "100000": "one packing"}
     page = (tmp_path / "page" / "numbers.md").read_text()
     assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
-    assert page.count("- tau = ") == 1  # the fixture's own fits are fronts
+    assert "- tau = 10, seed 4: compression static p_a = +1.000e-10" in page
+    assert page.count("- tau = ") == 2  # the fixture's own fits are fronts
+    # tau = 10's gap at the smallest p_a is one packing's without the noisy fit: no verdict;
+    # with every fit kept (a table of its own) it is present
+    assert rows[1].endswith("| kept | one packing |") and "; 1 packing |" in rows[1]
+    every_fit = page.split("with every fit kept")[1].splitlines()
+    assert [line for line in every_fit if line.startswith("| 10 ")][0].endswith("| present |")
     # the extension's page says how it was made
     extension = [sys.executable, script, "--runs", runs, "--tau0", out, "--out", tmp_path / "extension"]
     done = subprocess.run([*extension, "--mode", "extension"], capture_output=True, text=True, timeout=300)
@@ -593,6 +656,19 @@ def test_a_report_refuses_an_out_it_cannot_write_in_one_line(ensemble, tmp_path,
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "--out" in done.stderr and "Traceback" not in done.stderr, done.stderr
     assert "is not a directory" in done.stderr or "Not a directory" in done.stderr
+
+
+def test_a_slip_report_of_an_ensemble_without_the_fronts_is_one_line(ensemble, tmp_path):
+    out, _ = ensemble
+    earlier = json.loads((out / ENSEMBLE).read_text())
+    del earlier["fronts"]
+    shutil.copytree(out, tmp_path / "runs" / "tau_10_64")
+    (tmp_path / "runs" / "tau_10_64" / ENSEMBLE).write_text(json.dumps(earlier))
+    path = Path(__file__).parent.parent / "analysis" / "slip_activation_report.py"
+    command = [sys.executable, path, "--runs", tmp_path / "runs", "--tau0", out, "--out", tmp_path / "page"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "tau = 10: ensemble.json from an earlier granacoustics" in done.stderr
+    assert "Traceback" not in done.stderr and not list((tmp_path / "page").glob("*"))
 
 
 def test_a_slip_report_whose_tau0_has_no_packings_is_one_line(ensemble, tmp_path):

@@ -87,13 +87,13 @@ def speed_losses(undeformed, non_sliding, static, deforming):
     """Relative losses of sound speed of Table 2, as fractions of the
     undeformed speed c0, from the speeds of the four experiments of Sec. 4.4.
 
-    Each argument is a speed, or an array of them (e.g. one per sign of p_a).
-    The three processes add up to the total.
+    Each argument is a speed, or an array of them (e.g. one per sign of p_a); a NaN
+    speed (not measured) gives NaN losses. The three processes add up to the total.
     """
     c0, non_sliding, static, deforming = np.broadcast_arrays(
         *(np.asarray(c, dtype=float) for c in (undeformed, non_sliding, static, deforming))
     )
-    if not np.all(c0 > 0.0):
+    if np.any(c0 <= 0.0):
         raise ParameterError(f"undeformed = {undeformed!r}: must be > 0")
     return {
         "loss_of_contacts": (non_sliding - c0) / c0,
@@ -104,9 +104,10 @@ def speed_losses(undeformed, non_sliding, static, deforming):
 
 
 def anisotropy(c1, c2):
-    """Anisotropy of the sound speed; c1 along the first principal stress, c2 across it."""
+    """Anisotropy of the sound speed; c1 along the first principal stress, c2 across it
+    (NaN where either is NaN: not measured)."""
     c1, c2 = np.asarray(c1, dtype=float), np.asarray(c2, dtype=float)
     for name, c in (("c1", c1), ("c2", c2)):
-        if not np.all(c > 0.0):
+        if np.any(c <= 0.0):
             raise ParameterError(f"{name} = {c!r}: must be > 0")
     return 2.0 * (c1 - c2) / (c1 + c2)  # Eq. 12

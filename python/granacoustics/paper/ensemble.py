@@ -3,7 +3,8 @@ packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its o
 over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
 each state's sign gap and its sliding contacts (per grain, by orientation), and the
 stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
-(DIR/ensemble.json, DIR/tables/). A packing's results without its runs (RESULTS, some 25
+(DIR/ensemble.json, DIR/tables/); Table 2 and the sign gaps also without the fits that
+time no front. A packing's results without its runs (RESULTS, some 25
 kB) can be kept in a second directory (`--results`, e.g. in a repository) where
 the runs themselves may be lost: copy_results. Several processes may work on one DIR at once: each
 takes the packings no other process holds (a lock per packing), so a study can run as
@@ -48,6 +49,7 @@ from .pipeline import (
     markdown_table,
     paper_scene,
     run_paper,
+    tables,
     with_overrides,
 )
 
@@ -265,13 +267,25 @@ def _concluded(out, stops, results=None):
 
 def mean_and_error(values):
     """(mean, standard error of the mean) over axis 0 of a (K, ...) array of K packings'
-    values; the error is NaN for one packing (no spread to estimate)."""
+    values. A NaN value is a packing that has none there (e.g. a fit that times no front,
+    left out: without_noisy_fits); each element's mean and error are over the packings that
+    have one (measured_counts), the mean NaN where none has, the error NaN where fewer than
+    two have (no spread to estimate)."""
     values = np.asarray(values, dtype=float)
-    count = len(values)
-    if count == 0:
+    if len(values) == 0:
         raise ValueError("mean_and_error: no values")
-    error = values.std(axis=0, ddof=1) / np.sqrt(count) if count > 1 else np.full(values.shape[1:], np.nan)
-    return values.mean(axis=0), error
+    count = measured_counts(values)
+    finite = np.isfinite(values)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(finite, values, 0.0).sum(axis=0) / count
+        squares = np.where(finite, (values - mean) ** 2, 0.0).sum(axis=0)
+        error = np.sqrt(squares / (count - 1) / count)
+    return mean, np.where(count > 1, error, np.nan)
+
+
+def measured_counts(values):
+    """How many of the K packings of a (K, ...) array have a value (not NaN) at each element."""
+    return np.isfinite(np.asarray(values, dtype=float)).sum(axis=0)
 
 
 def verdicts(mean, error, reference, sigmas=2.0):
@@ -286,17 +300,18 @@ def verdicts(mean, error, reference, sigmas=2.0):
 
 
 def paired_difference(values, seeds, baseline, baseline_seeds):
-    """(mean, standard error, seeds) of values - baseline over the packings both have: the
+    """(mean, standard error, counted) of values - baseline over the packings both have: the
     same grain seed under two models is one packing twice, so the difference is taken
     packing by packing (its spread is the models', not the packings'). values: (K, ...),
-    seeds: (K,), and the same for the baseline."""
+    seeds: (K,), and the same for the baseline; counted (...): how many packings each
+    element's difference is over (those where neither is NaN)."""
     shared = [s for s in seeds if s in baseline_seeds]
     if not shared:
         raise ParameterError(f"seeds {list(seeds)} and {list(baseline_seeds)}: no packing in common")
     mine = np.asarray(values, dtype=float)[[list(seeds).index(s) for s in shared]]
     theirs = np.asarray(baseline, dtype=float)[[list(baseline_seeds).index(s) for s in shared]]
     mean, error = mean_and_error(mine - theirs)
-    return mean, error, shared
+    return mean, error, measured_counts(mine - theirs)
 
 
 def independent_difference(values, baseline):
@@ -342,6 +357,31 @@ def noisy_fits(measured, factor=NOISY_FIT):
                 if error > factor * sweep_error
             ]
     return found
+
+
+def without_noisy_fits(measured, fits):
+    """A copy of one packing's measurements.json (as read) in which each of `fits`
+    (noisy_fits of it) is NaN, speed and error: not a measurement of the pulse's front, so
+    that every number made of it is NaN too, and an ensemble's mean leaves the packing out."""
+    kept = json.loads(json.dumps(measured))
+    for fit in fits:
+        kept[fit["mode"]][fit["state"]][fit["amplitude"]] = [math.nan, math.nan]
+    return kept
+
+
+def tables_of(measured, amplitude):
+    """Tables 2 ({mode: {row: [p_a < 0, p_a > 0]}}) and 5 ({experiment: [p_a < 0, p_a > 0]})
+    of one packing's measurements.json (as read) at +-amplitude, as the pipeline makes them
+    from its speeds (NaN where a speed is NaN)."""
+    speeds = {
+        mode: {state: {float(a): fit for a, fit in by_a.items()} for state, by_a in states.items()}
+        for mode, states in measured.items()
+    }
+    table2, table5 = tables(speeds, amplitude)
+    return (
+        {mode: {row: list(map(float, v)) for row, v in rows.items()} for mode, rows in table2.items()},
+        {e: list(map(float, v)) for e, v in table5.items()},
+    )
 
 
 def noisy_fit_lines(ensembles):
@@ -477,8 +517,11 @@ def aggregate(out):
     """Mean and standard error over the finished packings of `out` of every pulse speed
     (each mode, state and p_a), Tables 2 and 5, each state's sign gap at every amplitude
     of the plan, the sliding contacts (fabric_of) and the curves against strain
-    (biaxial_of); writes DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the
-    dictionary. The packings must share one plan."""
+    (biaxial_of); and under "fronts", Table 2 and the sign gaps again without the fits that
+    time no front (noisy_fits, each packing's listed under "noisy_fits"), an entry's mean
+    over the packings whose fits all time a front ("counted" where not all). Writes
+    DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the dictionary. The packings
+    must share one plan."""
     out = Path(out)
     seeds = finished_seeds(out)
     if not seeds:
@@ -487,24 +530,43 @@ def aggregate(out):
     plan = plans[next(iter(seeds))]
     if any({**p, "workers": 0} != {**plan, "workers": 0} for p in plans.values()):
         raise ParameterError(f"out = {out}: the packings were run with different plans; aggregate each plan apart")
-    summaries = [json.loads((d / PAPER_SUMMARY).read_text()) for d in seeds.values()]
     measured = [json.loads((d / MEASUREMENTS).read_text()) for d in seeds.values()]
 
     def over_packings(values):
         mean, error = mean_and_error(values)
-        return {"mean": mean.tolist(), "error": error.tolist(), "packings": np.asarray(values).tolist()}
+        values = np.asarray(values, dtype=float)
+        counted = {} if np.isfinite(values).all() else {"counted": measured_counts(values).tolist()}
+        return {"mean": mean.tolist(), "error": error.tolist(), "packings": values.tolist(), **counted}
 
     # every (mode, state, p_a) that each packing measured
     keys = set.intersection(*(set(_speed_keys(m)) for m in measured))
-    speeds = {}
-    for mode, state, a in sorted(keys):
-        speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings([m[mode][state][a][0] for m in measured])
     states = sorted({s for mode, s, _ in keys if mode == "compression" and s != "undeformed"})
-    gaps = {}
-    for mode in MODES:
-        for state in (s for s in states if all(s in m.get(mode, {}) for m in measured)):
-            gap, resolution = zip(*(sign_gaps(m, plan["amplitudes"], mode, state) for m in measured))
-            gaps[f"{mode} {state}"] = {**over_packings(gap), "resolution": np.mean(resolution, axis=0).tolist()}
+
+    def acoustics(measured):
+        """The pulse speeds, Tables 2 and 5 and the sign gaps over the packings' `measured`."""
+        speeds = {}
+        for mode, state, a in sorted(keys):
+            speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings(
+                [m[mode][state][a][0] for m in measured]
+            )
+        gaps = {}
+        for mode in MODES:
+            for state in (s for s in states if all(s in m.get(mode, {}) for m in measured)):
+                gap, resolution = zip(*(sign_gaps(m, plan["amplitudes"], mode, state) for m in measured))
+                gaps[f"{mode} {state}"] = {**over_packings(gap), "resolution": mean_and_error(resolution)[0].tolist()}
+        table2, table5 = zip(*(tables_of(m, plan["table_amplitude"]) for m in measured))
+        return {
+            "table2": {
+                mode: {row: over_packings([t[mode][row] for t in table2]) for row in rows}
+                for mode, rows in table2[0].items()
+            },
+            "table5": {e: over_packings([t[e] for t in table5]) for e in EXPERIMENTS},
+            "sign_gap": gaps,
+            "pulse_speeds": speeds,
+        }
+
+    noisy = {seed: noisy_fits(m) for seed, m in zip(seeds, measured)}
+    fronts = [without_noisy_fits(m, noisy[seed]) for seed, m in zip(seeds, measured)]
     fabrics = [fabric_of(d) for d in seeds.values()]
     fabric = {
         name: {key: over_packings([f[name][key] for f in fabrics]) for key in fabrics[0][name]} for name in fabrics[0]
@@ -525,17 +587,13 @@ def aggregate(out):
         "grains": plan["grains"],
         "amplitudes": plan["amplitudes"],
         "table_amplitude": plan["table_amplitude"],
-        "table2": {
-            mode: {row: over_packings([s["table2"][mode][row] for s in summaries]) for row in rows}
-            for mode, rows in summaries[0]["table2"].items()
-        },
-        "table5": {e: over_packings([s["table5"][e] for s in summaries]) for e in EXPERIMENTS},
-        "sign_gap": gaps,
-        "noisy_fits": {str(seed): noisy_fits(m) for seed, m in zip(seeds, measured)},
+        **acoustics(measured),
+        "noisy_fits": {str(seed): fits for seed, fits in noisy.items()},
+        # the same without the noisy fits: each entry over the packings whose fits all time a front
+        "fronts": acoustics(fronts),
         "sliding": fabric,
         "curves": curves,
         "orientations": list(ORIENTATIONS),
-        "pulse_speeds": speeds,
     }
     write_atomically(out / ENSEMBLE, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
     write_ensemble_tables(out / "tables", result)
@@ -555,17 +613,24 @@ def _cell(entry, k):
 
 def write_ensemble_tables(directory, result):
     """Tables 2 and 5, the sign gaps and the sliding contacts as Markdown, mean ±
-    standard error over the packings."""
+    standard error over the packings; Table 2 and the sign gaps also without the fits
+    that time no front (*_fronts_ensemble.md)."""
     directory.mkdir(parents=True, exist_ok=True)
     note = f"mean ± standard error over {result['packings']} packings (seeds {result['seeds']})\n\n"
+    fronts_note = "without the fits that time no front (ensemble.json's noisy_fits), " + note
     header2 = ["process", "compression p_a<0", "compression p_a>0", "extension p_a<0", "extension p_a>0"]
-    rows2 = [
-        [row] + [_cell(result["table2"][mode][row], k) for mode in MODES for k in (0, 1)]
-        for row in result["table2"]["compression"]
-    ]
-    rows5 = [[e] + [_cell(result["table5"][e], k) for k in (0, 1)] for e in EXPERIMENTS]
     amplitudes = result["amplitudes"]
-    rows_gap = [[name] + [_cell(gap, k) for k in range(len(amplitudes))] for name, gap in result["sign_gap"].items()]
+    header_gap = ["state"] + [f"±{a:g}" for a in amplitudes]
+
+    def table2_rows(table2):
+        return [
+            [row] + [_cell(table2[mode][row], k) for mode in MODES for k in (0, 1)] for row in table2["compression"]
+        ]
+
+    def gap_rows(gaps):
+        return [[name] + [_cell(gap, k) for k in range(len(amplitudes))] for name, gap in gaps.items()]
+
+    rows5 = [[e] + [_cell(result["table5"][e], k) for k in (0, 1)] for e in EXPERIMENTS]
     rows_sliding = [
         [name, _cell(entry["sliding_per_grain"], None), _cell(entry["sliding_fraction"], None)]
         + [_cell(entry["near"], k) for k in range(len(ORIENTATIONS))]
@@ -574,10 +639,13 @@ def write_ensemble_tables(directory, result):
     header_sliding = ["state", "M_s per grain", "sliding fraction"] + [
         f"sliding near {t / math.pi:+.2g} pi" for t in ORIENTATIONS
     ]
-    for name, header, rows in (
-        ("table2_ensemble", header2, rows2),
-        ("sliding_ensemble", header_sliding, rows_sliding),
-        ("table5_ensemble", ["experiment", "p_a<0", "p_a>0"], rows5),
-        ("sign_gap_ensemble", ["state"] + [f"±{a:g}" for a in amplitudes], rows_gap),
+    fronts = result["fronts"]
+    for name, text, header, rows in (
+        ("table2_ensemble", note, header2, table2_rows(result["table2"])),
+        ("table2_fronts_ensemble", fronts_note, header2, table2_rows(fronts["table2"])),
+        ("sliding_ensemble", note, header_sliding, rows_sliding),
+        ("table5_ensemble", note, ["experiment", "p_a<0", "p_a>0"], rows5),
+        ("sign_gap_ensemble", note, header_gap, gap_rows(result["sign_gap"])),
+        ("sign_gap_fronts_ensemble", fronts_note, header_gap, gap_rows(fronts["sign_gap"])),
     ):
-        (directory / f"{name}.md").write_text(note + markdown_table(header, rows) + "\n")
+        (directory / f"{name}.md").write_text(text + markdown_table(header, rows) + "\n")
