@@ -14,8 +14,8 @@ packings (another size); the verdicts of the baseline entry by entry, with the m
 whose change moves a differing entry towards the paper's value beyond two standard
 errors (the measured causes); the static states' sign gap at every amplitude; the
 sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
-(noisy_fits); the compute each packing
-took, the biaxial runs' pace and from it the cost of the paper's 128 x 128; and
+(noisy_fits), which every number of sound leaves out (the ensembles' "fronts"); the
+compute each packing took, the biaxial runs' pace and from it the cost of the paper's 128 x 128; and
 OUT_curves.png, each model's stress ratio and M_s against strain.
 """
 
@@ -34,6 +34,7 @@ from granacoustics.paper.ensemble import (
     finished_seeds,
     independent_difference,
     mean_error_text,
+    measured_counts,
     noisy_fit_lines,
     paired_difference,
     verdicts,
@@ -48,9 +49,11 @@ PAPER_GRAINS = 128 * 128
 PAPER_SLIDING = ("about 0.5", "1/3 to 1/2", "1/3 to 1/2", "about 0.14")
 
 
-def cell(mean, error, verdict=None):
+def cell(mean, error, verdict=None, counted=None):
+    """mean ± error (verdict); "over K packings" where the entry has fewer than its model."""
+    notes = [n for n in (verdict, None if counted is None else f"over {counted} packing" + "s" * (counted != 1)) if n]
     text = mean_error_text(mean, error)
-    return text if verdict is None else f"{text} ({verdict})"
+    return text if not notes else f"{text} ({'; '.join(notes)})"
 
 
 def choices(directory):
@@ -67,7 +70,10 @@ def choices(directory):
 
 
 def entries(ensemble, name):
-    """(labels, mean, error, per-packing values (K, n)) of Table 2 ("table2") or Table 5 ("table5")."""
+    """(labels, mean, error, per-packing values (K, n)) of Table 2 ("table2") or Table 5 ("table5")
+    of an ensemble's fits that time a front (its "fronts": a packing's value NaN where a fit of it
+    does not)."""
+    ensemble = ensemble["fronts"]
     labels, means, errors, values = [], [], [], []
     if name == "table2":
         items = [(f"{row}, {mode}", ensemble["table2"][mode][row]) for row in PAPER_TABLE2 for mode in MODES]
@@ -80,6 +86,12 @@ def entries(ensemble, name):
             errors.append(entry["error"][k])
             values.append(np.asarray(entry["packings"])[:, k])
     return labels, np.array(means), np.array(errors), np.array(values).T
+
+
+def fewer_packings(values, i):
+    """How many packings entry i of `values` (K, n) is over, if fewer than the K of its model; else None."""
+    counted = int(measured_counts(values)[i])
+    return counted if counted < len(values) else None
 
 
 def paper_values(name):
@@ -185,6 +197,12 @@ def main():
     }
     if args.baseline not in models:
         parser.error(f"--baseline {args.baseline}: no {ENSEMBLE} in {args.runs / args.baseline}")
+    earlier = [n for n, ensemble in models.items() if "fronts" not in ensemble]
+    if earlier:
+        parser.error(
+            f"{', '.join(earlier)}: {ENSEMBLE} from an earlier granacoustics, without the fits that time no front "
+            "left out: run its `granacoustics paper` command again (it aggregates the finished packings)"
+        )
     names = [args.baseline] + [n for n in models if n != args.baseline]
     paces = {n: biaxial_pace(args.runs / n, models[n]["grains"]) for n in names}
     lines = [
@@ -192,7 +210,8 @@ def main():
         "",
         f"Made by `python analysis/reproduction_report.py --runs {args.runs} --out {args.out}` from the runs of",
         "`studies/reproduction/run.sh`. Each entry: mean ± standard error of the mean over the packings (grain",
-        "seeds); a verdict against the paper: agrees within two standard errors, or differs.",
+        "seeds); a verdict against the paper: agrees within two standard errors, or differs. The fits that time no",
+        "front (listed at the end) are left out: such an entry is over the packings whose fits all time one.",
         "",
         "## Models",
         "",
@@ -243,13 +262,20 @@ def main():
     rows, base = [], models[args.baseline]
     for name, title in tables:
         reference = paper_values(name)
-        labels, mean, error, _ = columns[name][args.baseline]
+        labels, mean, error, values = columns[name][args.baseline]
         judged = verdicts(mean, error, reference)
         for i, label in enumerate(labels):
             moved = {n: (changes[name][n][0][i], changes[name][n][1][i]) for n in names[1:]}
             cause = causes(reference[i] - mean[i], moved) if judged[i] == "differs" else ""
+            counted = fewer_packings(values, i)
             rows.append(
-                [f"{title.split(':')[0]}: {label}", f"{reference[i]:+.3f}", cell(mean[i], error[i]), judged[i], cause]
+                [
+                    f"{title.split(':')[0]}: {label}",
+                    f"{reference[i]:+.3f}",
+                    cell(mean[i], error[i], counted=counted),
+                    judged[i],
+                    cause,
+                ]
             )
     lines += [
         "",
@@ -267,8 +293,9 @@ def main():
         for i, label in enumerate(labels):
             row = [label, f"{reference[i]:+.3f}"]
             for n in names:
-                _, mean, error, _ = columns[name][n]
-                row.append(cell(mean[i], error[i], verdicts(mean[i], error[i], reference[i]).item()))
+                _, mean, error, values = columns[name][n]
+                verdict = verdicts(mean[i], error[i], reference[i]).item()
+                row.append(cell(mean[i], error[i], verdict, fewer_packings(values, i)))
             rows.append(row)
         lines += [
             "",
@@ -296,10 +323,13 @@ def main():
     amplitudes = models[names[0]]["amplitudes"]
     rows = [
         [f"{n}: {state}"]
-        + [cell(m, e) for m, e in zip(models[n]["sign_gap"][state]["mean"], models[n]["sign_gap"][state]["error"])]
+        + [
+            cell(m, e, counted=fewer_packings(np.array(gaps["packings"]), k))
+            for k, (m, e) in enumerate(zip(gaps["mean"], gaps["error"]))
+        ]
         for n in names
         for state in ("compression static", "extension static")
-        if state in models[n]["sign_gap"]
+        if (gaps := models[n]["fronts"]["sign_gap"].get(state))
     ]
     gap = {
         mode: PAPER_TABLE2["sliding_contacts"][2 * m + 1] - PAPER_TABLE2["sliding_contacts"][2 * m]
@@ -343,7 +373,7 @@ def main():
         "## Fits that time no front",
         "",
         f"Every fit whose error is over {NOISY_FIT:g} times its sweep's median (arrival times that are not a",
-        "front's, e.g. of an event the pulse sets off); they stay in every mean above.",
+        "front's, e.g. of an event the pulse sets off); every mean above leaves them out.",
         "",
         *noisy_fit_lines({n: models[n] for n in names}),
     ]

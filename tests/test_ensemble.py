@@ -417,10 +417,13 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
         shutil.copytree(out, runs / model)
     # a model that moves every packing's compression total at p_a < 0 halfway to the paper's -0.527
     shifted = json.loads((runs / "shifted_64" / ENSEMBLE).read_text())
-    total = shifted["table2"]["compression"]["total"]
+    total = shifted["fronts"]["table2"]["compression"]["total"]
     total["packings"] = [[v + (-0.527 - total["mean"][0]) / 2, w] for v, w in total["packings"]]
     event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
-    shifted["noisy_fits"]["1"] = [event]  # and one of its fits times no front
+    shifted["noisy_fits"]["1"] = [event]  # and one of its fits times no front: its entries leave that packing out
+    static = shifted["fronts"]["table2"]["extension"]["sliding_contacts"]
+    static["packings"][0][1], static["mean"][1], static["error"][1] = np.nan, static["packings"][1][1], np.nan
+    shifted["fronts"]["sign_gap"]["extension static"]["packings"][0][0] = np.nan
     (runs / "shifted_64" / ENSEMBLE).write_text(json.dumps(shifted))
     # another size: its packings are not the baseline's, so the difference is between ensembles
     larger = json.loads((runs / "larger_128" / ENSEMBLE).read_text())
@@ -453,6 +456,10 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
     assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
+    sliding = next(line for line in text.splitlines() if line.startswith("| sliding_contacts, extension p_a>0 |"))
+    assert "(one packing; over 1 packing)" in sliding.split("|")[5]  # shifted_64's column
+    gaps = next(line for line in text.splitlines() if line.startswith("| shifted_64: extension static |"))
+    assert "(over 1 packing)" in gaps.split("|")[2] and "over" not in gaps.split("|")[3]
     named = [line for line in text.splitlines() if line.startswith("- ") and " v_a (its sweep's median" in line]
     assert named == [
         "- shifted_64, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a (its sweep's median error 0.002)"
@@ -590,10 +597,10 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     scene = load_scene(next(out.glob("seed_*/scene.toml")))
     assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")
     assert "| +0.000 ± 0.000, -0.050 ± 0.000 (2 packings) |" in rows[1]
-    assert not any(line.startswith("| 100 ") for line in (tmp_path / "page" / "numbers.md").read_text().splitlines())
+    assert not any(line.startswith("| 100 ") for line in main_table)
     verdicts = {
         line.split(" |")[0][2:]: line.rstrip(" |").rsplit("| ", 1)[1]
-        for line in (tmp_path / "page" / "numbers.md").read_text().splitlines()
+        for line in main_table
         if line.startswith("| 1000")
     }
     assert verdicts == {"1000": "gone", "10000": "present", "100000": "one packing"}

@@ -35,7 +35,7 @@ from ..measure.strain import on_strain_grid, stress_ratio
 from ..model.params import check_count
 from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
-from ..storage.catalog import Catalog, write_atomically
+from ..storage.catalog import Catalog, write_atomically, write_json_atomically
 from ..storage.recording import read_recording
 from ..storage.series import read_series
 from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_files
@@ -425,7 +425,7 @@ def fabric_of(directory):
                 "near": sliding_fraction_near(angles, sliding, ORIENTATIONS).tolist(),
                 "bins": sliding_fraction(angles, sliding, ORIENTATION_BINS)[1].tolist(),
             }
-    write_atomically(path, lambda tmp: tmp.write_text(json.dumps(fabric, indent=1)))
+    write_json_atomically(path, fabric)
     return fabric
 
 
@@ -457,7 +457,7 @@ def biaxial_of(directory):
             "timed_steps": steps,
             "timed_cpu_seconds": seconds,
         }
-    write_atomically(path, lambda tmp: tmp.write_text(json.dumps(biaxial, indent=1)))
+    write_json_atomically(path, biaxial)
     return biaxial
 
 
@@ -595,7 +595,7 @@ def aggregate(out):
         "curves": curves,
         "orientations": list(ORIENTATIONS),
     }
-    write_atomically(out / ENSEMBLE, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
+    write_json_atomically(out / ENSEMBLE, result)
     write_ensemble_tables(out / "tables", result)
     return result
 

@@ -9,7 +9,6 @@ energy of the affine motion the biaxial test will impose, 1/2 M* (rate L)^2 / 3:
 what motion remains is then smaller than the motion the test itself causes.
 """
 
-import json
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -23,7 +22,7 @@ from ..engine.tokens import check_lammps_path
 from ..engine.walls import SIDES, Wall, wall_fix_command, wall_state
 from ..errors import ParameterError
 from ..model.units import contact_law, disk_kinetic_energy
-from ..storage.catalog import sha256, write_atomically
+from ..storage.catalog import sha256, write_atomically, write_json_atomically
 from .progress import Progress
 
 PACKING = "packing.restart"
@@ -145,7 +144,7 @@ def prepare(scene, directory, quiet=False):
             result["sha256"] = sha256(directory / PACKING)
             write_atomically(directory / "scene.toml", lambda tmp: tmp.write_text(scene.to_toml()))
             # last: the summary says the packing is done (a prepare stopped before it starts again)
-            write_atomically(directory / SUMMARY, lambda tmp: tmp.write_text(json.dumps(result, indent=1)))
+            write_json_atomically(directory / SUMMARY, result)
         session.barrier()  # the files are complete before any rank returns
     return result
 

@@ -3,7 +3,7 @@ time series of a biaxial run (series), the velocity recordings of replays
 (recording) and the share of their frames each MPI rank writes (frames), and recordings
 written for other viewers (export: LAMMPS dumps, extended XYZ). No LAMMPS."""
 
-from .catalog import CATALOG, STATES, Catalog, sha256, write_atomically
+from .catalog import CATALOG, STATES, Catalog, sha256, write_atomically, write_json_atomically
 from .frames import id_range
 from .recording import FrameWriter, Recording, RecordingFrames, find_reference, perturbed_velocity, read_recording
 from .series import Series, read_attributes, read_series
@@ -14,6 +14,7 @@ __all__ = [
     "Catalog",
     "sha256",
     "write_atomically",
+    "write_json_atomically",
     "id_range",
     "FrameWriter",
     "Recording",

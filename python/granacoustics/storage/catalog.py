@@ -42,6 +42,11 @@ def write_atomically(path, write, commit=True, collective=False):
         raise
 
 
+def write_json_atomically(path, value):
+    """`value` as indented JSON into `path`, whole (write_atomically)."""
+    write_atomically(path, lambda tmp: tmp.write_text(json.dumps(value, indent=1)))
+
+
 def sha256(path):
     digest = hashlib.sha256()
     with open(path, "rb") as f:
