@@ -148,8 +148,8 @@ def test_prepare_never_replaces_a_packing_and_a_run_refuses_another(place):
 def test_a_prepare_stopped_before_its_summary_starts_again(tmp_path, monkeypatch):
     # the summary marks a packing done (the pipeline resumes past it): every other file is
     # in place before it, and a prepare stopped before writing it is made again in full
-    prepare_module = sys.modules["granacoustics.runs.prepare"]
-    written, write = [], prepare_module.write_atomically
+    prepare_module, catalog = sys.modules["granacoustics.runs.prepare"], sys.modules["granacoustics.storage.catalog"]
+    written, write = [], catalog.write_atomically
 
     def stop_at_summary(path, *args, **kwargs):
         if path.name == SUMMARY:
@@ -158,11 +158,12 @@ def test_a_prepare_stopped_before_its_summary_starts_again(tmp_path, monkeypatch
         return write(path, *args, **kwargs)
 
     scene = load_scene(overrides=SCENE)
-    monkeypatch.setattr(prepare_module, "write_atomically", stop_at_summary)
+    for module in (prepare_module, catalog):  # prepare's own writes, and those through write_json_atomically
+        monkeypatch.setattr(module, "write_atomically", stop_at_summary)
     with pytest.raises(KeyboardInterrupt):
         prepare(scene, tmp_path / "packing", quiet=True)
     assert sorted(written) == sorted([PACKING, "scene.toml"]) and not (tmp_path / "packing" / SUMMARY).exists()
-    monkeypatch.setattr(prepare_module, "write_atomically", write)
+    monkeypatch.undo()
     result = prepare(scene, tmp_path / "packing", quiet=True)
     assert (tmp_path / "packing" / "scene.toml").is_file()
     assert json.loads((tmp_path / "packing" / SUMMARY).read_text())["sha256"] == result["sha256"]
