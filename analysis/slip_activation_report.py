@@ -12,7 +12,9 @@ smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's
 against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
 stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
 standard errors over the packings and two fit resolutions of one packing's gap), with tau
-also in units of the imposed strain rate's time (tau eps'). The sound leaves out the fits
+also in units of the imposed strain rate's time (tau eps'), and the answer over them: the
+taus that keep the curve with the gap gone (the window), or the largest that keeps the curve
+and the smallest whose gap is gone. The sound leaves out the fits
 that time no front (the ensembles' "fronts"); numbers.md also gives it with every fit kept,
 for the taus that have such fits.
 """
@@ -105,6 +107,36 @@ def sound_cells(source, seeds, reference, reference_seeds, mode, amplitudes):
     return cells, "gone" if min(counted) > 1 else "one packing"
 
 
+def tau_window(verdicts, per_strain_time):
+    """The answer of Sec. 5.2's question over the taus measured, one sentence: the taus whose
+    stress curve is kept and whose sign gap is gone (the window, in t_a and tau eps'), or that
+    none is, with the largest tau that keeps the curve and the smallest whose gap is gone.
+    verdicts: {tau: (curve, gap)} of the taus > 0, each "kept"/"departs", "present"/"gone" or
+    "one packing" (not judged: left out, and named)."""
+    judged = {t: v for t, v in sorted(verdicts.items()) if "one packing" not in v}
+    unjudged = [f"{t:g}" for t in sorted(verdicts) if t not in judged]
+    window = [t for t, (curve, gap) in judged.items() if curve == "kept" and gap == "gone"]
+    kept = [t for t, (curve, _) in judged.items() if curve == "kept"]
+    gone = [t for t, (_, gap) in judged.items() if gap == "gone"]
+
+    def taus(values):
+        return ", ".join(f"{t:g} t_a (tau eps' {t * per_strain_time:.2g})" for t in values)
+
+    if window:
+        answer = f"**The window: tau = {taus(window)}**: the curve kept, the sign gap gone."
+    else:
+        clauses = "; ".join(
+            [
+                f"the largest tau that keeps the curve: {taus([max(kept)])}" if kept else "no tau keeps the curve",
+                f"the smallest whose sign gap is gone: {taus([min(gone)])}" if gone else "no tau removes the sign gap",
+            ]
+        )
+        answer = f"**No tau measured keeps the curve with the sign gap gone.** {clauses[0].upper()}{clauses[1:]}."
+    if not judged:
+        answer = "No tau has two packings yet: no answer."
+    return answer + (f" Not judged (one packing): tau = {', '.join(unjudged)} t_a." if unjudged else "")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=Path, required=True)
@@ -184,7 +216,7 @@ def main():
     # tau in units of the imposed strain rate's time 1/eps', the other scale of Sec. 5.2
     scene = load_scene(scenes[0])
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
-    rows, every_fit = [], []
+    rows, every_fit, judged = [], [], {}
     for tau, ensemble in ensembles.items():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
         curve = "one packing" if ensemble["packings"] < 2 else "kept" if departure <= 1.0 else "departs"
@@ -192,6 +224,8 @@ def main():
         seeds, reference_seeds = ensemble["seeds"], reference["seeds"]
         cells, gap = sound_cells(ensemble["fronts"], seeds, reference["fronts"], reference_seeds, mode, len(smallest))
         rows.append(head + cells[:-1] + ([cells[-1]] if tau > 0 else [""]) + [curve, gap])
+        if tau > 0:
+            judged[tau] = (curve, gap)
         every_cells, every_gap = sound_cells(ensemble, seeds, reference, reference_seeds, mode, len(smallest))
         if every_cells != cells:
             every_fit.append(head[:3] + every_cells[:-1] + ([every_cells[-1]] if tau > 0 else [""]) + [every_gap])
@@ -220,6 +254,8 @@ def main():
         "packings whose fits all time a front, their number given where it is not all of them.",
         "",
         markdown_table(header + sound_header + ["stress curve", "sign gap"], rows),
+        "",
+        tau_window(judged, per_strain_time),
         "",
         *every_fit_table,
         "",

@@ -604,6 +604,13 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
         if line.startswith("| 1000")
     }
     assert verdicts == {"1000": "gone", "10000": "present", "100000": "one packing"}
+    # the answer: tau = 1000 keeps the curve (the same packings) with its gap gone; 10 and
+    # 100000 have a verdict of one packing, and are named as not judged
+    per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
+    assert (
+        f"**The window: tau = 1000 t_a (tau eps' {1000 * per_strain_time:.2g})**: the curve kept, the sign gap gone. "
+        "Not judged (one packing): tau = 10, 100000 t_a." in main_table
+    )
     page = (tmp_path / "page" / "numbers.md").read_text()
     assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
     assert "- tau = 10, seed 4: compression static p_a = +1.000e-10" in page
