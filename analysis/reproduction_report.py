@@ -51,7 +51,9 @@ PAPER_SLIDING = ("about 0.5", "1/3 to 1/2", "1/3 to 1/2", "about 0.14")
 
 def cell(mean, error, verdict=None, counted=None):
     """mean ± error (verdict); "over K packings" where the entry has fewer than its model."""
-    notes = [n for n in (verdict, None if counted is None else f"over {counted} packing" + "s" * (counted != 1)) if n]
+    notes = [verdict] if verdict else []
+    if counted is not None:
+        notes.append(f"over {counted} packing" + "s" * (counted != 1))
     text = mean_error_text(mean, error)
     return text if not notes else f"{text} ({'; '.join(notes)})"
 

@@ -3,8 +3,8 @@ packing (grain seed S) runs the whole pipeline in DIR/seed_S, resumable on its o
 over the packings that have finished, every pulse speed, every entry of Tables 2 and 5,
 each state's sign gap and its sliding contacts (per grain, by orientation), and the
 stress ratio and M_s against strain (Figs. 1 and 3) get their mean and standard error
-(DIR/ensemble.json, DIR/tables/); Table 2 and the sign gaps also without the fits that
-time no front. A packing's results without its runs (RESULTS, some 25
+(DIR/ensemble.json, DIR/tables/); the pulse speeds, the tables and the sign gaps also
+without the fits that time no front. A packing's results without its runs (RESULTS, some 25
 kB) can be kept in a second directory (`--results`, e.g. in a repository) where
 the runs themselves may be lost: copy_results. Several processes may work on one DIR at once: each
 takes the packings no other process holds (a lock per packing), so a study can run as
@@ -517,8 +517,8 @@ def aggregate(out):
     """Mean and standard error over the finished packings of `out` of every pulse speed
     (each mode, state and p_a), Tables 2 and 5, each state's sign gap at every amplitude
     of the plan, the sliding contacts (fabric_of) and the curves against strain
-    (biaxial_of); and under "fronts", Table 2 and the sign gaps again without the fits that
-    time no front (noisy_fits, each packing's listed under "noisy_fits"), an entry's mean
+    (biaxial_of); and under "fronts", the pulse speeds, both tables and the sign gaps again
+    without the fits that time no front (noisy_fits, each packing's listed under "noisy_fits"), an entry's mean
     over the packings whose fits all time a front ("counted" where not all). Writes
     DIR/ensemble.json and DIR/tables/*_ensemble.md and returns the dictionary. The packings
     must share one plan."""
@@ -542,19 +542,17 @@ def aggregate(out):
     keys = set.intersection(*(set(_speed_keys(m)) for m in measured))
     states = sorted({s for mode, s, _ in keys if mode == "compression" and s != "undeformed"})
 
-    def acoustics(measured):
-        """The pulse speeds, Tables 2 and 5 and the sign gaps over the packings' `measured`."""
+    def acoustics(sweeps):
+        """The pulse speeds, Tables 2 and 5 and the sign gaps over the packings' measurements `sweeps`."""
         speeds = {}
         for mode, state, a in sorted(keys):
-            speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings(
-                [m[mode][state][a][0] for m in measured]
-            )
+            speeds.setdefault(mode, {}).setdefault(state, {})[a] = over_packings([m[mode][state][a][0] for m in sweeps])
         gaps = {}
         for mode in MODES:
-            for state in (s for s in states if all(s in m.get(mode, {}) for m in measured)):
-                gap, resolution = zip(*(sign_gaps(m, plan["amplitudes"], mode, state) for m in measured))
+            for state in (s for s in states if all(s in m.get(mode, {}) for m in sweeps)):
+                gap, resolution = zip(*(sign_gaps(m, plan["amplitudes"], mode, state) for m in sweeps))
                 gaps[f"{mode} {state}"] = {**over_packings(gap), "resolution": mean_and_error(resolution)[0].tolist()}
-        table2, table5 = zip(*(tables_of(m, plan["table_amplitude"]) for m in measured))
+        table2, table5 = zip(*(tables_of(m, plan["table_amplitude"]) for m in sweeps))
         return {
             "table2": {
                 mode: {row: over_packings([t[mode][row] for t in table2]) for row in rows}
