@@ -21,8 +21,10 @@ mkdir -p "$runs"
 
 status=0
 # the decades in an order that spans them early: a sweep cut short already brackets the
-# window the paper argues for; a refused packing does not stop the other taus
-for tau in 10 1000 0.1 100 1 10000 0.01; do
+# window the paper argues for (10 and 1000 first, then the small taus, where the curve can
+# be kept: the largest, where it departs further, last); a refused packing does not stop the
+# other taus
+for tau in 10 1000 0.1 1 0.01 100 10000; do
     echo "$(date -u +%FT%TZ) tau = $tau t_a at $grains grains, seeds 1-3" >&2
     "$root/.venv/bin/granacoustics" paper --scene "$here/scenes/tau_$tau.toml" --plan "$root/studies/reproduction/plan.toml" \
         --grains "$grains" --seeds 1-3 --out "$runs/tau_${tau}_$grains" \
