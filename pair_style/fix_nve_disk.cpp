@@ -274,26 +274,41 @@ struct Drift {
 template <bool DRIFT, bool ALL, bool AHEAD = false>
 inline __attribute__((always_inline)) Drift advance(const DiskArrays &a, int n, int groupbit, double dtv)
 {
+  // the arrays are distinct: each atom's values are read once, updated in registers and
+  // written once (through the arrays, every update would wait for the store before it)
+  double *__restrict__ x = a.x;
+  double *__restrict__ v = a.v;
+  double *__restrict__ omega = a.omega;
+  const double *__restrict__ f = a.f;
+  const double *__restrict__ torque = a.torque;
+  const double *__restrict__ kicks = a.kicks;
   int nonfinite = 0;
   double fastest_squared = 0.0;
   for (int i = 0; i < n; i++) {
     if (!ALL && !(a.mask[i] & groupbit)) continue;
+    const double kick = kicks[2 * i], spin_kick = kicks[2 * i + 1];
+    const double fx = f[3 * i], fy = f[3 * i + 1], tz = torque[3 * i + 2];
+    double vx = v[3 * i], vy = v[3 * i + 1], wz = omega[3 * i + 2];
     if (AHEAD) {
       // this step's second half-kick, then the next step's first with the same forces
-      a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
-      a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
-      a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
+      vx += kick * fx;
+      vy += kick * fy;
+      wz += spin_kick * tz;
     }
-    a.v[3 * i] += a.kicks[2 * i] * a.f[3 * i];
-    a.v[3 * i + 1] += a.kicks[2 * i] * a.f[3 * i + 1];
-    a.omega[3 * i + 2] += a.kicks[2 * i + 1] * a.torque[3 * i + 2];
+    vx += kick * fx;
+    vy += kick * fy;
+    wz += spin_kick * tz;
+    v[3 * i] = vx;
+    v[3 * i + 1] = vy;
+    omega[3 * i + 2] = wz;
     if (DRIFT) {
-      const double speed_squared = a.v[3 * i] * a.v[3 * i] + a.v[3 * i + 1] * a.v[3 * i + 1];
+      const double speed_squared = vx * vx + vy * vy;
       fastest_squared = speed_squared > fastest_squared ? speed_squared : fastest_squared;
-      a.x[3 * i] += dtv * a.v[3 * i];
-      a.x[3 * i + 1] += dtv * a.v[3 * i + 1];
+      const double xi = x[3 * i] + dtv * vx, yi = x[3 * i + 1] + dtv * vy;
+      x[3 * i] = xi;
+      x[3 * i + 1] = yi;
       // an integer reduction, which vectorises (a bool one does not)
-      nonfinite |= (std::isfinite(a.x[3 * i]) ? 0 : 1) | (std::isfinite(a.x[3 * i + 1]) ? 0 : 1);
+      nonfinite |= (std::isfinite(xi) ? 0 : 1) | (std::isfinite(yi) ? 0 : 1);
     }
   }
   return {nonfinite == 0, fastest_squared};
