@@ -374,8 +374,9 @@ def main():
         "",
         "## Fits that time no front",
         "",
-        f"Every fit whose error is over {NOISY_FIT:g} times its sweep's median (arrival times that are not a",
-        "front's, e.g. of an event the pulse sets off); every mean above leaves them out.",
+        f"Every fit whose error is over {NOISY_FIT:g} times the median of its state's fits over the model's",
+        "packings (arrival times that are not a front's, e.g. of an event the pulse sets off); every mean above",
+        "leaves them out.",
         "",
         *noisy_fit_lines({n: models[n] for n in names}),
     ]

@@ -33,6 +33,7 @@ from granacoustics.paper.ensemble import (
     seed_status,
     sign_gaps,
     tables_of,
+    typical_errors,
     verdicts,
     without_noisy_fits,
 )
@@ -184,10 +185,25 @@ def test_a_fit_ten_times_noisier_than_its_sweep_is_named_and_no_other():
     measured = {"extension": {"static": {**sweep, "+1.000e-10": [1.7, 0.28]}, "wavelet": {"+1.000e-10": [0.6, 0.05]}}}
     measured["extension"]["wavelet"]["-1.000e-10"] = [0.6, 0.04]  # a sweep noisy throughout is its own measure
     assert noisy_fits(measured) == [
-        dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+        dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, typical_error=0.002)
     ]
     measured["extension"]["static"]["+1.000e-10"] = [0.9, 0.019]  # under ten times the median
     assert noisy_fits(measured) == []
+
+
+def test_a_sweep_broken_at_most_amplitudes_is_named_through_the_other_packings():
+    clean = {"compression": {"deforming": {f"{s}1.000e-{k:02d}": [0.41, 0.01] for s in "+-" for k in (6, 7, 8, 9)}}}
+    broken = json.loads(json.dumps(clean))
+    for key in ("+1.000e-06", "-1.000e-06", "+1.000e-07", "-1.000e-07", "-1.000e-08"):
+        broken["compression"]["deforming"][key] = [0.95, 0.35]  # five of eight: its own median is broken too
+    assert noisy_fits(broken) == []
+    typical = typical_errors([clean, broken, clean])
+    assert typical == {("compression", "deforming"): 0.01}
+    named = noisy_fits(broken, typical)
+    assert sorted(fit["amplitude"] for fit in named) == sorted(
+        ["+1.000e-06", "-1.000e-06", "+1.000e-07", "-1.000e-07", "-1.000e-08"]
+    )
+    assert noisy_fits(clean, typical) == []
 
 
 def test_each_packing_runs_its_own_pipeline_and_the_ensemble_averages_them(ensemble):
@@ -419,7 +435,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     shifted = json.loads((runs / "shifted_64" / ENSEMBLE).read_text())
     total = shifted["fronts"]["table2"]["compression"]["total"]
     total["packings"] = [[v + (-0.527 - total["mean"][0]) / 2, w] for v, w in total["packings"]]
-    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, typical_error=0.002)
     shifted["noisy_fits"]["1"] = [event]  # and one of its fits times no front: its entries leave that packing out
     static = shifted["fronts"]["table2"]["extension"]["sliding_contacts"]
     static["packings"][0][1], static["mean"][1], static["error"][1] = np.nan, static["packings"][1][1], np.nan
@@ -460,9 +476,9 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     assert "(one packing; over 1 packing)" in sliding.split("|")[5]  # shifted_64's column
     gaps = next(line for line in text.splitlines() if line.startswith("| shifted_64: extension static |"))
     assert "(over 1 packing)" in gaps.split("|")[2] and "over" not in gaps.split("|")[3]
-    named = [line for line in text.splitlines() if line.startswith("- ") and " v_a (its sweep's median" in line]
+    named = [line for line in text.splitlines() if line.startswith("- ") and " v_a (the state's typical" in line]
     assert named == [
-        "- shifted_64, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a (its sweep's median error 0.002)"
+        "- shifted_64, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a (the state's typical error 0.002)"
     ]
     # the paper's size from the largest model's pace: its packings' timed steps and seconds
     packings = [
@@ -561,7 +577,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
             values[1] -= 0.05
     # and fits that time no front, which the page names: one in the compression's static state,
     # with every fit kept a gap of 2.5 resolutions, without it one packing's gap
-    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, sweep_error=0.002)
+    event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, typical_error=0.002)
     moved["noisy_fits"] = {"1": [event], "4": [{**event, "mode": "compression"}]}
     gap, fronts_gap = moved["sign_gap"]["compression static"], moved["fronts"]["sign_gap"]["compression static"]
     gap["mean"], gap["error"] = [2.5 * r for r in gap["resolution"]], [0.0] * len(gap["resolution"])

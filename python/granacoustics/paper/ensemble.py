@@ -338,25 +338,36 @@ def sign_gaps(measured, amplitudes, mode="compression", state="static"):
     return (plus[:, 0] - minus[:, 0]) / undeformed, np.hypot(plus[:, 1], minus[:, 1]) / undeformed
 
 
-NOISY_FIT = 10.0  # a fit this many times noisier than its sweep's median: its arrival times are no front's
+NOISY_FIT = 10.0  # a fit this many times noisier than its state's fits typically are: its arrival times are no front's
 
 
-def noisy_fits(measured, factor=NOISY_FIT):
+def typical_errors(measured):
+    """{(mode, state): the median strip-fit error of that state's pulse speeds, every p_a of
+    every packing} of a list of packings' measurements.json (as read): what a fit that times
+    a front gives there. Over several packings, a packing whose sweep is broken at most of its
+    amplitudes does not set its own reference."""
+    errors = {}
+    for packing in measured:
+        for mode, states in packing.items():
+            for state, by_amplitude in states.items():
+                errors.setdefault((mode, state), []).extend(error for _, error in by_amplitude.values())
+    return {key: float(np.median(values)) for key, values in errors.items()}
+
+
+def noisy_fits(measured, typical=None, factor=NOISY_FIT):
     """The pulse speeds of one packing's measurements.json (as read) whose strip-fit error
-    exceeds `factor` times the median error of their sweep (one mode and state, every p_a):
-    arrival times that are not a front's, e.g. of an event the pulse sets off, which the
-    peak rule times instead of the pulse. A list of dicts: mode, state, amplitude (the key),
-    speed, error, sweep_error (the median)."""
-    found = []
-    for mode, states in measured.items():
-        for state, by_amplitude in states.items():
-            sweep_error = float(np.median([error for _, error in by_amplitude.values()]))
-            found += [
-                dict(mode=mode, state=state, amplitude=a, speed=speed, error=error, sweep_error=sweep_error)
-                for a, (speed, error) in by_amplitude.items()
-                if error > factor * sweep_error
-            ]
-    return found
+    exceeds `factor` times the typical error of their mode and state (typical_errors over the
+    ensemble's packings; by default over this packing's own sweeps): arrival times that are
+    not a front's, e.g. of an event the pulse sets off, which the peak rule times instead of
+    the pulse. A list of dicts: mode, state, amplitude (the key), speed, error, typical_error."""
+    typical = typical_errors([measured]) if typical is None else typical
+    return [
+        dict(mode=mode, state=state, amplitude=a, speed=speed, error=error, typical_error=typical[mode, state])
+        for mode, states in measured.items()
+        for state, by_amplitude in states.items()
+        for a, (speed, error) in by_amplitude.items()
+        if error > factor * typical[mode, state]
+    ]
 
 
 def without_noisy_fits(measured, fits):
@@ -386,10 +397,10 @@ def tables_of(measured, amplitude):
 
 def noisy_fit_lines(ensembles):
     """A report's lines naming the noisy_fits of {label: ensemble}, one a fit ("- LABEL, seed S:
-    MODE STATE p_a = A, speed ± error v_a (its sweep's median error E)"), or "- none"."""
+    MODE STATE p_a = A, speed ± error v_a (the state's typical error E)"), or "- none"."""
     lines = [
         f"- {label}, seed {seed}: {fit['mode']} {fit['state']} p_a = {fit['amplitude']}, "
-        f"{fit['speed']:.3f} ± {fit['error']:.3f} v_a (its sweep's median error {fit['sweep_error']:.3f})"
+        f"{fit['speed']:.3f} ± {fit['error']:.3f} v_a (the state's typical error {fit['typical_error']:.3f})"
         for label, ensemble in ensembles.items()
         for seed, fits in ensemble["noisy_fits"].items()
         for fit in fits
@@ -563,7 +574,8 @@ def aggregate(out):
             "pulse_speeds": speeds,
         }
 
-    noisy = {seed: noisy_fits(m) for seed, m in zip(seeds, measured)}
+    typical = typical_errors(measured)
+    noisy = {seed: noisy_fits(m, typical) for seed, m in zip(seeds, measured)}
     fronts = [without_noisy_fits(m, noisy[seed]) for seed, m in zip(seeds, measured)]
     fabrics = [fabric_of(d) for d in seeds.values()]
     fabric = {
