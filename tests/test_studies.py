@@ -77,7 +77,7 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     assert done.returncode == 0, done.stderr
     calls = calls_of(log)
     models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
-    taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "100", "1", "10000", "0.01")]
+    taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01", "100", "10000")]
     assert [c[0] for c in calls] == ["paper_1024", *taus, "paper_4096", *models]
     assert calls[len(taus) + 1][1:3] == ("4096", "1-2") and all(c[2] == "1-3" for c in calls[1 : len(taus) + 1])
     # each model's results beside the checkout's studies, by study and model
