@@ -21,6 +21,7 @@ CLI = str(Path(sys.executable).parent / "granacoustics")
 def places(tmp_path_factory, compression_run):
     here = tmp_path_factory.mktemp("mistakes")
     (here / "bad.toml").write_text("[grains\nn_grains = 64\n")
+    (here / "scene.toml").write_text("# a user's own scene\n")
     (here / "unknown.toml").write_text("[grains]\ngrain_count = 64\n")
     (here / "a_file").write_text("not a directory")
     (here / "into_proc.h5").symlink_to("/proc/granacoustics_test.h5")
@@ -68,6 +69,11 @@ CASES = {
         "no checkpoint named 'ckpt_99999'",
     ),
     "a path LAMMPS cannot take": (["prepare", "--grains", "16", "--out", "{here}/a b"], "out = '"),
+    "an empty path": (["prepare", "--grains", "16", "--out", ""], "argument --out: must name a path, not ''"),
+    "another scene's file where a packing would go": (
+        ["prepare", "--grains", "16", "--out", "{here}"],
+        "holds a scene.toml of another scene, which a prepare would write over",
+    ),
     "a state name that is a path": (["state", "--run", "{run}", "--name", "../n", "--strain", "0"], "name = '../n'"),
     "a state name LAMMPS cannot take": (["state", "--run", "{run}", "--name", "$n", "--strain", "0"], "name = '$n'"),
 }

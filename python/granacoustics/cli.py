@@ -151,6 +151,13 @@ USER_ERRORS = (
 )
 
 
+def _path(text):
+    """A path option's value; not the empty word, which would name the working directory."""
+    if not text:
+        raise argparse.ArgumentTypeError("must name a path, not ''")
+    return Path(text)
+
+
 def _amplitudes(text):
     try:
         return [float(a) for a in text.split(",") if a]
@@ -307,7 +314,7 @@ def _replay_arguments(parser):
     width; the amplitude is the replay's own) and the ReplayOptions."""
     from .runs.options import ReplayOptions, add_arguments
 
-    parser.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    parser.add_argument("--run", dest="run_dir", type=_path, required=True, help="a biaxial run directory")
     parser.add_argument("--signal", choices=("none", "delta", "wavelet", "radius"), default="delta")
     parser.add_argument("--width", type=float, default=1.0, help="wavelet width, in t_a")
     add_arguments(parser, ReplayOptions)
@@ -315,7 +322,7 @@ def _replay_arguments(parser):
 
 
 def _scene_arguments(parser, grains=True):
-    parser.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
+    parser.add_argument("--scene", type=_path, help="scene file (TOML); the paper's defaults without one")
     if grains:
         parser.add_argument("--grains", type=int, help="number of grains (overrides the scene)")
 
@@ -344,15 +351,15 @@ def main(argv=None):
 
     prepare = commands.add_parser("prepare", help="compress a granular gas into a dense packing")
     _scene_arguments(prepare)
-    prepare.add_argument("--out", type=Path, required=True, help="run directory")
+    prepare.add_argument("--out", type=_path, required=True, help="run directory")
     prepare.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")
     prepare.set_defaults(run=_prepare)
 
     biaxial = commands.add_parser("biaxial", help="deform a packing, writing strain-indexed checkpoints")
     _scene_arguments(biaxial)
-    biaxial.add_argument("--packing", type=Path, required=True, help="directory of granacoustics prepare")
+    biaxial.add_argument("--packing", type=_path, required=True, help="directory of granacoustics prepare")
     biaxial.add_argument("--mode", choices=("compression", "extension"), help="default: the scene's")
-    biaxial.add_argument("--out", type=Path, help="default: PACKING/biaxial_MODE")
+    biaxial.add_argument("--out", type=_path, help="default: PACKING/biaxial_MODE")
     biaxial.add_argument("--strain-rate", type=float, help="per t* (overrides the scene)")
     biaxial.add_argument("--max-strain", type=float, help="stop at this strain (overrides the scene)")
     start = biaxial.add_mutually_exclusive_group()
@@ -364,7 +371,7 @@ def main(argv=None):
     replay = commands.add_parser("replay", help="replay a checkpoint with a signal, recording all velocities")
     _replay_arguments(replay)
     replay.add_argument("--amplitude", type=float, default=0.0, help="p_a, or the relative radius change")
-    replay.add_argument("--out", type=Path, help="recording file (HDF5); default RUN/replays/...")
+    replay.add_argument("--out", type=_path, help="recording file (HDF5); default RUN/replays/...")
     replay.set_defaults(run=_replay)
 
     sweep = commands.add_parser("sweep", help="replays of one checkpoint at several amplitudes, in parallel")
@@ -372,26 +379,26 @@ def main(argv=None):
     sweep.add_argument(
         "--amplitudes", required=True, type=_amplitudes, help="comma-separated p_a values; 0 is always added"
     )
-    sweep.add_argument("--out", type=Path, required=True, help="directory of the recordings")
+    sweep.add_argument("--out", type=_path, required=True, help="directory of the recordings")
     sweep.add_argument("--workers", type=int, default=1, help="processes on this machine (without MPI)")
     sweep.add_argument("--groups", type=int, help="under mpirun: MPI groups, each running its share")
     sweep.set_defaults(run=_sweep)
 
     state = commands.add_parser("state", help="make a slower, stopped or other-friction state from a checkpoint")
-    state.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    state.add_argument("--run", dest="run_dir", type=_path, required=True, help="a biaxial run directory")
     state.add_argument("--name", required=True, help="the state's name in RUN/states.json")
     add_arguments(state, StateOptions)
     state.set_defaults(run=_state)
 
     catalog = commands.add_parser("catalog", help="check a run's checkpoints against its catalog, or rebuild it")
-    catalog.add_argument("--run", dest="run_dir", type=Path, required=True, help="a biaxial run directory")
+    catalog.add_argument("--run", dest="run_dir", type=_path, required=True, help="a biaxial run directory")
     catalog.add_argument("--rebuild", action="store_true", help="rebuild catalog.json from the checkpoints and series")
     catalog.set_defaults(run=_catalog)
 
     paper = commands.add_parser("paper", help="the paper end to end: runs, sweeps, figures and tables")
-    paper.add_argument("--scene", type=Path, help="scene file (TOML); the paper's defaults without one")
+    paper.add_argument("--scene", type=_path, help="scene file (TOML); the paper's defaults without one")
     paper.add_argument("--grains", type=int, help="number of grains (default 1024, or the plan's)")
-    paper.add_argument("--plan", type=Path, help="TOML of the pipeline's choices (amplitudes, states, ...)")
+    paper.add_argument("--plan", type=_path, help="TOML of the pipeline's choices (amplitudes, states, ...)")
     paper.add_argument("--workers", type=int, help="processes on this machine (default 2)")
     paper.add_argument(
         "--seeds",
@@ -401,23 +408,23 @@ def main(argv=None):
     )
     paper.add_argument(
         "--results",
-        type=Path,
+        type=_path,
         help="with --seeds: a second directory (e.g. in a repository) of the packings' results without their "
         "runs, about 25 kB each: a packing finished there is taken as finished in OUT, and each that "
         "finishes in OUT is copied there",
     )
     paper.add_argument("--status", action="store_true", help="with --seeds: where each packing is; runs nothing")
-    paper.add_argument("--out", type=Path, required=True, help="directory; an unfinished one is resumed")
+    paper.add_argument("--out", type=_path, required=True, help="directory; an unfinished one is resumed")
     paper.add_argument("--quiet", action="store_true", help="plain log lines, no progress bars")
     paper.set_defaults(run=_paper)
 
     movie = commands.add_parser("movie", help="a movie of the perturbed velocity of every grain (GIF or MP4)")
-    movie.add_argument("recordings", nargs="+", type=Path, metavar="RECORDING", help="replays, side by side")
+    movie.add_argument("recordings", nargs="+", type=_path, metavar="RECORDING", help="replays, side by side")
     movie.add_argument(
-        "--reference", type=Path, action="append", help="once per recording; default the amplitude-0 one beside it"
+        "--reference", type=_path, action="append", help="once per recording; default the amplitude-0 one beside it"
     )
     movie.add_argument("--panel", action="append", help="once per recording: its label (default mode, start, p_a)")
-    movie.add_argument("--out", type=Path, required=True, help="FILE.gif or FILE.mp4 (mp4: ffmpeg)")
+    movie.add_argument("--out", type=_path, required=True, help="FILE.gif or FILE.mp4 (mp4: ffmpeg)")
     movie.add_argument("--every", type=int, default=1, help="every k-th recorded frame")
     movie.add_argument("--fps", type=int, default=20, help="movie frames per second")
     movie.add_argument("--decades", type=float, default=4.0, help="of |v| the colour scale spans, below its largest")
@@ -427,10 +434,10 @@ def main(argv=None):
     movie.set_defaults(run=_movie)
 
     export = commands.add_parser("export", help="a recording or checkpoint as a LAMMPS dump or extended XYZ")
-    export.add_argument("source", type=Path, metavar="RECORDING|CHECKPOINT", help="a replay (.h5) or a .restart")
+    export.add_argument("source", type=_path, metavar="RECORDING|CHECKPOINT", help="a replay (.h5) or a .restart")
     export.add_argument("--format", choices=("dump", "xyz"), required=True, help="LAMMPS text dump or extended XYZ")
-    export.add_argument("--out", type=Path, required=True, help="the file to write")
-    export.add_argument("--reference", type=Path, help="adds the perturbation; default the amplitude-0 one beside it")
+    export.add_argument("--out", type=_path, required=True, help="the file to write")
+    export.add_argument("--reference", type=_path, help="adds the perturbation; default the amplitude-0 one beside it")
     export.add_argument("--every", type=int, default=1, help="every k-th recorded frame")
     export.add_argument("--overwrite", action="store_true", help="replace an existing file")
     export.add_argument("--quiet", action="store_true", help="plain log lines, no progress bar")

@@ -104,12 +104,19 @@ def summary(session, diameters):
 
 def prepare(scene, directory, quiet=False):
     """Make the packing of `scene` in `directory`; returns the summary dict. A directory
-    that holds a packing already is refused: runs made from it refer to it."""
+    that holds a packing already is refused: runs made from it refer to it; so is one that
+    holds another scene's scene.toml (the user's own, which the packing's would replace)."""
     directory = Path(directory)
     check_lammps_path("out", directory)
     if (directory / SUMMARY).exists():
         raise ParameterError(
             f"out = {directory}: holds a packing already, which runs may be made from; prepare into another directory"
+        )
+    # a stopped prepare of this scene left its own; any other is the user's, kept
+    if (directory / "scene.toml").exists() and (directory / "scene.toml").read_text() != scene.to_toml():
+        raise ParameterError(
+            f"out = {directory}: holds a scene.toml of another scene, which a prepare would write over; "
+            "prepare into another directory"
         )
     check_run_memory(scene.grains.n_grains)
     directory.mkdir(parents=True, exist_ok=True)
