@@ -64,6 +64,18 @@ def curve_departure(curve, reference):
     return float(np.max(difference[finite] / spread[finite])) if finite.any() else float("nan")
 
 
+def paired_curve_change(curve, seeds, reference, reference_seeds):
+    """The curve minus tau = 0's packing by packing (the seeds both have: the same packing
+    twice): (its largest |mean| over the strains in units of tau = 0's spread, the packings'
+    standard deviation there; the mean ± error at the last strain). A sharper look than
+    curve_departure, which also holds the packings' own scatter."""
+    mean, error, _ = paired_difference(curve["packings"], seeds, reference["packings"], reference_seeds)
+    spread = np.nanstd(np.asarray(reference["packings"], dtype=float), axis=0, ddof=1)
+    finite = np.isfinite(mean) & (spread > 0)
+    largest = float(np.max(np.abs(mean[finite]) / spread[finite])) if finite.any() else float("nan")
+    return largest, mean_error_text(mean[-1], error[-1], digits=4)
+
+
 def sign_gap_present(gap, error, resolution):
     """Whether a mean sign gap is beyond two standard errors over the packings and two
     resolutions of one packing's gap: one below what a packing's strip fits resolve is no gap,
@@ -203,7 +215,7 @@ def main():
     amplitude = amplitude_key(reference["table_amplitude"])
     deforming = [f["pulse_speeds"][mode]["deforming"][amplitude] for f in fronts]
     axes[2].errorbar(x, [d["mean"] for d in deforming], [2 * d["error"] for d in deforming], marker="o", capsize=2)
-    axes[2].set_ylabel(f"deforming packing's speed (v_a), p_a = {amplitude}")
+    axes[2].set_ylabel(f"deforming speed (v_a), p_a = {float(amplitude):g}")
     for ax in axes:
         ax.set_xscale("log")
         ax.set_xlabel("tau (t_a); tau = 0 drawn a decade left")
@@ -220,8 +232,17 @@ def main():
     for tau, ensemble in ensembles.items():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
         curve = "one packing" if ensemble["packings"] < 2 else "kept" if departure <= 1.0 else "departs"
-        head = [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}"]
         seeds, reference_seeds = ensemble["seeds"], reference["seeds"]
+        paired = ["", ""]
+        if tau > 0:
+            largest, at_end = paired_curve_change(
+                ensemble["curves"][mode]["stress_ratio"],
+                seeds,
+                reference["curves"][mode]["stress_ratio"],
+                reference_seeds,
+            )
+            paired = [f"{largest:.2f}", at_end]
+        head = [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}", *paired]
         cells, gap = sound_cells(ensemble["fronts"], seeds, reference["fronts"], reference_seeds, mode, len(smallest))
         rows.append(head + cells[:-1] + ([cells[-1]] if tau > 0 else [""]) + [curve, gap])
         if tau > 0:
@@ -230,6 +251,7 @@ def main():
         if every_cells != cells:
             every_fit.append(head[:3] + every_cells[:-1] + ([every_cells[-1]] if tau > 0 else [""]) + [every_gap])
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
+    header += ["the same packing by packing (tau = 0's spreads)", "stress ratio at the last strain minus tau = 0's"]
     sound_header = [f"sign gap ±{a:g}" for a in smallest]
     sound_header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing"]
     every_fit_table = (
@@ -246,7 +268,9 @@ def main():
         "",
         f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}"
         + ("`." if mode == "compression" else f" --mode {mode}`."),
-        "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain;",
+        "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain",
+        "(the two means' distance over both spreads in quadrature; beside it the change packing by packing, on",
+        "the seeds both have, over tau = 0's spread: the packings' own scatter left out);",
         "sign gap present: beyond two standard errors over the packings and two resolutions (the two speeds'",
         "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least. The sound",
         f"columns leave out the fits whose error is over {NOISY_FIT:g} times the median of their state's fits over",

@@ -575,6 +575,12 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     for source in (moved, moved["fronts"]):
         for values in source["table2"]["compression"]["sliding_contacts"]["packings"]:
             values[1] -= 0.05
+    # and each packing's stress ratio half of tau = 0's spread higher at every strain: the
+    # packings' own scatter is in the two means' distance, not in the change packing by packing
+    curve = moved["curves"]["compression"]["stress_ratio"]
+    shift = 0.5 * np.std(curve["packings"], axis=0, ddof=1)
+    curve["packings"] = (np.asarray(curve["packings"]) + shift).tolist()
+    curve["mean"] = (np.asarray(curve["mean"]) + shift).tolist()
     # and fits that time no front, which the page names: one in the compression's static state,
     # with every fit kept a gap of 2.5 resolutions, without it one packing's gap
     event = dict(mode="extension", state="static", amplitude="+1.000e-10", speed=1.7, error=0.28, typical_error=0.002)
@@ -608,7 +614,9 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     rows = [line for line in main_table if line.startswith("| 0 ")] + [
         line for line in main_table if line.startswith("| 10 ")
     ]
-    assert len(rows) == 2 and all("| 0.00 |" in row and "| kept |" in row for row in rows)
+    assert len(rows) == 2 and all("| kept |" in row for row in rows)
+    assert rows[0].startswith("| 0 | 0 | 2 | 0.00 |  |  |")
+    assert f"| {0.5 / np.sqrt(2):.2f} | 0.50 | {shift[-1]:+.4f} ± 0.0000 |" in rows[1]
     # tau eps': tau = 10 t_a times the fixture's strain rate
     scene = load_scene(next(out.glob("seed_*/scene.toml")))
     assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")

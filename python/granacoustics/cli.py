@@ -103,15 +103,15 @@ def _prepare(args):
 
 
 def _biaxial(args):
-    from .model.scene import load_scene
+    from .model.scene import SCENE_FILE, load_scene
     from .runs.biaxial import biaxial
 
     # without --scene: the scene the run was made with when resuming it, else the packing's
     base = args.scene
     if base is None:
         resuming = args.resume or args.resume_from is not None
-        made = [args.out / "scene.toml"] if resuming and args.out is not None else []
-        base = next((path for path in [*made, args.packing / "scene.toml"] if path.is_file()), None)
+        made = [args.out / SCENE_FILE] if resuming and args.out is not None else []
+        base = next((path for path in [*made, args.packing / SCENE_FILE] if path.is_file()), None)
     scene = load_scene(base, _overrides(args))
     mode = args.mode or scene.biaxial.mode
     out = args.out or (args.packing / f"biaxial_{mode}")

@@ -5,7 +5,7 @@ no LAMMPS."""
 
 from .memory import check_grain_memory
 from .params import ContactParameters, GrainParameters, check_count, check_number
-from .scene import Scene, load_scene, save_scene, scene_from_dict
+from .scene import SCENE_FILE, Scene, load_run_scene, load_scene, save_scene, scene_from_dict
 from .units import ContactLaw, PaperUnits, acoustic_speed, acoustic_time, contact_law
 from .walls import SIDES, absorbing_wall
 
@@ -14,7 +14,9 @@ __all__ = [
     "GrainParameters",
     "check_count",
     "check_number",
+    "SCENE_FILE",
     "Scene",
+    "load_run_scene",
     "load_scene",
     "save_scene",
     "scene_from_dict",

@@ -263,5 +263,13 @@ def load_scene(path=None, overrides=None):
     return scene_from_dict(data)
 
 
+SCENE_FILE = "scene.toml"  # the scene a run's directory was made with, beside its outputs
+
+
+def load_run_scene(directory):
+    """The scene a run's directory (prepare's, biaxial's, a pipeline's) was made with."""
+    return load_scene(Path(directory) / SCENE_FILE)
+
+
 def save_scene(scene, path):
     Path(path).write_text(scene.to_toml())

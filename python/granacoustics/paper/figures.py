@@ -12,7 +12,7 @@ from ..measure.arrivals import centre_arrival_times, grey_levels, pulse_arrival_
 from ..measure.fabric import contact_angles, orientation_histogram
 from ..measure.random_walk import fence_walk
 from ..measure.speeds import strip_arrivals, strips_across
-from ..model.scene import load_scene
+from ..model.scene import load_run_scene
 from ..model.units import acoustic_speed
 from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
@@ -37,7 +37,7 @@ def _plan(out):
 
 
 def _scene(out):
-    return load_scene(Path(out) / "packing" / "scene.toml")
+    return load_run_scene(Path(out) / "packing")
 
 
 def sweep_files(out, mode, name):

@@ -26,7 +26,7 @@ from ..errors import ParameterError
 from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..model.params import check_count, check_number
-from ..model.scene import load_scene
+from ..model.scene import SCENE_FILE, load_scene
 from ..runs.biaxial import biaxial, strain_sign
 from ..runs.options import ReplayOptions, StateOptions
 from ..runs.pool import parallel
@@ -307,7 +307,7 @@ def stiff_branch(plan, scene, out, quiet):
 
 
 TIMINGS = "timings.json"
-SCENE = "scene.toml"  # the pipeline's scene, as given (--scene, with the plan's grains)
+SCENE = SCENE_FILE  # the pipeline's scene, as given (--scene, with the plan's grains)
 STAGES = ("prepare", "deform", "states", "sweeps", "measure", "draw")
 
 

@@ -25,7 +25,7 @@ from ..engine.tokens import check_lammps_path, token
 from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.strain import strain_increment
-from ..model.scene import load_scene
+from ..model.scene import SCENE_FILE, load_run_scene, load_scene
 from ..storage.catalog import CATALOG, Catalog, sha256, write_atomically, writer_lock
 from ..storage.series import Series, read_attributes
 from .prepare import SUMMARY
@@ -228,7 +228,7 @@ def check_packing_scene(scene, prepared):
     """Refuse a scene that contradicts the one the packing in `prepared` was made with."""
     if not (Path(prepared) / SUMMARY).is_file():
         raise ParameterError(f"packing = {prepared}: not a packing directory (make one with granacoustics prepare)")
-    made_with = load_scene(Path(prepared) / "scene.toml")
+    made_with = load_run_scene(prepared)
     differences = {key: values for key, values in scene.differences(made_with).items() if key.startswith(PACKING_KEYS)}
     if differences:
         listed = ", ".join(f"{key} = {new!r} (the packing's: {old!r})" for key, (new, old) in differences.items())
@@ -361,7 +361,7 @@ class BiaxialTest:
         if self.resume_from is not None and self.catalog.last is None:
             raise ParameterError(f"resume_from = {self.resume_from!r}: {self.directory} has no checkpoints")
         start = self.catalog.last if self.resume_from is None else self.catalog.find(name=self.resume_from)
-        saved = self.directory / "scene.toml"
+        saved = self.directory / SCENE_FILE
         if start is None:
             if sha256(packing_file) != self.packing["sha256"]:
                 raise ParameterError(f"packing = {self.prepared}: {packing_file} is not the one packing.json describes")

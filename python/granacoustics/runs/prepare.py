@@ -21,6 +21,7 @@ from ..engine.session import Session
 from ..engine.tokens import check_lammps_path
 from ..engine.walls import SIDES, Wall, wall_fix_command, wall_state
 from ..errors import ParameterError
+from ..model.scene import SCENE_FILE
 from ..model.units import contact_law, disk_kinetic_energy
 from ..storage.catalog import sha256, write_atomically, write_json_atomically
 from .progress import Progress
@@ -113,7 +114,8 @@ def prepare(scene, directory, quiet=False):
             f"out = {directory}: holds a packing already, which runs may be made from; prepare into another directory"
         )
     # a stopped prepare of this scene left its own; any other is the user's, kept
-    if (directory / "scene.toml").exists() and (directory / "scene.toml").read_text() != scene.to_toml():
+    saved = directory / SCENE_FILE
+    if saved.exists() and saved.read_text() != scene.to_toml():
         raise ParameterError(
             f"out = {directory}: holds a scene.toml of another scene, which a prepare would write over; "
             "prepare into another directory"
@@ -149,7 +151,7 @@ def prepare(scene, directory, quiet=False):
         if session.writer:
             data.unlink()
             result["sha256"] = sha256(directory / PACKING)
-            write_atomically(directory / "scene.toml", lambda tmp: tmp.write_text(scene.to_toml()))
+            write_atomically(saved, lambda tmp: tmp.write_text(scene.to_toml()))
             # last: the summary says the packing is done (a prepare stopped before it starts again)
             write_json_atomically(directory / SUMMARY, result)
         session.barrier()  # the files are complete before any rank returns

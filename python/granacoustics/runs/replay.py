@@ -19,7 +19,7 @@ from ..engine.session import Session
 from ..engine.tokens import Expression
 from ..engine.walls import wall_reference, wall_state
 from ..errors import ParameterError
-from ..model.scene import load_scene
+from ..model.scene import load_run_scene
 from ..storage.frames import id_range
 from ..storage.recording import SCALARS, FrameWriter, Recording, completed_request
 from ..storage.series import read_series
@@ -95,7 +95,7 @@ class Replay:
     def __init__(self, run, signal, options, out=None, overwrite=False):
         self.run, self.signal, self.options = Path(run), signal, options
         self.entry, _, self.variables = checkpoint_setup(self.run, *options.start)
-        self.scene = load_scene(self.run / "scene.toml")
+        self.scene = load_run_scene(self.run)
         self.law_changed = override_friction(self.variables, options.mu)
         self.t_a = self.scene.acoustic_time
         dt = self.variables["dt"]

@@ -20,7 +20,7 @@ from ..engine.walls import wall_state
 from ..errors import ParameterError
 from ..measure.events import PLATEAU, on_plateau, quiet_nearest, running_median
 from ..measure.strain import strain_increment
-from ..model.scene import load_scene
+from ..model.scene import load_run_scene
 from ..storage.catalog import STATES, Catalog, sha256, write_atomically
 from ..storage.series import read_attributes, read_series
 from .biaxial import SERIES, STEPS_ALLOWED, drop_last_step, run_variables, set_up_again
@@ -71,7 +71,7 @@ def checkpoint_setup(run, checkpoint=None, strain=None, state=None):
     run = Path(run)
     check_lammps_path("run", run)
     variables = run_variables(run)
-    check_run_memory(load_scene(run / "scene.toml").grains.n_grains)
+    check_run_memory(load_run_scene(run).grains.n_grains)
     if state is not None:
         catalog = Catalog(run, STATES)
         entry = catalog.find(name=state)
@@ -119,7 +119,7 @@ def make_state(run, name, options=None, **fields):
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, *options.start)
-    t_a, dt = load_scene(run / "scene.toml").acoustic_time, variables["dt"]
+    t_a, dt = load_run_scene(run).acoustic_time, variables["dt"]
     for option in ("stop_time", "radiate"):
         value = getattr(options, option)
         if value is not None and math.ceil(value * t_a / dt) > MAX_RUN_STEPS:
@@ -129,7 +129,7 @@ def make_state(run, name, options=None, **fields):
     law_changed = override_friction(variables, options.mu)
     with Session() as session:
         velocity = _slow_down(session, variables, options.gamma, law_changed)
-        rate = options.gamma * load_scene(run / "scene.toml").biaxial.strain_rate
+        rate = options.gamma * load_run_scene(run).biaxial.strain_rate
         added = _add_strain(session, options.add_strain, variables["every"], options.add_strain / (rate * dt))
         # each stage starts set up as from a state written at its start: a state made in
         # stages, one from the other, is this one, bitwise

@@ -18,7 +18,7 @@ from ..engine.disks import disk_scene, integrate_commands, sample
 from ..engine.session import Session
 from ..measure.signals import front_speed, peak_times
 from ..model.params import ContactParameters, check_number
-from ..model.scene import load_scene
+from ..model.scene import load_run_scene
 from ..model.units import (
     acoustic_time,
     contact_law,
@@ -623,7 +623,7 @@ def kinetic_energy_growth(run, dt, contact_times=100, checkpoint="ckpt_00002"):
     dt (the scene's validator bypassed), relative to the energy it starts with."""
     run = Path(run)
     _, _, variables = checkpoint_setup(run, checkpoint)
-    law = load_scene(run / "scene.toml").law
+    law = load_run_scene(run).law
     steps = max(1, round(contact_times * law.contact_time / dt / 10))
     with Session() as session:
         session.include(deck_path("biaxial_setup.lmp"), **{**variables, "dt": dt})
