@@ -5,18 +5,18 @@
 
 RUNS holds the ensembles of studies/slip_activation/run.sh (tau_T_GRAINS/ensemble.json,
 T in t_a); --tau0 is the paper's slip rule on the same packings (tau = 0), whose grain
-count picks the sweep's ensembles. Written to
-OUT: stress_ratio.png and sliding_contacts.png (the compression's curves, mean and
-spread over the packings, one per tau), sound.png (the static state's sign gap at the
-smallest amplitudes, the Table 2 sliding-contact row and the deforming packing's speed
-against tau), and numbers.md: the same numbers, and for each tau whether its stress curve
-stays within the spread of tau = 0 and whether its sign gap is still there (beyond two
-standard errors over the packings and two fit resolutions of one packing's gap), with tau
-also in units of the imposed strain rate's time (tau eps'), and the answer over them: the
-taus that keep the curve with the gap gone (the window), or the largest that keeps the curve
-and the smallest whose gap is gone. The sound leaves out the fits
-that time no front (the ensembles' "fronts"); numbers.md also gives it with every fit kept,
-for the taus that have such fits.
+count picks the sweep's ensembles. Written to OUT: stress_ratio.png and sliding_contacts.png
+(the mode's curves, mean and spread over the packings, one per tau), sound.png (the static
+state's sign gap at the smallest amplitudes, the Table 2 sliding-contact row and the deforming
+packing's speed against tau), window.png (the stress ratio's change at the last strain and the sign gap at
+the smallest amplitude against tau, each beside the band it must stay in), and numbers.md: the
+same numbers, and for each tau whether its stress curve stays within the spread of tau = 0 and
+whether its sign gap is still there (beyond two standard errors over the packings and two fit
+resolutions of one packing's gap), with tau also in units of the imposed strain rate's time
+(tau eps'), and the answer over them: the taus that keep the curve with the gap gone (the
+window), or the largest that keeps the curve and the smallest whose gap is gone. The sound
+leaves out the fits that time no front (the ensembles' "fronts"); numbers.md also gives it with
+every fit kept, for the taus that have such fits.
 """
 
 import argparse
@@ -66,14 +66,38 @@ def curve_departure(curve, reference):
 
 def paired_curve_change(curve, seeds, reference, reference_seeds):
     """The curve minus tau = 0's packing by packing (the seeds both have: the same packing
-    twice): (its largest |mean| over the strains in units of tau = 0's spread, the packings'
-    standard deviation there; the mean ± error at the last strain). A sharper look than
-    curve_departure, which also holds the packings' own scatter."""
+    twice): its largest |mean| over the strains in units of tau = 0's spread there (the
+    packings' standard deviation), and at the last strain its mean, standard error and tau =
+    0's spread. A sharper look than curve_departure, which also holds the packings' own scatter."""
     mean, error, _ = paired_difference(curve["packings"], seeds, reference["packings"], reference_seeds)
     spread = np.nanstd(np.asarray(reference["packings"], dtype=float), axis=0, ddof=1)
     finite = np.isfinite(mean) & (spread > 0)
     largest = float(np.max(np.abs(mean[finite]) / spread[finite])) if finite.any() else float("nan")
-    return largest, mean_error_text(mean[-1], error[-1], digits=4)
+    return largest, float(mean[-1]), float(error[-1]), float(spread[-1])
+
+
+def draw_window(path, mode, taus, changes, gaps, reference_gap, amplitude, last_strain):
+    """window.png: against tau, the stress ratio at the last strain (%) minus tau = 0's (packing
+    by packing, two standard errors) inside tau = 0's spread, and the static sign gap at the
+    smallest |p_a| (two standard errors) inside two resolutions: where both points lie in
+    their bands, the window. changes: (T, 4) of paired_curve_change; gaps: (T, 3) mean, error,
+    resolution; reference_gap: tau = 0's mean gap."""
+    changes, gaps = np.asarray(changes), np.asarray(gaps)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), layout="constrained")
+    axes[0].fill_between(taus, -changes[:, 3], changes[:, 3], color="0.85", label="tau = 0's spread")
+    axes[0].errorbar(taus, changes[:, 1], 2 * changes[:, 2], marker="o", capsize=2)
+    axes[0].set_ylabel(f"stress ratio at {last_strain:g} % minus tau = 0's")
+    axes[1].fill_between(taus, -2 * gaps[:, 2], 2 * gaps[:, 2], color="0.85", label="two resolutions")
+    axes[1].errorbar(taus, gaps[:, 0], 2 * gaps[:, 1], marker="o", capsize=2)
+    axes[1].axhline(reference_gap, ls=":", color="k", label=f"tau = 0: {reference_gap:+.3f}")
+    axes[1].set_ylabel(f"static sign gap at p_a = ±{amplitude:g}")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("tau (t_a)")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{mode}: the same packings at every tau; error bars two standard errors")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def sign_gap_present(gap, error, resolution):
@@ -228,20 +252,22 @@ def main():
     # tau in units of the imposed strain rate's time 1/eps', the other scale of Sec. 5.2
     scene = load_scene(scenes[0])
     per_strain_time = scene.acoustic_time * scene.biaxial.strain_rate
-    rows, every_fit, judged = [], [], {}
+    rows, every_fit, judged, changes = [], [], {}, []
     for tau, ensemble in ensembles.items():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
         curve = "one packing" if ensemble["packings"] < 2 else "kept" if departure <= 1.0 else "departs"
         seeds, reference_seeds = ensemble["seeds"], reference["seeds"]
         paired = ["", ""]
         if tau > 0:
-            largest, at_end = paired_curve_change(
-                ensemble["curves"][mode]["stress_ratio"],
-                seeds,
-                reference["curves"][mode]["stress_ratio"],
-                reference_seeds,
+            changes.append(
+                paired_curve_change(
+                    ensemble["curves"][mode]["stress_ratio"],
+                    seeds,
+                    reference["curves"][mode]["stress_ratio"],
+                    reference_seeds,
+                )
             )
-            paired = [f"{largest:.2f}", at_end]
+            paired = [f"{changes[-1][0]:.2f}", mean_error_text(*changes[-1][1:3], digits=4)]
         head = [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}", *paired]
         cells, gap = sound_cells(ensemble["fronts"], seeds, reference["fronts"], reference_seeds, mode, len(smallest))
         rows.append(head + cells[:-1] + ([cells[-1]] if tau > 0 else [""]) + [curve, gap])
@@ -250,8 +276,20 @@ def main():
         every_cells, every_gap = sound_cells(ensemble, seeds, reference, reference_seeds, mode, len(smallest))
         if every_cells != cells:
             every_fit.append(head[:3] + every_cells[:-1] + ([every_cells[-1]] if tau > 0 else [""]) + [every_gap])
+    last_strain = 100 * abs(reference["curves"][mode]["strain"][-1])
+    static = [ensemble["fronts"]["sign_gap"][f"{mode} static"] for ensemble in ensembles.values()]
+    draw_window(
+        args.out / "window.png",
+        mode,
+        [tau for tau in taus if tau > 0],
+        changes,
+        [[gap[key][0] for key in ("mean", "error", "resolution")] for tau, gap in zip(taus, static) if tau > 0],
+        static[0]["mean"][0],
+        smallest[0],
+        last_strain,
+    )
     header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
-    header += ["the same packing by packing (tau = 0's spreads)", "stress ratio at the last strain minus tau = 0's"]
+    header += ["the same packing by packing (tau = 0's spreads)", f"stress ratio at {last_strain:g} % minus tau = 0's"]
     sound_header = [f"sign gap ±{a:g}" for a in smallest]
     sound_header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing"]
     every_fit_table = (

@@ -608,7 +608,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
         timeout=300,
     )
     assert done.returncode == 0, done.stderr
-    for figure in ("stress_ratio.png", "sliding_contacts.png", "sound.png"):
+    for figure in ("stress_ratio.png", "sliding_contacts.png", "sound.png", "window.png"):
         assert (tmp_path / "page" / figure).stat().st_size > 0
     main_table = (tmp_path / "page" / "numbers.md").read_text().split("with every fit kept")[0].splitlines()
     rows = [line for line in main_table if line.startswith("| 0 ")] + [
