@@ -77,8 +77,9 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     assert done.returncode == 0, done.stderr
     calls = calls_of(log)
     models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
-    taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01", "100", "10000")]
-    assert [c[0] for c in calls] == ["paper_1024", *taus, "paper_4096", *models]
+    taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01")]
+    beyond = ["tau_100_1024", "tau_10000_1024"]
+    assert [c[0] for c in calls] == ["paper_1024", *taus, "paper_4096", *models, *beyond]
     assert calls[len(taus) + 1][1:3] == ("4096", "1-2") and all(c[2] == "1-3" for c in calls[1 : len(taus) + 1])
     # each model's results beside the checkout's studies, by study and model
     kept = root / "studies" / "results"
@@ -86,7 +87,7 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     assert calls[1][3] == str(kept / "slip_activation" / "tau_10_1024")
     # each scene whole, whatever the checkout's path
     assert calls[0][4] == str(root / "scenes" / "paper.toml")
-    assert calls[-4][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
+    assert calls[-6][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
     assert calls[1][4] == str(root / "studies" / "slip_activation" / "scenes" / "tau_10.toml")
 
 
@@ -102,3 +103,20 @@ def test_one_model_is_run_by_name_and_an_unknown_one_is_refused_naming_the_choic
     assert done.returncode == 2 and done.stderr.count("\n") == 1
     assert "WHICH = paper_2048: must be 1024, 4096, all or one of paper_1024 defaults_1024" in done.stderr
     assert len(calls_of(log)) == 1  # nothing ran
+
+
+def test_the_sweep_runs_the_taus_it_is_given_and_refuses_an_unknown_one_before_any_run(fake_checkout, tmp_path):
+    root, log = fake_checkout
+    script = root / "studies" / "slip_activation" / "run.sh"
+    env = {**os.environ, "RESULTS": str(tmp_path / "kept")}
+    done = subprocess.run(
+        ["bash", script, tmp_path / "runs", "1024", "1", "0.01"], capture_output=True, env=env, timeout=60
+    )
+    assert done.returncode == 0, done.stderr
+    assert [c[0] for c in calls_of(log)] == ["tau_1_1024", "tau_0.01_1024"]
+    done = subprocess.run(
+        ["bash", script, tmp_path / "runs", "1024", "1", "3"], capture_output=True, text=True, env=env, timeout=60
+    )
+    assert done.returncode == 2 and done.stderr.count("\n") == 1
+    assert "TAU = 3: no scenes/tau_3.toml; one of: 0.01 0.1 1 10 100 1000 10000" in done.stderr
+    assert len(calls_of(log)) == 2  # nothing more ran
