@@ -10,7 +10,8 @@ count picks the sweep's ensembles. Written to OUT: stress_ratio.png and sliding_
 state's sign gap at the smallest amplitudes, the Table 2 sliding-contact row and the deforming
 packing's speed against tau), window.png (the stress ratio's change at the last strain and the sign gap at
 the smallest amplitude against tau, each beside the band it must stay in), and numbers.md: the
-same numbers, and for each tau whether its stress curve stays within the spread of tau = 0 and
+same numbers, and for each tau whether its stress curve stays within the spread of tau = 0 (each
+packing against itself) and
 whether its sign gap is still there (beyond two standard errors over the packings and two fit
 resolutions of one packing's gap), with tau also in units of the imposed strain rate's time
 (tau eps'), and the answer over them: the taus that keep the curve with the gap gone (the
@@ -255,9 +256,8 @@ def main():
     rows, every_fit, judged, changes = [], [], {}, []
     for tau, ensemble in ensembles.items():
         departure = curve_departure(ensemble["curves"][mode]["stress_ratio"], reference["curves"][mode]["stress_ratio"])
-        curve = "one packing" if ensemble["packings"] < 2 else "kept" if departure <= 1.0 else "departs"
         seeds, reference_seeds = ensemble["seeds"], reference["seeds"]
-        paired = ["", ""]
+        paired, curve = ["", ""], "kept"
         if tau > 0:
             changes.append(
                 paired_curve_change(
@@ -268,6 +268,7 @@ def main():
                 )
             )
             paired = [f"{changes[-1][0]:.2f}", mean_error_text(*changes[-1][1:3], digits=4)]
+            curve = "one packing" if ensemble["packings"] < 2 else "kept" if changes[-1][0] <= 1.0 else "departs"
         head = [f"{tau:g}", f"{tau * per_strain_time:.2g}", ensemble["packings"], f"{departure:.2f}", *paired]
         cells, gap = sound_cells(ensemble["fronts"], seeds, reference["fronts"], reference_seeds, mode, len(smallest))
         rows.append(head + cells[:-1] + ([cells[-1]] if tau > 0 else [""]) + [curve, gap])
@@ -288,8 +289,9 @@ def main():
         smallest[0],
         last_strain,
     )
-    header = ["tau (t_a)", "tau eps'", "packings", "stress curve: largest departure from tau = 0 (spreads)"]
-    header += ["the same packing by packing (tau = 0's spreads)", f"stress ratio at {last_strain:g} % minus tau = 0's"]
+    header = ["tau (t_a)", "tau eps'", "packings", "stress curve: the means' largest distance (spreads)"]
+    header += ["its largest change, packing by packing (tau = 0's spreads)"]
+    header += [f"stress ratio at {last_strain:g} % minus tau = 0's, packing by packing"]
     sound_header = [f"sign gap ±{a:g}" for a in smallest]
     sound_header += ["Table 2 sliding row (p_a<0, p_a>0) minus tau = 0's, packing by packing"]
     every_fit_table = (
@@ -306,9 +308,10 @@ def main():
         "",
         f"Made by `python analysis/slip_activation_report.py --runs {args.runs} --tau0 {args.tau0} --out {args.out}"
         + ("`." if mode == "compression" else f" --mode {mode}`."),
-        "Stress curve kept: within one spread (the packings' standard deviation) of tau = 0 at every strain",
-        "(the two means' distance over both spreads in quadrature; beside it the change packing by packing, on",
-        "the seeds both have, over tau = 0's spread: the packings' own scatter left out);",
+        "Stress curve kept: its change from tau = 0 packing by packing (each packing's curve minus its own at",
+        "tau = 0, on the seeds both have, averaged) within one spread of tau = 0 (the packings' standard",
+        "deviation) at every strain; beside it, the distance of the two means over both spreads in quadrature,",
+        "which holds the packings' own scatter and, where tau = 0 has more packings, theirs;",
         "sign gap present: beyond two standard errors over the packings and two resolutions (the two speeds'",
         "strip-fit errors added in quadrature, over c0) at one of the small amplitudes at least. The sound",
         f"columns leave out the fits whose error is over {NOISY_FIT:g} times the median of their state's fits over",

@@ -575,10 +575,11 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     for source in (moved, moved["fronts"]):
         for values in source["table2"]["compression"]["sliding_contacts"]["packings"]:
             values[1] -= 0.05
-    # and each packing's stress ratio half of tau = 0's spread higher at every strain: the
-    # packings' own scatter is in the two means' distance, not in the change packing by packing
+    # and each packing's stress ratio 1.2 of tau = 0's spreads higher at every strain: the curve
+    # departs, packing by packing, where the two means' distance, which holds the packings' own
+    # scatter, is below one spread
     curve = moved["curves"]["compression"]["stress_ratio"]
-    shift = 0.5 * np.std(curve["packings"], axis=0, ddof=1)
+    shift = 1.2 * np.std(curve["packings"], axis=0, ddof=1)
     curve["packings"] = (np.asarray(curve["packings"]) + shift).tolist()
     curve["mean"] = (np.asarray(curve["mean"]) + shift).tolist()
     # and fits that time no front, which the page names: one in the compression's static state,
@@ -614,9 +615,8 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     rows = [line for line in main_table if line.startswith("| 0 ")] + [
         line for line in main_table if line.startswith("| 10 ")
     ]
-    assert len(rows) == 2 and all("| kept |" in row for row in rows)
-    assert rows[0].startswith("| 0 | 0 | 2 | 0.00 |  |  |")
-    assert f"| {0.5 / np.sqrt(2):.2f} | 0.50 | {shift[-1]:+.4f} ± 0.0000 |" in rows[1]
+    assert len(rows) == 2 and rows[0].startswith("| 0 | 0 | 2 | 0.00 |  |  |") and "| kept |" in rows[0]
+    assert f"| {1.2 / np.sqrt(2):.2f} | 1.20 | {shift[-1]:+.4f} ± 0.0000 |" in rows[1]
     # tau eps': tau = 10 t_a times the fixture's strain rate
     scene = load_scene(next(out.glob("seed_*/scene.toml")))
     assert rows[1].startswith(f"| 10 | {10 * scene.acoustic_time * scene.biaxial.strain_rate:.2g} |")
@@ -641,7 +641,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert page.count("- tau = ") == 2  # the fixture's own fits are fronts
     # tau = 10's gap at the smallest p_a is one packing's without the noisy fit: no verdict;
     # with every fit kept (a table of its own) it is present
-    assert rows[1].endswith("| kept | one packing |") and "; 1 packing |" in rows[1]
+    assert rows[1].endswith("| departs | one packing |") and "; 1 packing |" in rows[1]
     every_fit = page.split("with every fit kept")[1].splitlines()
     assert [line for line in every_fit if line.startswith("| 10 ")][0].endswith("| present |")
     # the extension's page says how it was made
