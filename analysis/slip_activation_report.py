@@ -85,7 +85,9 @@ def draw_window(path, mode, taus, changes, gaps, reference_gap, amplitude, last_
     resolution; reference_gap: tau = 0's mean gap."""
     changes, gaps = np.asarray(changes), np.asarray(gaps)
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), layout="constrained")
-    axes[0].fill_between(taus, -changes[:, 3], changes[:, 3], color="0.85", label="tau = 0's spread")
+    axes[0].fill_between(
+        taus, -changes[:, 3], changes[:, 3], color="0.85", label=f"tau = 0's spread at {last_strain:g} %"
+    )
     axes[0].errorbar(taus, changes[:, 1], 2 * changes[:, 2], marker="o", capsize=2)
     axes[0].set_ylabel(f"stress ratio at {last_strain:g} % minus tau = 0's")
     axes[1].fill_between(taus, -2 * gaps[:, 2], 2 * gaps[:, 2], color="0.85", label="two resolutions")
@@ -99,6 +101,21 @@ def draw_window(path, mode, taus, changes, gaps, reference_gap, amplitude, last_
     fig.suptitle(f"{mode}: the same packings at every tau; error bars two standard errors")
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def last_values(tau, ensemble, mode, amplitude):
+    """A row of the table at the last strain: tau, the stress ratio and M_s there, and the
+    pulse speeds of the deforming, static and non-sliding states at `amplitude` (a
+    measurements key), each "mean ± error"."""
+    curves, speeds = ensemble["curves"][mode], ensemble["fronts"]["pulse_speeds"][mode]
+    entries = [
+        {key: curves[name][key][-1] for key in ("mean", "error")} for name in ("stress_ratio", "sliding_contacts")
+    ]
+    entries += [speeds.get(state, {}).get(amplitude) for state in ("deforming", "static", "non_sliding")]
+    digits = [3, 0, 3, 3, 3]
+    return [f"{tau:g}"] + [
+        f"{e['mean']:.{d}f} ± {e['error']:.{d}f}" if e else "" for e, d in zip(entries, digits, strict=True)
+    ]
 
 
 def sign_gap_present(gap, error, resolution):
@@ -321,6 +338,15 @@ def main():
         markdown_table(header + sound_header + ["stress curve", "sign gap"], rows),
         "",
         tau_window(judged, per_strain_time),
+        "",
+        f"At {last_strain:g} %, mean ± standard error over the packings: the stress ratio, the sliding contacts M_s",
+        f"(|D_t| >= D_c) and the pulse speeds (v_a) at p_a = {float(amplitude):+g} of the deforming, static and",
+        "non-sliding packings (Table 2's states; the fits that time no front left out):",
+        "",
+        markdown_table(
+            ["tau (t_a)", "stress ratio", "M_s", "deforming", "static", "non-sliding"],
+            [last_values(tau, ensemble, mode, amplitude) for tau, ensemble in ensembles.items()],
+        ),
         "",
         *every_fit_table,
         "",

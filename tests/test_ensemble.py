@@ -611,7 +611,7 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
     assert done.returncode == 0, done.stderr
     for figure in ("stress_ratio.png", "sliding_contacts.png", "sound.png", "window.png"):
         assert (tmp_path / "page" / figure).stat().st_size > 0
-    main_table = (tmp_path / "page" / "numbers.md").read_text().split("with every fit kept")[0].splitlines()
+    main_table = (tmp_path / "page" / "numbers.md").read_text().split("\nAt ")[0].splitlines()
     rows = [line for line in main_table if line.startswith("| 0 ")] + [
         line for line in main_table if line.startswith("| 10 ")
     ]
@@ -636,6 +636,14 @@ def test_the_slip_activation_report_compares_every_tau_with_the_papers_rule(ense
         "Not judged (one packing): tau = 10, 100000 t_a." in main_table
     )
     page = (tmp_path / "page" / "numbers.md").read_text()
+    # the last strain's table: tau = 0's stress ratio and M_s as its curves end
+    base = json.loads((out / ENSEMBLE).read_text())["curves"]["compression"]
+    ratio, sliding = base["stress_ratio"], base["sliding_contacts"]
+    assert "| tau (t_a) | stress ratio | M_s | deforming | static | non-sliding |" in page
+    assert (
+        f"| 0 | {ratio['mean'][-1]:.3f} ± {ratio['error'][-1]:.3f} | "
+        f"{sliding['mean'][-1]:.0f} ± {sliding['error'][-1]:.0f} |" in page
+    )
     assert "- tau = 10, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a" in page
     assert "- tau = 10, seed 4: compression static p_a = +1.000e-10" in page
     assert page.count("- tau = ") == 2  # the fixture's own fits are fronts
