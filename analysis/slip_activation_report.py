@@ -106,7 +106,7 @@ def draw_window(path, mode, taus, changes, gaps, reference_gap, amplitude, last_
 def last_values(tau, ensemble, mode, amplitude):
     """A row of the table at the last strain: tau, the stress ratio and M_s there, and the
     pulse speeds of the deforming, static and non-sliding states at `amplitude` (a
-    measurements key), each "mean ± error"."""
+    measurements key), each "mean ± error" (the mean alone for one packing)."""
     curves, speeds = ensemble["curves"][mode], ensemble["fronts"]["pulse_speeds"][mode]
     entries = [
         {key: curves[name][key][-1] for key in ("mean", "error")} for name in ("stress_ratio", "sliding_contacts")
@@ -114,7 +114,8 @@ def last_values(tau, ensemble, mode, amplitude):
     entries += [speeds.get(state, {}).get(amplitude) for state in ("deforming", "static", "non_sliding")]
     digits = [3, 0, 3, 3, 3]
     return [f"{tau:g}"] + [
-        f"{e['mean']:.{d}f} ± {e['error']:.{d}f}" if e else "" for e, d in zip(entries, digits, strict=True)
+        (f"{e['mean']:.{d}f}" + ("" if np.isnan(e["error"]) else f" ± {e['error']:.{d}f}")) if e else ""
+        for e, d in zip(entries, digits, strict=True)
     ]
 
 
