@@ -8,14 +8,14 @@ T in t_a); --tau0 is the paper's slip rule on the same packings (tau = 0), whose
 count picks the sweep's ensembles. Written to OUT: stress_ratio.png and sliding_contacts.png
 (the mode's curves, mean and spread over the packings, one per tau), sound.png (the static
 state's sign gap at the smallest amplitudes, the Table 2 sliding-contact row and the deforming
-packing's speed against tau), window.png (the stress ratio's change at the last strain and the sign gap at
-the smallest amplitude against tau, each beside the band it must stay in), and numbers.md: the
-same numbers, and for each tau whether its stress curve stays within the spread of tau = 0 (each
-packing against itself) and
-whether its sign gap is still there (beyond two standard errors over the packings and two fit
-resolutions of one packing's gap), with tau also in units of the imposed strain rate's time
-(tau eps'), and the answer over them: the taus that keep the curve with the gap gone (the
-window), or the largest that keeps the curve and the smallest whose gap is gone. The sound
+packing's speed against tau), window.png (the stress ratio's change at the last strain and the
+sign gap at the smallest amplitude against tau, each beside the band it must stay in), and
+numbers.md: the same numbers, and for each tau whether its stress curve stays within the spread
+of tau = 0 (each packing against itself) and whether its sign gap is still there (beyond two
+standard errors over the packings and two fit resolutions of one packing's gap), with tau also
+in units of the imposed strain rate's time (tau eps'), and the answer over them: the taus that
+keep the curve with the gap gone (the window), or the largest that keeps the curve and the
+smallest whose gap is gone; then the last strain's stress ratio, M_s and pulse speeds. The sound
 leaves out the fits that time no front (the ensembles' "fronts"); numbers.md also gives it with
 every fit kept, for the taus that have such fits.
 """

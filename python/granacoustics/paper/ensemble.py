@@ -33,6 +33,7 @@ from ..errors import ParameterError
 from ..measure.fabric import contact_angles, sliding_fraction, sliding_fraction_near
 from ..measure.strain import on_strain_grid, stress_ratio
 from ..model.params import check_count
+from ..model.scene import SCENE_FILE
 from ..runs.biaxial import SERIES
 from ..runs.network import contact_network
 from ..storage.catalog import Catalog, write_atomically, write_json_atomically
@@ -42,7 +43,6 @@ from .figures import MEASUREMENTS, PAPER_SUMMARY, PLAN, amplitude_key, sweep_fil
 from .pipeline import (
     EXPERIMENTS,
     MODES,
-    SCENE,
     STAGES,
     TIMINGS,
     check_choices,
@@ -58,7 +58,7 @@ FABRIC = "fabric.json"  # a packing's sliding contacts (fabric_of), kept beside 
 BIAXIAL = "biaxial.json"  # its biaxial runs in short (biaxial_of), kept beside its summary
 # all that the ensemble and the reports read of a finished packing (its summary last: it
 # marks the packing finished), without its checkpoints, states and recordings
-RESULTS = (PLAN, SCENE, TIMINGS, MEASUREMENTS, FABRIC, BIAXIAL, PAPER_SUMMARY)
+RESULTS = (PLAN, SCENE_FILE, TIMINGS, MEASUREMENTS, FABRIC, BIAXIAL, PAPER_SUMMARY)
 MEASURED = (MEASUREMENTS, FABRIC, PAPER_SUMMARY)  # of these, what two finished copies must share
 LOCK = ".pipeline.lock"
 # where Sec. 4.5 states the fraction of contacts that slide: theta = 0, +-pi/4, pi/2 (= -pi/2)

@@ -307,7 +307,6 @@ def stiff_branch(plan, scene, out, quiet):
 
 
 TIMINGS = "timings.json"
-SCENE = SCENE_FILE  # the pipeline's scene, as given (--scene, with the plan's grains)
 STAGES = ("prepare", "deform", "states", "sweeps", "measure", "draw")
 
 
@@ -386,7 +385,7 @@ def paper_scene(plan, scene_path=None, overrides=None):
 def check_choices(directory, plan, scene, remedy="use another --out"):
     """Refuse, in one line ending with `remedy`, a plan or a scene that differs from those
     `directory` was made with (where it holds them)."""
-    saved_plan, saved_scene = Path(directory) / PLAN, Path(directory) / SCENE
+    saved_plan, saved_scene = Path(directory) / PLAN, Path(directory) / SCENE_FILE
     if saved_plan.exists():
         made = json.loads(saved_plan.read_text())
         # the number of workers changes how fast, not what: a resumed run may use others
@@ -403,7 +402,7 @@ def _keep_choices(out, plan, scene):
     out.mkdir(parents=True, exist_ok=True)
     check_choices(out, plan, scene)
     (out / PLAN).write_text(json.dumps(asdict(plan), indent=1))
-    (out / SCENE).write_text(scene.to_toml())
+    (out / SCENE_FILE).write_text(scene.to_toml())
 
 
 def run_sweeps(out, plan, sweeps, quiet):

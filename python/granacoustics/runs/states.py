@@ -119,7 +119,8 @@ def make_state(run, name, options=None, **fields):
     if any(e["name"] == name for e in states.entries):
         raise ParameterError(f"name = {name!r}: the run has a state of that name already")
     source, _, variables = checkpoint_setup(run, *options.start)
-    t_a, dt = load_run_scene(run).acoustic_time, variables["dt"]
+    scene = load_run_scene(run)
+    t_a, dt = scene.acoustic_time, variables["dt"]
     for option in ("stop_time", "radiate"):
         value = getattr(options, option)
         if value is not None and math.ceil(value * t_a / dt) > MAX_RUN_STEPS:
@@ -129,7 +130,7 @@ def make_state(run, name, options=None, **fields):
     law_changed = override_friction(variables, options.mu)
     with Session() as session:
         velocity = _slow_down(session, variables, options.gamma, law_changed)
-        rate = options.gamma * load_run_scene(run).biaxial.strain_rate
+        rate = options.gamma * scene.biaxial.strain_rate
         added = _add_strain(session, options.add_strain, variables["every"], options.add_strain / (rate * dt))
         # each stage starts set up as from a state written at its start: a state made in
         # stages, one from the other, is this one, bitwise
