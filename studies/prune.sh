@@ -14,6 +14,7 @@ for out in "$@"; do
     for packing in "$out"/seed_*; do
         [ -f "$packing/summary.json" ] && [ -f "$packing/fabric.json" ] || continue
         case "$packing" in */reproduction/paper_1024/seed_1) continue ;; esac
-        [ -d "$packing/sweeps" ] && find "$packing/sweeps" -name '*.h5' -delete
+        # a packing restored from its kept results has no sweeps
+        if [ -d "$packing/sweeps" ]; then find "$packing/sweeps" -name '*.h5' -delete; fi
     done
 done

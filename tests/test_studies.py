@@ -32,9 +32,13 @@ def test_only_measured_packings_lose_their_recordings_and_keep_the_rest(tmp_path
     measured = packing(model / "seed_1", finished=True, fabric=True)
     without_fabric = packing(model / "seed_2", finished=True, fabric=False)  # its fabric reads a recording
     running = packing(model / "seed_3", finished=False, fabric=False)
+    restored = model / "seed_4"  # from its kept results: measured, with no sweeps (the last, as in a study)
+    restored.mkdir()
+    for name in ("summary.json", "fabric.json", "measurements.json"):
+        (restored / name).write_text("{}")
     figures = packing(tmp_path / "reproduction" / "paper_1024" / "seed_1", finished=True, fabric=True)
     done = subprocess.run(
-        ["bash", STUDIES / "prune.sh", model, tmp_path / "reproduction" / "paper_1024"], capture_output=True, timeout=30
+        ["bash", STUDIES / "prune.sh", tmp_path / "reproduction" / "paper_1024", model], capture_output=True, timeout=30
     )
     assert done.returncode == 0, done.stderr
     assert not list(measured.glob("sweeps/**/*.h5"))
