@@ -7,10 +7,15 @@
 # long packings finish only where their runs survive; the sweep's 100 and 10000 t_a, between and
 # beyond decades where the stress curve has departed already.
 #
+# It first restores into RUNS the unfinished packings carried from another machine
+# (carry.py; CARRY: studies/carry in the checkout by default) that RUNS does not hold.
+#
 #   studies/queue.sh [RUNS]    RUNS: ../runs beside the checkout by default
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 runs=${1:-$(dirname "$(dirname "$here")")/runs}
+carry=${CARRY:-$here/carry}
+if [ -d "$carry" ]; then "$(dirname "$here")/.venv/bin/python" "$here/carry.py" restore "$carry" "$runs"; fi
 # each stage goes on past a refused packing of the one before (it says so in the log)
 "$here/reproduction/run.sh" "$runs/reproduction" paper_1024 || echo "the paper's model at 32 x 32: a packing was refused" >&2
 "$here/slip_activation/run.sh" "$runs/slip_activation" 1024 10 1000 0.1 1 0.01 || echo "slip activation: a packing was refused" >&2

@@ -39,6 +39,7 @@ from granacoustics.paper.ensemble import (
 )
 from granacoustics.paper.figures import PAPER_SUMMARY
 from granacoustics.paper.pipeline import Plan
+from granacoustics.runs.states import quiet_checkpoint
 from granacoustics.storage.catalog import Catalog
 from test_paper import FAST, TINY
 
@@ -353,6 +354,66 @@ def test_a_packings_results_alone_count_as_finished_and_survive_the_loss_of_its_
         done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert done.stdout.strip() == f"[{SEEDS[0]}]" and "another process is running" in done.stderr
     assert not (seed_directory(running, SEEDS[1]) / PAPER_SUMMARY).exists()
+
+
+def stopped_in_compression(finished, packing, checkpoints):
+    """A copy of a finished packing as it was when its compression had made `checkpoints`
+    checkpoints (its extension done, no state, sweep or measurement yet)."""
+    shutil.copytree(finished, packing)
+    for name in set(RESULTS) - {"plan.json", "scene.toml", "timings.json"} | {"tables", "figures", "sweeps"}:
+        target = packing / name
+        shutil.rmtree(target) if target.is_dir() else target.unlink(missing_ok=True)
+    for mode in ("compression", "extension"):
+        shutil.rmtree(packing / mode / "states")
+        (packing / mode / "states.json").unlink()
+    catalog = Catalog(packing / "compression")
+    for entry in catalog.entries[checkpoints:]:
+        (packing / "compression" / entry["file"]).unlink()
+    catalog.replace(catalog.entries[:checkpoints])
+
+
+def carry(*args):
+    """studies/carry.py's (return code, stdout, stderr) with `args`."""
+    script = Path(__file__).parent.parent / "studies" / "carry.py"
+    done = subprocess.run([sys.executable, script, *args], capture_output=True, text=True, timeout=120)
+    return done.returncode, done.stdout, done.stderr
+
+
+def test_an_unfinished_packing_carried_to_a_new_machine_ends_as_if_never_stopped(ensemble, tmp_path):
+    out, result = ensemble
+    model = tmp_path / "runs" / "reproduction" / "tiny_64"
+    packing = model / f"seed_{SEEDS[0]}"
+    stopped_in_compression(seed_directory(out, SEEDS[0]), packing, checkpoints=2)
+    shutil.copytree(seed_directory(out, SEEDS[1]), model / f"seed_{SEEDS[1]}")  # finished: not carried
+    code, said, error = carry("save", tmp_path / "runs", tmp_path / "carry")
+    carried = tmp_path / "carry" / "reproduction" / "tiny_64" / f"seed_{SEEDS[0]}"
+    assert code == 0 and said == f"carried {carried}\n", error
+    assert not (carried.parent / f"seed_{SEEDS[1]}").exists() and not list(carried.rglob("*.lock"))
+    assert (carried / "compression" / "series.h5").exists() and not (carried / "sweeps").exists()
+    # compression passed the load strain (1.5e-5) and goes on: the checkpoints around it;
+    # extension done: its newest and the one its states start from, no other
+    made = [entry["name"] + ".restart" for entry in Catalog(packing / "compression").entries]
+    assert sorted(p.name for p in carried.glob("compression/checkpoints/*")) == made
+    extension = Catalog(packing / "extension")
+    start = quiet_checkpoint(packing / "extension", -PLAN.strain)
+    starts = {Path(extension.last["file"]).name, Path(start["file"]).name}
+    assert {p.name for p in carried.glob("extension/checkpoints/*")} == starts
+    assert len(extension.entries) > len(starts)
+    # a new machine, RUNS empty: the packing resumes from the carry and ends as the one never stopped
+    new_runs = tmp_path / "new_runs"
+    restored = new_runs / "reproduction" / "tiny_64" / f"seed_{SEEDS[0]}"
+    assert carry("restore", tmp_path / "carry", new_runs)[:2] == (0, f"restored {restored}\n")
+    run_ensemble(restored.parent, PLAN, SEEDS[:1], overrides=FAST, quiet=True)
+    assert (restored / PAPER_SUMMARY).read_text() == (seed_directory(out, SEEDS[0]) / PAPER_SUMMARY).read_text()
+    # a RUNS that holds the packing keeps its own; a finished packing's carry is dropped
+    assert carry("restore", tmp_path / "carry", new_runs)[:2] == (0, "")
+    assert carry("save", new_runs, tmp_path / "carry")[:2] == (0, f"dropped {carried} (finished)\n")
+    assert not carried.exists()
+
+
+def test_a_carry_without_its_runs_is_refused_in_one_line(tmp_path):
+    for verb, name in (("save", "RUNS"), ("restore", "CARRY")):
+        assert carry(verb, tmp_path / "none", tmp_path) == (1, "", f"{name} = {tmp_path / 'none'}: not a directory\n")
 
 
 def test_kept_results_of_another_plan_or_not_whole_are_refused_and_the_other_packings_go_on(ensemble, tmp_path):

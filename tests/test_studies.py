@@ -53,13 +53,12 @@ def fake_checkout(tmp_path):
     """studies/ in a checkout (a space in its path) whose granacoustics logs its arguments,
     one line per call, each argument on a line of its own after a blank one."""
     root = tmp_path / "a checkout"
-    shutil.copytree(STUDIES, root / "studies")
+    shutil.copytree(STUDIES, root / "studies", ignore=shutil.ignore_patterns("carry"))
     (root / ".venv" / "bin").mkdir(parents=True)
-    fake = root / ".venv" / "bin" / "granacoustics"
-    fake.write_text(
-        f'#!/bin/bash\nprintf "\\n" >> "{tmp_path / "calls"}"\nprintf "%s\\n" "$@" >> "{tmp_path / "calls"}"\n'
-    )
-    fake.chmod(0o755)
+    for name, log in (("granacoustics", "calls"), ("python", "python_calls")):
+        fake = root / ".venv" / "bin" / name
+        fake.write_text(f'#!/bin/bash\nprintf "\\n" >> "{tmp_path / log}"\nprintf "%s\\n" "$@" >> "{tmp_path / log}"\n')
+        fake.chmod(0o755)
     return root, tmp_path / "calls"
 
 
@@ -79,6 +78,14 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     root, log = fake_checkout
     done = subprocess.run(["bash", root / "studies" / "queue.sh", tmp_path / "runs"], capture_output=True, timeout=60)
     assert done.returncode == 0, done.stderr
+    assert not (tmp_path / "python_calls").exists()  # nothing carried: nothing restored
+    # with packings carried from another machine, they are restored into RUNS first
+    (root / "studies" / "carry").mkdir()
+    log.unlink()
+    done = subprocess.run(["bash", root / "studies" / "queue.sh", tmp_path / "runs"], capture_output=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    restore = [str(root / "studies" / "carry.py"), "restore", str(root / "studies" / "carry"), str(tmp_path / "runs")]
+    assert (tmp_path / "python_calls").read_text() == "\n" + "\n".join(restore) + "\n"
     calls = calls_of(log)
     models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
     taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01")]
