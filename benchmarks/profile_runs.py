@@ -44,7 +44,9 @@ def profile(function, log):
         wall = time.perf_counter() - start
     text = io.StringIO()
     pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(8)
-    return wall, timing_breakdown(log), text.getvalue()
+    # rank 0's LAMMPS writes the log: read once every rank is through (its instance closed)
+    MPI.COMM_WORLD.Barrier()
+    return wall, timing_breakdown(log) if MPI.COMM_WORLD.Get_rank() == 0 else None, text.getvalue()
 
 
 def report(name, wall, totals, python):
