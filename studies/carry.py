@@ -4,12 +4,12 @@ A packing of 64 x 64 takes longer than a session, and a new machine starts with 
 RUNS: the packings in progress would start again from nothing every time. `save` copies
 what each unfinished packing needs to go on (its plan and scene, its packing, each biaxial
 run's catalog, series and newest checkpoint, the checkpoints its states start from, and its
-states) into CARRY, a few MB a packing, to be
-committed; `restore` puts them back into an empty RUNS, where the study resumes them
-(`granacoustics paper` takes the catalog's newest checkpoint and goes on from there).
+states) into CARRY, a few MB a packing, to be committed; `restore` puts them back into an
+empty RUNS, where the study resumes them (`granacoustics paper` takes the catalog's newest
+checkpoint and goes on from there).
 Replays are not carried: a packing's sweeps are made again, bitwise the same.
 
-    .venv/bin/python studies/carry.py save RUNS CARRY       (the study stopped or paused)
+    .venv/bin/python studies/carry.py save RUNS CARRY       (best with the study paused)
     .venv/bin/python studies/carry.py restore CARRY RUNS    (before the study starts)
 
 RUNS holds STUDY/MODEL_GRAINS/seed_S packings (studies/queue.sh's RUNS). `save` replaces
