@@ -403,7 +403,13 @@ def test_an_unfinished_packing_carried_to_a_new_machine_ends_as_if_never_stopped
     new_runs = tmp_path / "new_runs"
     restored = new_runs / "reproduction" / "tiny_64" / f"seed_{SEEDS[0]}"
     assert carry("restore", tmp_path / "carry", new_runs)[:2] == (0, f"restored {restored}\n")
+    newest = restored / "compression" / Catalog(packing / "compression").last["file"]
+    written = newest.stat().st_mtime_ns
     run_ensemble(restored.parent, PLAN, SEEDS[:1], overrides=FAST, quiet=True)
+    assert newest.stat().st_mtime_ns == written  # resumed from it, not made again
+    assert len(Catalog(restored / "compression").entries) == len(
+        Catalog(seed_directory(out, SEEDS[0]) / "compression").entries
+    )
     assert (restored / PAPER_SUMMARY).read_text() == (seed_directory(out, SEEDS[0]) / PAPER_SUMMARY).read_text()
     # a RUNS that holds the packing keeps its own; a finished packing's carry is dropped
     assert carry("restore", tmp_path / "carry", new_runs)[:2] == (0, "")
