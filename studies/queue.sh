@@ -4,8 +4,8 @@
 # and the slip-activation sweep's tau = 0); the sweep's five decades from 0.01 to 1000 t_a; the
 # other 32 x 32 models, so that the reproduction's report can be made from kept results alone
 # (short packings, like the sweep's, that add up over any number of sessions); 64 x 64, whose
-# long packings span sessions (carried between machines, carry.py); the sweep's 100 and 10000 t_a, between and
-# beyond decades where the stress curve has departed already.
+# long packings span sessions (carried between machines, carry.py); the sweep's 100 and
+# 10000 t_a, between and beyond decades where the stress curve has departed already.
 #
 # It first restores into RUNS the unfinished packings carried from another machine
 # (carry.py; CARRY: studies/carry in the checkout by default) that RUNS does not hold.
