@@ -24,6 +24,7 @@ import math
 import shutil
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -48,9 +49,7 @@ def carry_packing(packing, target):
     its rows are written), and the choice of checkpoints is made on the copies: nothing
     a running study writes is opened."""
     packing = Path(packing)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
-    try:
+    with _replaced_whole(target) as staging:
         plan = json.loads((packing / PLAN).read_text())
         _copy(packing, staging, [name for name in (PLAN, SCENE_FILE, TIMINGS) if (packing / name).is_file()])
         _copy(packing, staging, [p.relative_to(packing) for p in sorted((packing / PACKING).glob("*")) if _kept(p)])
@@ -68,6 +67,16 @@ def carry_packing(packing, target):
                 _copy(packing / mode, staging / mode, [STATES])
                 states = Catalog(staging / mode, STATES, writer=False).entries
                 _copy(packing / mode, staging / mode, [entry["file"] for entry in states])
+
+
+@contextmanager
+def _replaced_whole(target):
+    """A new directory to fill, beside `target`, renamed over it once filled (a target left
+    by a study stopped before it wrote a plan goes); nothing of it stays if filling fails."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    try:
+        yield staging
         if target.exists():
             shutil.rmtree(target)
         staging.rename(target)
@@ -137,12 +146,8 @@ def restore(carry, runs):
         target = Path(runs) / carried.relative_to(carry)
         if (target / PLAN).exists():
             continue
-        target.parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
-        shutil.copytree(carried, staging, dirs_exist_ok=True)
-        if target.exists():  # a directory the study made before it was stopped, with no plan yet
-            shutil.rmtree(target)
-        staging.rename(target)
+        with _replaced_whole(target) as staging:
+            shutil.copytree(carried, staging, dirs_exist_ok=True)
         restored.append(target)
     return restored
 
