@@ -1,7 +1,7 @@
 """What a second rank buys: `granacoustics biaxial` on one rank against two, one run, medians.
 
     .venv/bin/python benchmarks/mpi_scaling.py --packing DIR [--strain-rate 2e-4] [--max-strain 2e-5]
-        [--ranks 1,2] [--repeats 3]
+        [--ranks 1,2] [--repeats 3] [--stock [--steps 20000]]
 
 DIR is a packing of `granacoustics prepare` (e.g. `mpiexec -n 2 granacoustics
 prepare --grains 16384`, the issue's size). Each round runs the same compression
@@ -11,6 +11,12 @@ falls on all of them alike. Printed: each rank count's wall times, their median,
 ns per atom-step, and the speed-up of each against the first (goal >= 1.8 for 2
 against 1 at 16384 grains). Nothing else may run on the cores meanwhile: an MPICH
 rank that shares its core with other work slows down many times over.
+
+With --stock, the same for LAMMPS alone: benchmarks/peers/bare.lmp (pair granular,
+nve/sphere disc, enforce2d, a fix wall/gran at each wall, LAMMPS's neighbour check
+at every step; the grains evened out between the ranks), --steps timed steps of the
+packing at rest after 1000 untimed, by LAMMPS's "Loop time": what a second rank
+buys any LAMMPS deck of this packing on this machine, beside what it buys ours.
 """
 
 import argparse
@@ -27,6 +33,7 @@ from granacoustics.runs.prepare import SUMMARY
 from granacoustics.storage.series import read_series
 
 BIN = Path(sys.executable).parent  # the venv's MPICH launcher and CLI, as the README installs them
+STOCK_WARMUP = 1000
 
 
 def compression(packing, grains, ranks, out, strain_rate, max_strain):
@@ -65,21 +72,40 @@ def main():
     parser.add_argument("--max-strain", type=float, default=2e-5)
     parser.add_argument("--ranks", default="1,2", help="rank counts, comma-separated; the first is the reference")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--stock", action="store_true", help="LAMMPS's stock styles instead of our scene")
+    parser.add_argument("--steps", type=int, default=20000, help="timed steps with --stock")
     args = parser.parse_args()
     grains = json.loads((args.packing / SUMMARY).read_text())["grains"]
     counts = [int(r) for r in args.ranks.split(",")]
     if any(r < 1 for r in counts):
         parser.error(f"--ranks: every count must be >= 1, got {args.ranks}")
+    if args.steps < 1:
+        parser.error(f"--steps must be >= 1, got {args.steps}")
+    if args.stock:
+        sys.path.insert(0, str(Path(__file__).parent / "peers"))
+        from peers import load_packing, run_bare
+
+        stock_packing = load_packing(args.packing)
     times, steps = {r: [] for r in counts}, {}
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(args.repeats):
             for r in counts:
-                seconds, steps[r] = compression(
-                    args.packing, grains, r, Path(tmp) / f"np{r}_{k}", args.strain_rate, args.max_strain
-                )
+                if args.stock:
+                    result = run_bare(stock_packing, STOCK_WARMUP, args.steps, tmp, ranks=r)
+                    seconds, steps[r] = result.seconds_per_step * args.steps, args.steps
+                else:
+                    seconds, steps[r] = compression(
+                        args.packing, grains, r, Path(tmp) / f"np{r}_{k}", args.strain_rate, args.max_strain
+                    )
                 times[r].append(seconds)
     reference = statistics.median(times[counts[0]])
-    print(f"{grains} grains, compression at {args.strain_rate:g} / t* to {args.max_strain:g}, median of {args.repeats}")
+    if args.stock:
+        print(f"{grains} grains, LAMMPS's stock styles at rest (peers/bare.lmp), median of {args.repeats}")
+    else:
+        print(
+            f"{grains} grains, compression at {args.strain_rate:g} / t* to {args.max_strain:g}, "
+            f"median of {args.repeats}"
+        )
     for r in counts:
         median = statistics.median(times[r])
         print(

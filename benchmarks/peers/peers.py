@@ -262,9 +262,9 @@ def run(command, cwd):
     return done.stdout
 
 
-def loop_time(output, steps):
+def loop_time(output, steps, ranks=1):
     """Seconds per step of the timed run from LAMMPS's or LIGGGHTS's last "Loop time"."""
-    seconds, reported = re.findall(r"Loop time of (\S+) on 1 procs for (\d+) steps", output)[-1]
+    seconds, reported = re.findall(rf"Loop time of (\S+) on {ranks} procs for (\d+) steps", output)[-1]
     assert int(reported) == steps, (reported, steps)
     return float(seconds) / steps
 
@@ -275,7 +275,8 @@ def peers_line(output):
     return {name: float(value) for name, value in zip(words[::2], words[1::2])}
 
 
-def run_bare(packing, warmup, steps, workdir, pair="granular"):
+def run_bare(packing, warmup, steps, workdir, pair="granular", ranks=1):
+    """bare.lmp on the packing (under the venv's mpiexec with ranks > 1): its Result."""
     law = packing.law
     mean_mass = float(np.mean(packing.grains["mass"]))
     variables = {
@@ -293,9 +294,12 @@ def run_bare(packing, warmup, steps, workdir, pair="granular"):
         "warmup": warmup,
         "steps": steps,
     }
-    output = run([str(LMP), "-in", str(HERE / "bare.lmp"), "-log", "none", "-nocite", *lammps_vars(variables)], workdir)
+    command = [str(LMP), "-in", str(HERE / "bare.lmp"), "-log", "none", "-nocite", *lammps_vars(variables)]
+    if ranks > 1:
+        command = [str(LMP.parent / "mpiexec"), "-n", str(ranks), *command]
+    output = run(command, workdir)
     numbers = peers_line(output)
-    return Result(loop_time(output, steps), steps, numbers["contacts"] / packing.n, numbers["kinetic"])
+    return Result(loop_time(output, steps, ranks), steps, numbers["contacts"] / packing.n, numbers["kinetic"])
 
 
 def run_liggghts(packing, warmup, steps, workdir):
