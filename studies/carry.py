@@ -162,17 +162,26 @@ def main(argv=None):
     verb.add_argument("source", type=Path, metavar="CARRY")
     verb.add_argument("target", type=Path, metavar="RUNS")
     args = parser.parse_args(argv)
+    source_name, target_name = ("RUNS", "CARRY") if args.verb == "save" else ("CARRY", "RUNS")
     if not args.source.is_dir():
-        sys.exit(f"{'RUNS' if args.verb == 'save' else 'CARRY'} = {args.source}: not a directory")
-    if args.verb == "save":
-        carried, dropped = save(args.source, args.target)
-        for path in carried:
-            print(f"carried {path}")
-        for path in dropped:
-            print(f"dropped {path} (finished)")
-    else:
-        for path in restore(args.source, args.target):
-            print(f"restored {path}")
+        sys.exit(f"{source_name} = {args.source}: not a directory")
+    try:
+        args.target.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        sys.exit(f"{target_name} = {args.target}: cannot be made a directory ({error.strerror})")
+    # a disk that fills or a file that cannot be written: one line, and the staged copy is gone
+    try:
+        if args.verb == "save":
+            carried, dropped = save(args.source, args.target)
+            for path in carried:
+                print(f"carried {path}")
+            for path in dropped:
+                print(f"dropped {path} (finished)")
+        else:
+            for path in restore(args.source, args.target):
+                print(f"restored {path}")
+    except OSError as error:
+        sys.exit(f"{args.verb} {args.source} {args.target}: {error}")
 
 
 if __name__ == "__main__":

@@ -422,6 +422,26 @@ def test_a_carry_without_its_runs_is_refused_in_one_line(tmp_path):
         assert carry(verb, tmp_path / "none", tmp_path) == (1, "", f"{name} = {tmp_path / 'none'}: not a directory\n")
 
 
+def test_a_carry_that_cannot_be_written_is_refused_in_one_line(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "reproduction" / "tiny_64" / "seed_1").mkdir(parents=True)
+    (runs / "reproduction" / "tiny_64" / "seed_1" / "plan.json").write_text("{}")  # unfinished
+    (tmp_path / "file").write_text("")
+    for verb, source, name in (("save", runs, "CARRY"), ("restore", tmp_path, "RUNS")):
+        code, said, error = carry(verb, source, tmp_path / "file" / "sub")
+        assert (code, said) == (
+            1,
+            "",
+        ) and error == f"{name} = {tmp_path / 'file' / 'sub'}: cannot be made a directory (Not a directory)\n"
+    # where the packing's directory cannot be made: one line, nothing carried
+    carry_root = tmp_path / "carry"
+    carry_root.mkdir()
+    (carry_root / "reproduction").write_text("")
+    code, said, error = carry("save", runs, carry_root)
+    assert (code, said) == (1, "") and error.count("\n") == 1 and error.startswith(f"save {runs} {carry_root}: ")
+    assert [p.name for p in carry_root.iterdir()] == ["reproduction"]
+
+
 def test_kept_results_of_another_plan_or_not_whole_are_refused_and_the_other_packings_go_on(ensemble, tmp_path):
     out, result = ensemble
     kept = tmp_path / "results"
