@@ -94,10 +94,11 @@ def main():
                 ),
             ),
         ]
+        comm.Barrier()  # every rank is through with tmp
     finally:
-        comm.Barrier()
+        # no barrier here: a rank that raised exits, and mpiexec ends the others
         if comm.Get_rank() == 0:
-            shutil.rmtree(tmp)
+            shutil.rmtree(tmp, ignore_errors=True)
     if comm.Get_rank() == 0:
         print(f"{comm.Get_size()} rank(s)")
         for name, measured in profiles:

@@ -5,6 +5,8 @@ import pytest
 from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_breakdown
 from granacoustics.engine.session import Session
 
+from conftest import run_on_ranks
+
 
 def soft_gas(session):
     session.commands(
@@ -30,3 +32,8 @@ def test_the_breakdown_sums_every_run_and_its_sections(tmp_path):
     # the sections are the loop time cut into parts (LAMMPS rounds each to a few digits)
     assert sum(totals[s] for s in SECTIONS) == pytest.approx(totals["Loop"], rel=0.05, abs=1e-4)
     assert totals["Pair"] > 0.0
+
+
+def test_a_rank_that_enters_late_leaves_the_log_of_the_others(tmp_path):
+    # the old log removed once, before any rank's LAMMPS writes the new one
+    assert run_on_ranks("mpi_timing_log.py", 2, tmp_path / "timing.log")["steps"] == 100

@@ -5,7 +5,7 @@ import re
 from contextlib import contextmanager
 from pathlib import Path
 
-from .session import Session
+from .session import Session, run_communicator
 
 SECTIONS = ("Pair", "Bond", "Kspace", "Neigh", "Comm", "Output", "Modify", "Other")
 # the average over ranks is the second column (Other has no min or max)
@@ -16,9 +16,13 @@ _LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps")
 @contextmanager
 def lammps_timing(path):
     """Every LAMMPS instance opened inside appends its log, with the timing
-    breakdown of each run, to `path`."""
+    breakdown of each run, to `path`. Under mpirun every rank enters it together."""
     path = Path(path)
-    path.unlink(missing_ok=True)
+    comm = run_communicator()
+    # a rank that removed the old log late would remove the one a faster rank's LAMMPS began
+    if comm.Get_rank() == 0:
+        path.unlink(missing_ok=True)
+    comm.Barrier()
     previous, Session.timing_log = Session.timing_log, path
     try:
         yield path
