@@ -428,11 +428,8 @@ def test_a_carry_that_cannot_be_written_is_refused_in_one_line(tmp_path):
     (runs / "reproduction" / "tiny_64" / "seed_1" / "plan.json").write_text("{}")  # unfinished
     (tmp_path / "file").write_text("")
     for verb, source, name in (("save", runs, "CARRY"), ("restore", tmp_path, "RUNS")):
-        code, said, error = carry(verb, source, tmp_path / "file" / "sub")
-        assert (code, said) == (
-            1,
-            "",
-        ) and error == f"{name} = {tmp_path / 'file' / 'sub'}: cannot be made a directory (Not a directory)\n"
+        expected = f"{name} = {tmp_path / 'file' / 'sub'}: cannot be made a directory (Not a directory)\n"
+        assert carry(verb, source, tmp_path / "file" / "sub") == (1, "", expected)
     # where the packing's directory cannot be made: one line, nothing carried
     carry_root = tmp_path / "carry"
     carry_root.mkdir()
