@@ -44,8 +44,7 @@ def profile(function, log):
         wall = time.perf_counter() - start
     text = io.StringIO()
     pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(8)
-    # rank 0's LAMMPS writes the log: read once every rank is through (its instance closed)
-    MPI.COMM_WORLD.Barrier()
+    # rank 0's LAMMPS wrote the log, and closed it with its instance
     return wall, timing_breakdown(log) if MPI.COMM_WORLD.Get_rank() == 0 else None, text.getvalue()
 
 
