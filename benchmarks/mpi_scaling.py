@@ -28,6 +28,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from granacoustics.errors import ParameterError
+from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import SERIES
 from granacoustics.runs.prepare import SUMMARY
 from granacoustics.storage.series import read_series
@@ -75,12 +77,24 @@ def main():
     parser.add_argument("--stock", action="store_true", help="LAMMPS's stock styles instead of our scene")
     parser.add_argument("--steps", type=int, default=20000, help="timed steps with --stock")
     args = parser.parse_args()
+    if not (args.packing / SUMMARY).is_file():
+        parser.error(f"--packing {args.packing}: no {SUMMARY} (granacoustics prepare makes one)")
     grains = json.loads((args.packing / SUMMARY).read_text())["grains"]
-    counts = [int(r) for r in args.ranks.split(",")]
+    try:
+        counts = [int(r) for r in args.ranks.split(",")]
+    except ValueError:
+        parser.error(f"--ranks must be counts separated by commas, got {args.ranks!r}")
     if any(r < 1 for r in counts):
         parser.error(f"--ranks: every count must be >= 1, got {args.ranks}")
-    if args.steps < 1:
-        parser.error(f"--steps must be >= 1, got {args.steps}")
+    if args.steps < 1 or args.repeats < 1:
+        parser.error(f"--steps and --repeats must be >= 1, got {args.steps} and {args.repeats}")
+    try:  # the ranges `granacoustics biaxial` accepts, checked before any run
+        load_scene(
+            args.packing / "scene.toml",
+            overrides={"biaxial": {"strain_rate": args.strain_rate, "max_strain": args.max_strain}},
+        )
+    except (ParameterError, OSError) as error:
+        parser.error(str(error))
     if args.stock:
         sys.path.insert(0, str(Path(__file__).parent / "peers"))
         from peers import load_packing, run_bare

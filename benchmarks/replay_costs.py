@@ -29,6 +29,8 @@ from pathlib import Path
 
 from mpi4py import MPI
 
+from granacoustics.errors import ParameterError
+from granacoustics.runs.biaxial import run_variables
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
 from granacoustics.runs.sweep import sweep
@@ -66,6 +68,12 @@ def main():
     ranks = MPI.COMM_WORLD.Get_size()
     if ranks > 1 and args.measure != "recording":
         parser.error(f"under mpiexec ({ranks} ranks) only --measure recording: a sweep spreads its own processes")
+    try:
+        run_variables(args.run)
+    except ParameterError as error:
+        parser.error(str(error))
+    if args.repeats < 1:
+        parser.error(f"--repeats must be >= 1, got {args.repeats}")
     options = dict(checkpoint=args.checkpoint, duration=args.duration)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
