@@ -6,7 +6,7 @@
 RUNS holds one `granacoustics paper --seeds` directory per model and size
 (studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json), or their results
 alone (studies/results/reproduction). Written: each
-model's choices and packings; Tables 2 and 5 with the paper's value, each model's
+model's choices and packings, and how many of its entries agree; Tables 2 and 5 with the paper's value, each model's
 mean +- standard error over its packings and the verdict (agrees within two standard
 errors, or differs); each model's change of every entry from the baseline, packing by
 packing where they share packings (the same seeds and size), else between independent
@@ -126,6 +126,15 @@ def causes(gap, changes):
     return "; ".join(found) if found else ("none of the models" if changes else "no other model yet")
 
 
+def agreeing(columns, name):
+    """ "A of J" for a model: of its J entries of Tables 2 and 5 that can be judged (those with a
+    spread over packings), the A that agree with the paper's within two standard errors."""
+    judged = np.concatenate(
+        [verdicts(columns[table][name][1], columns[table][name][2], paper_values(table)) for table in columns]
+    )
+    return f"{np.sum(judged == 'agrees')} of {np.sum(np.isin(judged, ('agrees', 'differs')))}"
+
+
 def cost_hours(directory):
     """Median wall hours of a packing's whole pipeline (timings.json, stages added up)."""
     hours = [
@@ -207,6 +216,8 @@ def main():
         )
     names = [args.baseline] + [n for n in models if n != args.baseline]
     paces = {n: biaxial_pace(args.runs / n, models[n]["grains"]) for n in names}
+    tables = (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy"))
+    columns = {name: {n: entries(models[n], name) for n in names} for name, _ in tables}
     lines = [
         "# The reproduction study, model by model",
         "",
@@ -225,6 +236,7 @@ def main():
                 "choices",
                 "wall-clock hours per packing (both cores; a resumed stage from its resumption; pauses included)",
                 "biaxial: CPU ns per grain-step",
+                "entries of Tables 2 and 5 that agree",
             ],
             [
                 [
@@ -234,6 +246,7 @@ def main():
                     "; ".join(choices(args.runs / n)),
                     f"{cost_hours(args.runs / n):.2f}",
                     f"{paces[n][0]:.1f}" if paces[n] else "not timed",
+                    agreeing(columns, n),
                 ]
                 for n in names
             ],
@@ -252,8 +265,6 @@ def main():
             f"**{hours:.0f} hours on one core** at that pace, each of its two modes; the states after it add what "
             "they add here (the table's hours).",
         ]
-    tables = (("table2", "Table 2: relative losses of sound speed"), ("table5", "Table 5: anisotropy"))
-    columns = {name: {n: entries(models[n], name) for n in names} for name, _ in tables}
     changes = {
         name: {
             n: difference(models, n, args.baseline, columns[name][n][3], columns[name][args.baseline][3])

@@ -553,6 +553,14 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     assert shifted.endswith("(moves)")
     # the verdict names the model that moves a differing entry towards the paper, and how far
     assert verdict == "differs"
+    # the models' table counts the baseline's verdicts, entry by entry
+    judged = [line for line in text.splitlines() if line.startswith(("| Table 2: ", "| Table 5: "))]
+    agree = sum("| agrees |" in line for line in judged)
+    counted = agree + sum("| differs |" in line for line in judged)
+    assert len(judged) == 24 and counted >= 16
+    assert next(line for line in text.splitlines() if line.startswith("| paper_64 |")).endswith(
+        f"| {agree} of {counted} |"
+    )
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
     assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
