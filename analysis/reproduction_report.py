@@ -15,8 +15,9 @@ whose change moves a differing entry towards the paper's value beyond two standa
 errors (the measured causes); the static states' sign gap at every amplitude; the
 sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
 (noisy_fits), which every number of sound leaves out (the ensembles' "fronts"); the
-compute each packing took, the biaxial runs' pace and from it the cost of the paper's 128 x 128; and
-OUT_curves.png, each model's stress ratio and M_s against strain.
+compute each packing took, the biaxial runs' pace and from it the cost of the paper's 128 x 128;
+OUT_entries.png, every entry of each model beside the paper's; and OUT_curves.png, each model's
+stress ratio and M_s against strain.
 """
 
 import argparse
@@ -166,6 +167,38 @@ def paper_size_cost(pace, grains):
     return paper_steps, ns * 1e-9 * PAPER_GRAINS * paper_steps / 3600
 
 
+def entries_figure(columns, names):
+    """Every entry of Tables 2 and 5: each model's mean with a bar of two standard errors (the
+    verdict's reach; none for a model of one packing), the paper's value as a black diamond; the
+    entries of no spread (every packing of every model the same) left out."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    spread = {table: np.any([columns[table][n][2] != 0 for n in names], axis=0) for table in columns}
+    heights = [max(int(np.sum(spread[table])), 1) for table in columns]
+    figure, axes = plt.subplots(
+        1, len(columns), figsize=(12, 0.32 * max(heights) + 1.5), layout="constrained", width_ratios=heights
+    )
+    offsets = 0.6 * (np.arange(len(names)) - (len(names) - 1) / 2) / max(len(names), 2)
+    for ax, (table, title) in zip(axes, (("table2", "Table 2"), ("table5", "Table 5"))):
+        shown = np.flatnonzero(spread[table])
+        rows = np.arange(len(shown))[::-1]
+        for k, name in enumerate(names):
+            labels, mean, error, _ = columns[table][name]
+            ax.errorbar(
+                mean[shown], rows - offsets[k], xerr=2 * error[shown], fmt="o", ms=3, lw=1, color=f"C{k}", label=name
+            )
+        ax.plot(paper_values(table)[shown], rows, "D", color="black", ms=5, label="paper")
+        ax.set_yticks(rows, [labels[i] for i in shown], fontsize=7)
+        ax.axvline(0.0, color="grey", lw=0.5)
+        ax.set_title(title)
+        ax.set_xlabel(r"$\Delta c / c_0$" if table == "table2" else "anisotropy")
+    axes[0].legend(fontsize=7, loc="lower left")
+    return figure
+
+
 def curves_figure(models, names):
     """Each model's stress ratio and M_s against |eps_yy| in both modes: the mean over its
     packings and a band of one spread (the packings' standard deviation)."""
@@ -290,7 +323,16 @@ def main():
                     cause,
                 ]
             )
+    overview = args.out.with_name(args.out.stem + "_entries.png")
+    entries_figure(columns, names).savefig(overview, dpi=110)
     lines += [
+        "",
+        "## Every entry beside the paper's",
+        "",
+        "Each model's mean and a bar of two standard errors (an entry agrees where its bar reaches the paper's",
+        "diamond); the entries without spread over packings are left out.",
+        "",
+        f"![entries]({overview.name})",
         "",
         f"## Verdicts: {args.baseline} ({base['packings']} packings of {base['grains']} grains)",
         "",

@@ -563,7 +563,8 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     )
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
-    assert (tmp_path / "ensemble_curves.png").stat().st_size > 0 and "ensemble_curves.png" in text
+    for figure in ("ensemble_curves.png", "ensemble_entries.png"):
+        assert (tmp_path / figure).stat().st_size > 0 and f"({figure})" in text
     sliding = next(line for line in text.splitlines() if line.startswith("| sliding_contacts, extension p_a>0 |"))
     assert "(one packing; over 1 packing)" in sliding.split("|")[5]  # shifted_64's column
     gaps = next(line for line in text.splitlines() if line.startswith("| shifted_64: extension static |"))
