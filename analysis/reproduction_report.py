@@ -386,8 +386,11 @@ def main():
         for state in ("compression static", "extension static")
         if (gaps := models[n]["fronts"]["sign_gap"].get(state))
     ]
+    # the static speed is c0 (1 + loss of contacts + sliding contacts) at each sign (Table 2's rows)
     gap = {
-        mode: PAPER_TABLE2["sliding_contacts"][2 * m + 1] - PAPER_TABLE2["sliding_contacts"][2 * m]
+        mode: sum(
+            PAPER_TABLE2[row][2 * m + 1] - PAPER_TABLE2[row][2 * m] for row in ("loss_of_contacts", "sliding_contacts")
+        )
         for m, mode in enumerate(MODES)
     }
     lines += [

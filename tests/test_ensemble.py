@@ -553,6 +553,9 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     assert shifted.endswith("(moves)")
     # the verdict names the model that moves a differing entry towards the paper, and how far
     assert verdict == "differs"
+    # the static sign gap the paper's Table 2 implies: (loss of contacts + sliding) at p_a > 0 minus at p_a < 0
+    compression, extension = (-0.236 - 0.179) - (-0.233 - 0.260), (-0.037 - 0.107) - (-0.038 - 0.090)
+    assert f"implies {compression:+.3f} (compression) and {extension:+.3f} (extension)" in text
     # the models' table counts the baseline's verdicts, entry by entry
     judged = [line for line in text.splitlines() if line.startswith(("| Table 2: ", "| Table 5: "))]
     agree = sum("| agrees |" in line for line in judged)
