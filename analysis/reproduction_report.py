@@ -376,16 +376,6 @@ def main():
                 markdown_table(["entry", *[f"{n} ({how})" for n, (_, _, how) in changes[name].items()]], rows),
             ]
     amplitudes = models[names[0]]["amplitudes"]
-    rows = [
-        [f"{n}: {state}"]
-        + [
-            cell(m, e, counted=fewer_packings(np.array(gaps["packings"]), k))
-            for k, (m, e) in enumerate(zip(gaps["mean"], gaps["error"]))
-        ]
-        for n in names
-        for state in ("compression static", "extension static")
-        if (gaps := models[n]["fronts"]["sign_gap"].get(state))
-    ]
     # the static speed is c0 (1 + loss of contacts + sliding contacts) at each sign (Table 2's rows)
     gap = {
         mode: sum(
@@ -393,12 +383,27 @@ def main():
         )
         for m, mode in enumerate(MODES)
     }
+    table_amplitude = models[names[0]]["table_amplitude"]
+
+    def judged(m, e, mode, amplitude):
+        return verdicts(m, e, gap[mode]).item() if np.isclose(amplitude, table_amplitude, rtol=1e-9, atol=0.0) else None
+
+    rows = [
+        [f"{n}: {state}"]
+        + [
+            cell(m, e, judged(m, e, state.split()[0], a), counted=fewer_packings(np.array(gaps["packings"]), k))
+            for k, (m, e, a) in enumerate(zip(gaps["mean"], gaps["error"], amplitudes))
+        ]
+        for n in names
+        for state in ("compression static", "extension static")
+        if (gaps := models[n]["fronts"]["sign_gap"].get(state))
+    ]
     lines += [
         "",
         "## The static state's sign gap (c(+p_a) - c(-p_a)) / c0",
         "",
         f"The paper's Table 2 implies {gap['compression']:+.3f} (compression) and {gap['extension']:+.3f} "
-        "(extension) at p_a = ±1e-9.",
+        f"(extension) at p_a = ±{table_amplitude:g}; the verdicts at that amplitude are against these.",
         "",
         markdown_table(["model: state", *[f"±{a:g}" for a in amplitudes]], rows),
     ]

@@ -556,6 +556,11 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     # the static sign gap the paper's Table 2 implies: (loss of contacts + sliding) at p_a > 0 minus at p_a < 0
     compression, extension = (-0.236 - 0.179) - (-0.233 - 0.260), (-0.037 - 0.107) - (-0.038 - 0.090)
     assert f"implies {compression:+.3f} (compression) and {extension:+.3f} (extension)" in text
+    static = result["fronts"]["sign_gap"]["compression static"]
+    mean, error = static["mean"][0], static["error"][0]  # at the table's amplitude, the plan's only one
+    verdict = "agrees" if abs(mean - compression) <= 2 * error else "differs"
+    row = next(line for line in text.splitlines() if line.startswith("| paper_64: compression static |"))
+    assert row.split("|")[2].strip() == f"{mean:+.3f} ± {error:.3f} ({verdict})"
     # the models' table counts the baseline's verdicts, entry by entry
     judged = [line for line in text.splitlines() if line.startswith(("| Table 2: ", "| Table 5: "))]
     agree = sum("| agrees |" in line for line in judged)
@@ -571,7 +576,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     sliding = next(line for line in text.splitlines() if line.startswith("| sliding_contacts, extension p_a>0 |"))
     assert "(one packing; over 1 packing)" in sliding.split("|")[5]  # shifted_64's column
     gaps = next(line for line in text.splitlines() if line.startswith("| shifted_64: extension static |"))
-    assert "(over 1 packing)" in gaps.split("|")[2] and "over" not in gaps.split("|")[3]
+    assert "over 1 packing)" in gaps.split("|")[2] and "over" not in gaps.split("|")[3]
     named = [line for line in text.splitlines() if line.startswith("- ") and " v_a (the state's typical" in line]
     assert named == [
         "- shifted_64, seed 1: extension static p_a = +1.000e-10, 1.700 ± 0.280 v_a (the state's typical error 0.002)"
