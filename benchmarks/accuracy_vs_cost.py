@@ -40,9 +40,11 @@ from pathlib import Path
 
 import numpy as np
 
+from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.paper.pipeline import sweep_speeds
 from granacoustics.runs.biaxial import SERIES, biaxial
+from granacoustics.runs.options import ReplayOptions
 from granacoustics.runs.prepare import SUMMARY, prepare
 from granacoustics.runs.states import INITIAL
 from granacoustics.runs.sweep import sweep
@@ -237,9 +239,23 @@ def main():
         parser.error(f"--packings = {args.packings}: must be >= 1")
     if args.quick:
         args.grains, args.strain, args.rate_factor, args.duration = 64, 3e-5, 50.0, 1.5
-    args.out.mkdir(parents=True, exist_ok=True)
+    checks = {  # the ranges the runs accept, checked before the first one
+        "--grains": lambda: load_scene(overrides={"grains": {"n_grains": args.grains}}),
+        "--rate-factor": lambda: load_scene(overrides={"biaxial": {"strain_rate": 2e-5 * args.rate_factor}}),
+        "--strain": lambda: load_scene(overrides={"biaxial": {"max_strain": args.strain}}),
+        "--duration": lambda: ReplayOptions(checkpoint=INITIAL, duration=args.duration),
+    }
+    for option, check in checks.items():
+        try:
+            check()
+        except ParameterError as error:
+            parser.error(f"{option}: {error}")
     chosen = families(args.grains, args.rate_factor, args.quick)
+    unknown = [f for f in args.families.split(",") if f not in chosen]
+    if unknown and not args.quick:
+        parser.error(f"--families: {', '.join(unknown)} unknown; among {', '.join(chosen)}")
     wanted = chosen if args.quick else {f: chosen[f] for f in args.families.split(",")}
+    args.out.mkdir(parents=True, exist_ok=True)
     measured = [
         measure(setting, args.out, args.strain, args.duration, seed)
         for settings in wanted.values()

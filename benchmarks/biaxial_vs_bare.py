@@ -34,6 +34,7 @@ from pathlib import Path
 
 from granacoustics.engine.contact import stock_pair_commands
 from granacoustics.engine.session import Session
+from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import SERIES, biaxial, setup_variables
 from granacoustics.runs.prepare import PACKING, SUMMARY, prepare
@@ -193,12 +194,24 @@ def main():
     parser.add_argument("--keep", type=Path, help="with --full: keep our run in this directory (resumed if there)")
     parser.add_argument("--states", type=Path, help="a kept run: compare on --segments of its checkpoints")
     args = parser.parse_args()
-    # a kept run resumes only with its own scene
-    scene = (
-        load_scene(args.states / "scene.toml")
-        if args.states
-        else load_scene(overrides={"grains": {"n_grains": args.grains}})
-    )
+    if min(args.steps, args.repeats, args.segments) < 1:
+        parser.error(
+            f"--steps, --repeats and --segments must be >= 1, got {args.steps}, {args.repeats}, {args.segments}"
+        )
+    if not 0.0 < args.bare_fraction <= 1.0:
+        parser.error(f"--bare-fraction must be in (0, 1], got {args.bare_fraction}")
+    try:
+        load_scene(overrides={"biaxial": {"max_strain": args.strain}})
+    except ParameterError as error:
+        parser.error(f"--strain: {error}")
+    try:  # a kept run resumes only with its own scene
+        scene = (
+            load_scene(args.states / "scene.toml")
+            if args.states
+            else load_scene(overrides={"grains": {"n_grains": args.grains}})
+        )
+    except ParameterError as error:
+        parser.error(f"{'--states' if args.states else '--grains'}: {error}")
     with tempfile.TemporaryDirectory() as tmp:
         packing_dir = args.packing or Path(tmp) / "packing"
         if not (packing_dir / PACKING).exists():

@@ -48,9 +48,17 @@ def main():
     if args.one:
         print(json.dumps(one_size(args.one)))
         return
+    try:
+        sizes = [int(size) for size in args.sizes.split(",")]
+    except ValueError:
+        parser.error(f"--sizes must be grain counts separated by commas, got {args.sizes!r}")
+    if min(sizes) < 4 or len(set(sizes)) < 2:
+        parser.error(f"--sizes must be at least two different counts >= 4 (a line through them), got {args.sizes}")
     points = [
-        json.loads(subprocess.run([sys.executable, __file__, "--one", size], capture_output=True, check=True).stdout)
-        for size in args.sizes.split(",")
+        json.loads(
+            subprocess.run([sys.executable, __file__, "--one", str(size)], capture_output=True, check=True).stdout
+        )
+        for size in sizes
     ]
     (n0, b0), (n1, b1) = points[0], points[-1]
     per_grain = (b1 - b0) / (n1 - n0)

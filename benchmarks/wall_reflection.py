@@ -23,6 +23,8 @@ def main():
     parser.add_argument("--grains", type=int, default=128 * 128, help="N of the packing the walls are for")
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = parser.parse_args()
+    if args.grains < 1:
+        parser.error(f"--grains must be >= 1, got {args.grains}")
 
     m = float(disk_masses(1.0))
     law = contact_law(ContactParameters(), [m, m])

@@ -1,4 +1,4 @@
-"""The benchmarks that take a packing or a run: one clear line for a missing one or a bad option, before any run."""
+"""The benchmarks refuse a missing packing or run and a bad option in one line naming it, before any run."""
 
 import subprocess
 import sys
@@ -75,3 +75,48 @@ def test_replay_costs_refuses_no_repeats(compression_run):
     assert error_line(benchmark("replay_costs.py", "--run", compression_run, "--repeats", "0")).endswith(
         "--repeats must be >= 1, got 0"
     )
+
+
+@pytest.mark.parametrize(
+    "script, options, message",
+    [
+        ("wall_reflection.py", ("--grains", "0"), "--grains must be >= 1, got 0"),
+        (
+            "grain_memory.py",
+            ("--sizes", "1000,many"),
+            "--sizes must be grain counts separated by commas, got '1000,many'",
+        ),
+        ("grain_memory.py", ("--sizes", "1000"), "--sizes must be at least two different counts >= 4"),
+        ("grain_memory.py", ("--sizes", "2,1000"), "--sizes must be at least two different counts >= 4"),
+        ("biaxial_vs_bare.py", ("--steps", "0"), "--steps, --repeats and --segments must be >= 1, got 0, 3, 10"),
+        ("biaxial_vs_bare.py", ("--segments", "0"), "--steps, --repeats and --segments must be >= 1, got 40000, 3, 0"),
+        ("biaxial_vs_bare.py", ("--bare-fraction", "0"), "--bare-fraction must be in (0, 1], got 0.0"),
+        ("biaxial_vs_bare.py", ("--bare-fraction", "nan"), "--bare-fraction must be in (0, 1], got nan"),
+        ("biaxial_vs_bare.py", ("--strain", "0.6"), "--strain: biaxial.max_strain = 0.6: must be in (0, 0.5]"),
+        ("biaxial_vs_bare.py", ("--grains", "0"), "--grains: grains.n_grains = 0: must be an integer >= 1"),
+        ("accuracy_vs_cost.py", ("--grains", "0"), "--grains: grains.n_grains = 0: must be an integer >= 1"),
+        (
+            "accuracy_vs_cost.py",
+            ("--rate-factor", "1e4"),
+            "--rate-factor: biaxial.strain_rate = 0.2: must be in (0, 0.01]",
+        ),
+        ("accuracy_vs_cost.py", ("--strain", "-1"), "--strain: biaxial.max_strain = -1.0: must be in (0, 0.5]"),
+        ("accuracy_vs_cost.py", ("--duration", "0"), "--duration: duration = 0.0"),
+        (
+            "accuracy_vs_cost.py",
+            ("--families", "dt,speed"),
+            "--families: speed unknown; among dt, kn, grains, rate, recording",
+        ),
+    ],
+)
+def test_a_bad_option_is_one_line_before_any_run(tmp_path, script, options, message):
+    out = tmp_path / "out"
+    extra = ("--out", out) if script == "accuracy_vs_cost.py" else ()
+    line = error_line(benchmark(script, *extra, *options))
+    assert message in line
+    assert not out.exists()
+
+
+def test_biaxial_vs_bare_refuses_a_missing_kept_run(tmp_path):
+    line = error_line(benchmark("biaxial_vs_bare.py", "--states", tmp_path / "none"))
+    assert line.endswith(f"--states: scene = {tmp_path / 'none'}/scene.toml: no such file")
