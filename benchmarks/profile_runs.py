@@ -31,6 +31,7 @@ from granacoustics.engine.profiling import SECTIONS, lammps_timing, timing_break
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.runs.biaxial import biaxial
+from granacoustics.runs.options import ReplayOptions
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
 
@@ -68,9 +69,12 @@ def main():
     parser.add_argument("--duration", type=float, default=3.0, help="t_a")
     parser.add_argument("--strain-rate", type=float, help="1/t* (default: the packing's scene's)")
     args = parser.parse_args()
+    if args.checkpoints < 1:
+        parser.error(f"--checkpoints must be >= 1, got {args.checkpoints}")
     faster = {"biaxial": {"strain_rate": args.strain_rate}} if args.strain_rate is not None else None
     try:
         scene = load_scene(args.packing / "scene.toml", overrides=faster)
+        ReplayOptions(checkpoint="ckpt_00001", duration=args.duration)
     except (ParameterError, OSError) as err:
         parser.error(str(err))
     comm = MPI.COMM_WORLD

@@ -31,9 +31,11 @@ from mpi4py import MPI
 
 from granacoustics.errors import ParameterError
 from granacoustics.runs.biaxial import run_variables
+from granacoustics.runs.options import ReplayOptions
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
 from granacoustics.runs.sweep import sweep
+from granacoustics.storage.catalog import Catalog
 
 
 def runs(times):
@@ -70,6 +72,8 @@ def main():
         parser.error(f"under mpiexec ({ranks} ranks) only --measure recording: a sweep spreads its own processes")
     try:
         run_variables(args.run)
+        Catalog(args.run).find(args.checkpoint)
+        ReplayOptions(checkpoint=args.checkpoint, duration=args.duration, sliding_interval=args.sliding_interval)
     except ParameterError as error:
         parser.error(str(error))
     if args.repeats < 1:

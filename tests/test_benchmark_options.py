@@ -120,3 +120,47 @@ def test_a_bad_option_is_one_line_before_any_run(tmp_path, script, options, mess
 def test_biaxial_vs_bare_refuses_a_missing_kept_run(tmp_path):
     line = error_line(benchmark("biaxial_vs_bare.py", "--states", tmp_path / "none"))
     assert line.endswith(f"--states: scene = {tmp_path / 'none'}/scene.toml: no such file")
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (("--checkpoint", "ckpt_09999"), "no checkpoint named 'ckpt_09999'"),
+        (("--duration", "0"), "duration = 0.0"),
+        (("--sliding-interval", "0.001"), "sliding_interval = 0.001"),
+    ],
+)
+def test_replay_costs_refuses_a_bad_replay(compression_run, options, message):
+    assert message in error_line(benchmark("replay_costs.py", "--run", compression_run, *options))
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (("--checkpoints", "0"), "--checkpoints must be >= 1, got 0"),
+        (("--duration", "-1"), "duration = -1.0"),
+        (("--strain-rate", "1"), "biaxial.strain_rate = 1.0: must be in (0, 0.01]"),
+    ],
+)
+def test_profile_runs_refuses_a_bad_option(packing, options, message):
+    assert message in error_line(benchmark("profile_runs.py", "--packing", packing, *options))
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (
+            ("--steps", "0"),
+            "--steps, --repeats and --check-steps must be >= 1 and --warmup >= 0, got 0, 3, 2000 and 1000",
+        ),
+        (("--warmup", "-1"), "--steps, --repeats and --check-steps must be >= 1 and --warmup >= 0"),
+        (("--tolerance", "0"), "--tolerance must be in (0, 1), got 0.0"),
+        (("--grains", "0"), "--grains: grains.n_grains = 0: must be an integer >= 1"),
+    ],
+)
+def test_peers_refuses_a_bad_option(tmp_path, options, message):
+    command = [sys.executable, str(BENCHMARKS / "peers" / "peers.py"), "--packing", str(tmp_path / "new"), *options]
+    command += ["--codes", "bare"]  # LIGGGHTS and YADE need not be installed
+    run = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert message in error_line(run)
+    assert not (tmp_path / "new").exists()

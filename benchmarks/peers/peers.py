@@ -62,6 +62,7 @@ os.environ["OMP_NUM_THREADS"] = "1"
 import numpy as np  # noqa: E402
 
 from granacoustics.engine.session import Session  # noqa: E402
+from granacoustics.errors import ParameterError  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.model.walls import SIDES  # noqa: E402
 from granacoustics.runs.biaxial import NEIGHBOR_SKIN, SERIES, biaxial  # noqa: E402
@@ -468,6 +469,13 @@ def main():
     args = parser.parse_args()
     # our biaxial run logs each checkpoint; the rounds' lines are enough here
     logging.basicConfig(level=logging.WARNING)
+    if (args.steps is not None and args.steps < 1) or min(args.repeats, args.check_steps) < 1 or args.warmup < 0:
+        parser.error(
+            f"--steps, --repeats and --check-steps must be >= 1 and --warmup >= 0, got {args.steps}, {args.repeats}, "
+            f"{args.check_steps} and {args.warmup}"
+        )
+    if not 0.0 < args.tolerance < 1.0:
+        parser.error(f"--tolerance must be in (0, 1), got {args.tolerance}")
     codes = args.codes.split(",")
     if "bare" not in codes or not set(codes) <= set(CODES):
         parser.error(f"--codes: among {', '.join(CODES)}, with bare (the reference)")
@@ -475,7 +483,11 @@ def main():
         if code in codes and not shutil.which(program):
             parser.error(f"{program} is not installed: run benchmarks/peers/setup.sh")
     if not (args.packing / PACKING).exists():
-        prepare(load_scene(overrides={"grains": {"n_grains": args.grains}}), args.packing, quiet=True)
+        try:
+            scene = load_scene(overrides={"grains": {"n_grains": args.grains}})
+        except ParameterError as error:
+            parser.error(f"--grains: {error}")
+        prepare(scene, args.packing, quiet=True)
     packing = load_packing(args.packing)
     steps = args.steps or max(1000, int(round(2e8 / packing.n, -3)))
     load = os.getloadavg()[0]
