@@ -68,7 +68,7 @@ def choices(directory):
         + (f" (tau = {scene.contact.slip_time:g} t_a)" if scene.contact.slip_time else ""),
         "absorbing " + ", ".join(scene.walls.absorbing),
         f"rolling {rolling}",
-        f"dt = t_c / {1.0 / scene.contact.timestep_fraction:g}",
+        f"dt = t_c / {1.0 / scene.contact.timestep_fraction:.3g}",
     )
 
 
