@@ -5,14 +5,15 @@
 
 RUNS holds one `granacoustics paper --seeds` directory per model and size
 (studies/reproduction/run.sh makes them: NAME_GRAINS/ensemble.json), or their results
-alone (studies/results/reproduction). Written: each
-model's choices and packings, and how many of its entries agree; Tables 2 and 5 with the paper's value, each model's
-mean +- standard error over its packings and the verdict (agrees within two standard
-errors, or differs); each model's change of every entry from the baseline, packing by
+alone (studies/results/reproduction). Written: each model's choices and packings, and
+how many of its entries agree; Tables 2 and 5 with the paper's value, each model's mean
++- standard error over its packings and the verdict (agrees within two standard errors,
+or differs); each model's change of every entry from the baseline, packing by
 packing where they share packings (the same seeds and size), else between independent
 packings (another size); the verdicts of the baseline entry by entry, with the models
 whose change moves a differing entry towards the paper's value beyond two standard
-errors (the measured causes); the static states' sign gap at every amplitude; the
+errors (the measured causes); the static states' sign gap at every amplitude (judged at
+the tables' amplitude against the one Table 2 implies); the
 sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
 (noisy_fits), which every number of sound leaves out (the ensembles' "fronts"); the
 compute each packing took, the biaxial runs' pace and from it the cost of the paper's 128 x 128;
