@@ -26,8 +26,8 @@ from _runs import refuse_unwritable
 from granacoustics.errors import ParameterError
 from granacoustics.measure.speeds import anisotropy
 from granacoustics.paper.ensemble import finished_seeds, mean_and_error, mean_error_text, parse_seeds, verdicts
-from granacoustics.paper.figures import MEASUREMENTS, PLAN, amplitude_key
-from granacoustics.paper.pipeline import MODES, Plan, deformed_checkpoint, markdown_table, sweep_speeds
+from granacoustics.paper.figures import MEASUREMENTS, amplitude_key
+from granacoustics.paper.pipeline import MODES, deformed_checkpoint, markdown_table, packing_plan, sweep_speeds
 from granacoustics.runs.options import ReplayOptions, StateOptions
 from granacoustics.runs.states import make_state
 from granacoustics.runs.sweep import sweep
@@ -37,12 +37,6 @@ from report import PAPER_TABLE2, PAPER_TABLE5
 FRICTION = 2.0  # the paper's non-sliding friction ratio
 TABLE2_ROWS = ("loss_of_contacts", "sliding_contacts")
 SIGNS = ("p_a<0", "p_a>0")
-
-
-def load_seed_plan(seed):
-    """The Plan a packing was run with (its plan.json)."""
-    fields = json.loads((seed / PLAN).read_text())
-    return Plan(**{k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()})
 
 
 def prepared_non_sliding(seed, plan):
@@ -125,7 +119,7 @@ def main():
         parser.error(f"--model {args.model}: {len(seeds)} finished packings of those asked for; at least 2")
     values = []
     for directory in seeds.values():
-        plan = load_seed_plan(directory)
+        plan = packing_plan(directory)
         measured = json.loads((directory / MEASUREMENTS).read_text())
         values.append(packing_entries(measured, prepared_non_sliding(directory, plan), plan.table_amplitude))
     values = np.array(values)  # (packings, entries, 2)

@@ -868,3 +868,55 @@ def test_an_mpi_job_runs_a_share_of_the_packings_on_each_rank(ensemble, tmp_path
         assert len(states["checkpoints"]) == len(
             json.loads((seed_directory(out, seed) / "compression" / "states.json").read_text())["checkpoints"]
         )
+
+
+def test_the_static_sliding_response_starts_from_the_static_packings_sliding_contacts(ensemble, tmp_path):
+    out, result = ensemble
+    page = tmp_path / "static_sliding.md"
+    script = Path(__file__).parent.parent / "analysis" / "static_sliding_response.py"
+    command = [sys.executable, script, "--model", out, "--out", page, "--duration", "1", "--times", "0.5,1"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    rows = {
+        tuple(c.strip() for c in line.strip("|").split("|")[:2]): line.strip("|").split("|")[2:]
+        for line in page.read_text().splitlines()
+        if line.startswith(f"| {out.name}: ")
+    }
+    assert len(rows) == 6 and (tmp_path / "static_sliding_curves.png").stat().st_size > 0
+    for mode in ("compression", "extension"):
+        # before the pulse acts, every replay counts the static state's sliding contacts, which
+        # fabric.json counted from the state's contact network in another way
+        start = rows[(f"{out.name}: {mode}", "none")][0].split()
+        counted = result["sliding"][f"{mode} static"]["sliding_per_grain"]["mean"]
+        assert float(start[0]) == pytest.approx(counted, abs=5e-4)  # the page's three decimals
+        for pulse in ("p_a>0 minus none", "p_a<0 minus none"):
+            assert rows[(f"{out.name}: {mode}", pulse)][0].strip().startswith("+0.000")
+
+
+def test_the_static_sliding_response_refuses_a_model_without_its_runs(ensemble, tmp_path):
+    results = tmp_path / "results"
+    for seed in finished_seeds(ensemble[0]).values():  # the packings' results alone, as studies/results keeps them
+        shutil.copytree(seed, results / seed.name, ignore=shutil.ignore_patterns("compression", "extension", "sweeps"))
+    script = Path(__file__).parent.parent / "analysis" / "static_sliding_response.py"
+    command = [sys.executable, script, "--model", results, "--out", tmp_path / "page.md"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert f"--model {results}: seed 1 has no stop_" in done.stderr and not (tmp_path / "page.md").exists()
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (["--times", "0.5,x"], "--times must be numbers separated by commas, got '0.5,x'"),
+        (["--times", "4"], "--times must be in [0, --duration = 3], got 4"),
+        (["--amplitude", "0"], "--amplitude = 0.0: must be > 0 (both signs are sent)"),
+        (["--amplitude", "1"], "signal amplitude = 1.0"),
+        (["--interval", "0"], "record_interval = 0.0"),
+    ],
+)
+def test_the_static_sliding_response_refuses_bad_options_in_one_line(ensemble, tmp_path, options, message):
+    script = Path(__file__).parent.parent / "analysis" / "static_sliding_response.py"
+    command = [sys.executable, script, "--model", ensemble[0], "--out", tmp_path / "page.md", *options]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "page.md").exists()

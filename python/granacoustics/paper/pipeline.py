@@ -116,6 +116,11 @@ def load_plan(path=None, **overrides):
     return Plan(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
 
 
+def packing_plan(directory):
+    """The Plan a packing of `granacoustics paper` was run with (DIRECTORY/plan.json)."""
+    return load_plan(**json.loads((Path(directory) / PLAN).read_text()))
+
+
 def _deform(scene, packing, directory, mode, strain, quiet):
     catalog = Catalog(directory)
     if catalog.last is None or strain_sign(mode) * catalog.last["strain_yy"] < strain:
