@@ -18,6 +18,7 @@ packings' states), not their results alone.
 
 import argparse
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -29,14 +30,16 @@ from granacoustics.paper.pipeline import MODES, markdown_table, packing_plan
 from granacoustics.runs.options import ReplayOptions
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
+from granacoustics.storage.catalog import STATES, Catalog
 from granacoustics.storage.recording import read_recording
 
 PULSES = ("none", "p_a>0", "p_a<0")
 
 
-def sliding_response(run, state, amplitude, options, directory):
-    """(times (m,) in t_a, counts (3, m)) of M_s in replays of `state` of a biaxial run with
-    no pulse, a delta pulse of +amplitude and one of -amplitude (PULSES' order)."""
+def sliding_response(run, amplitude, options, directory):
+    """(times (m,) in t_a, counts (3, m)) of M_s in replays of a biaxial run as `options`
+    (a ReplayOptions) say, with no pulse, a delta pulse of +amplitude and one of -amplitude
+    (PULSES' order)."""
     signals = (Signal("none"), Signal("delta", amplitude), Signal("delta", -amplitude))
     counts = []
     for label, signal in zip(PULSES, signals):
@@ -47,28 +50,26 @@ def sliding_response(run, state, amplitude, options, directory):
     return times, np.array(counts)
 
 
-def model_response(model, amplitude, duration, interval, scratch):
+def model_response(model, amplitude, options, scratch):
     """(times (m,), M_s per grain (K, modes, 3, m)) of sliding_response over a model's K
-    finished packings, each from its plan's static state; amplitude None: each plan's
-    table_amplitude."""
+    finished packings, each from its plan's static state (`options` with that state);
+    amplitude None: each plan's table_amplitude."""
     seeds = finished_seeds(model)
     if not seeds:
         raise ParameterError(f"--model {model}: no finished packing (granacoustics paper --seeds makes them)")
     packings, times = [], None
     for seed, directory in seeds.items():
         plan = packing_plan(directory)
-        options = ReplayOptions(
-            state=plan.static, duration=duration, record_interval=interval, sliding_interval=interval
-        )
         modes = []
         for mode in MODES:
             run = directory / mode
-            if not (run / "states" / f"{plan.static}.restart").is_file():
+            if plan.static not in {entry["name"] for entry in Catalog(run, STATES, writer=False).entries}:
                 raise ParameterError(
                     f"--model {model}: seed {seed} has no {plan.static} state in {run} (its results alone are kept?)"
                 )
             scratch_dir = Path(scratch) / model.name / f"seed_{seed}" / mode
-            times, counts = sliding_response(run, plan.static, amplitude or plan.table_amplitude, options, scratch_dir)
+            start = replace(options, state=plan.static)
+            times, counts = sliding_response(run, amplitude or plan.table_amplitude, start, scratch_dir)
             modes.append(counts / plan.grains)
         packings.append(modes)
     return times, np.array(packings)
@@ -108,28 +109,30 @@ def main():
     parser.add_argument("--amplitude", type=float, help="|p_a| (default: each plan's table_amplitude)")
     parser.add_argument("--duration", type=float, default=3.0, help="t_a recorded after the pulse")
     parser.add_argument("--interval", type=float, default=0.05, help="t_a between M_s counts")
-    parser.add_argument("--times", default="0.25,0.5,1,2,3", help="t_a at which the ratios are given")
+    parser.add_argument("--times", default="0.25,0.5,1,2,3", help="t_a at which M_s is given")
     args = parser.parse_args()
     refuse_unwritable(parser, "--out", args.out)
-    try:
-        wanted = np.array([float(t) for t in args.times.split(",")])
-    except ValueError:
-        parser.error(f"--times must be numbers separated by commas, got {args.times!r}")
-    if not np.all((wanted >= 0.0) & (wanted <= args.duration)):
-        parser.error(f"--times must be in [0, --duration = {args.duration:g}], got {args.times}")
-    try:
-        ReplayOptions(state="static", duration=args.duration, record_interval=args.interval)
+    try:  # the replays' options as they run, each packing's static state put in later
+        options = ReplayOptions(
+            state="static", duration=args.duration, record_interval=args.interval, sliding_interval=args.interval
+        )
         if args.amplitude is not None:
             Signal("delta", args.amplitude)
             if args.amplitude <= 0.0:
                 raise ParameterError(f"--amplitude = {args.amplitude!r}: must be > 0 (both signs are sent)")
     except ParameterError as error:
         parser.error(str(error))
+    try:
+        wanted = np.array([float(t) for t in args.times.split(",")])
+    except ValueError:
+        parser.error(f"--times must be numbers separated by commas, got {args.times!r}")
+    if not np.all((wanted >= 0.0) & (wanted <= args.duration)):
+        parser.error(f"--times must be in [0, --duration = {args.duration:g}], got {args.times}")
     responses, rows = {}, []
     with tempfile.TemporaryDirectory() as scratch:
         for model in args.model:
             try:
-                responses[model.name] = model_response(model, args.amplitude, args.duration, args.interval, scratch)
+                responses[model.name] = model_response(model, args.amplitude, options, scratch)
             except ParameterError as error:
                 parser.error(str(error))
     for name, (times, counts) in responses.items():
