@@ -13,8 +13,9 @@ packing where they share packings (the same seeds and size), else between indepe
 packings (another size); the verdicts of the baseline entry by entry, with the models
 whose change moves a differing entry towards the paper's value beyond two standard
 errors (the measured causes); the static states' sign gap at every amplitude (judged at
-the tables' amplitude against the one Table 2 implies); the
-sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
+the tables' amplitude against the one Table 2 implies); the baseline's model at every size
+it was run at, with each entry's change from the baseline and whether it moves towards the
+paper's value; the sliding contacts beside the paper's statements of Sec. 4.5; the fits that time no front
 (noisy_fits), which every number of sound leaves out (the ensembles' "fronts"); the
 compute each packing took, the biaxial runs' pace and from it the cost of the paper's 128 x 128;
 OUT_entries.png, every entry of each model beside the paper's; and OUT_curves.png, each model's
@@ -126,6 +127,52 @@ def causes(gap, changes):
         if np.sign(m) == np.sign(gap) and abs(m) > 2 * e
     ]
     return "; ".join(found) if found else ("none of the models" if changes else "no other model yet")
+
+
+def size_trend(gap, change, error):
+    """Where a change of size moves an entry beyond two standard errors: "towards the paper"
+    if along gap (paper - baseline), "away from the paper" if against it, else None."""
+    if not abs(change) > 2 * error:
+        return None
+    return "towards the paper" if np.sign(change) == np.sign(gap) else "away from the paper"
+
+
+def size_rows(models, baseline, sizes, columns, gaps, table_amplitude):
+    """One row per entry of Tables 2 and 5 and per static sign gap at the tables' amplitude:
+    the paper's value, the baseline's model at each size, and each size's change from the
+    baseline between independent packings, with its trend. sizes: the models of the
+    baseline's choices at other numbers of grains; gaps: {mode: the sign gap Table 2 implies}."""
+    rows = []
+    for name in columns:
+        reference = paper_values(name)
+        labels, mean, error, values = columns[name][baseline]
+        for i, label in enumerate(labels):
+            row = [f"{'Table 2' if name == 'table2' else 'Table 5'}: {label}", f"{reference[i]:+.3f}"]
+            row += [mean_error_text(columns[name][n][1][i], columns[name][n][2][i]) for n in (baseline, *sizes)]
+            for n in sizes:
+                change, change_error = independent_difference(columns[name][n][3][:, i], values[:, i])
+                row.append(cell(change, change_error, size_trend(reference[i] - mean[i], change, change_error)))
+            rows.append(row)
+    for mode, implied in gaps.items():
+        mean, error, values = sign_gap_at(models[baseline], f"{mode} static", table_amplitude)
+        row = [f"static sign gap, {mode}", f"{implied:+.3f} (implied)"]
+        row += [
+            mean_error_text(*sign_gap_at(models[n], f"{mode} static", table_amplitude)[:2]) for n in (baseline, *sizes)
+        ]
+        for n in sizes:
+            change, change_error = independent_difference(
+                sign_gap_at(models[n], f"{mode} static", table_amplitude)[2], values
+            )
+            row.append(cell(change, change_error, size_trend(implied - mean, change, change_error)))
+        rows.append(row)
+    return rows
+
+
+def sign_gap_at(ensemble, state, amplitude):
+    """(mean, error, per-packing values (K,)) of a state's sign gap at |p_a| = amplitude."""
+    entry = ensemble["fronts"]["sign_gap"][state]
+    k = int(np.flatnonzero(np.isclose(ensemble["amplitudes"], amplitude, rtol=1e-9, atol=0.0))[0])
+    return entry["mean"][k], entry["error"][k], np.asarray(entry["packings"], dtype=float)[:, k]
 
 
 def agreeing(columns, name):
@@ -408,6 +455,29 @@ def main():
         "",
         markdown_table(["model: state", *[f"±{a:g}" for a in amplitudes]], rows),
     ]
+    baseline_choices = choices(args.runs / args.baseline)
+    sizes = sorted(
+        (n for n in names[1:] if models[n]["grains"] != base["grains"] and choices(args.runs / n) == baseline_choices),
+        key=lambda n: models[n]["grains"],
+    )
+    if sizes:
+        described = [
+            f"{n} ({models[n]['grains']} grains, {models[n]['packings']} packing{'s' * (models[n]['packings'] != 1)})"
+            for n in (args.baseline, *sizes)
+        ]
+        lines += [
+            "",
+            f"## Size: {args.baseline}'s model at every size",
+            "",
+            f"The baseline's choices at each number of grains run, p_a = ±{table_amplitude:g}; each size's change from",
+            "the baseline is between independent packings (the two standard errors in quadrature), marked where it",
+            "exceeds two standard errors: towards the paper's value or away from it.",
+            "",
+            markdown_table(
+                ["entry", "paper", *described, *[f"{n} - {args.baseline}" for n in sizes]],
+                size_rows(models, args.baseline, sizes, columns, gap, table_amplitude),
+            ),
+        ]
     rows = []
     for n in names:
         for state, entry in models[n]["sliding"].items():

@@ -527,6 +527,9 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     (runs / "shifted_64" / ENSEMBLE).write_text(json.dumps(shifted))
     # another size: its packings are not the baseline's, so the difference is between ensembles
     larger = json.loads((runs / "larger_128" / ENSEMBLE).read_text())
+    # whose extension total at p_a > 0 moves every packing 0.1 away from the paper's -0.158
+    away = larger["fronts"]["table2"]["extension"]["total"]
+    away["packings"] = [[v, w + np.sign(w + 0.158) * 0.1] for v, w in away["packings"]]
     (runs / "larger_128" / ENSEMBLE).write_text(json.dumps({**larger, "grains": 128}))
     page = tmp_path / "ensemble.md"
     script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
@@ -562,7 +565,8 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| paper_64: compression static |"))
     assert row.split("|")[2].strip() == f"{mean:+.3f} ± {error:.3f} ({verdict})"
     # the models' table counts the baseline's verdicts, entry by entry
-    judged = [line for line in text.splitlines() if line.startswith(("| Table 2: ", "| Table 5: "))]
+    verdicts_section = text.split("## Verdicts")[1].split("\n## ")[0]
+    judged = [line for line in verdicts_section.splitlines() if line.startswith(("| Table 2: ", "| Table 5: "))]
     agree = sum("| agrees |" in line for line in judged)
     counted = agree + sum("| differs |" in line for line in judged)
     assert len(judged) == 24 and counted >= 16
@@ -571,6 +575,18 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     )
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
+    # the size section: the baseline's choices at another size (not the same-size models), each
+    # entry's change between the two ensembles, marked where it exceeds two standard errors
+    header = next(line for line in text.splitlines() if line.startswith("| entry | paper | paper_64 (64 grains"))
+    assert header.endswith("| larger_128 (128 grains, 2 packings) | larger_128 - paper_64 |")
+    size_section = text.split("## Size")[1].split("\n## ")[0]
+    size = [line for line in size_section.splitlines() if line.startswith("| Table 2: total")]
+    unchanged = [cell.strip() for cell in size[0].strip("|").split("|")]
+    total_error = result["table2"]["compression"]["total"]["error"][0]
+    assert unchanged[-1] == f"+0.000 ± {np.hypot(total_error, total_error):.3f}"
+    moved = [cell.strip() for cell in size[3].strip("|").split("|")]
+    assert size[3].startswith("| Table 2: total, extension p_a>0 |") and moved[-1].endswith("(away from the paper)")
+    assert abs(float(moved[-1].split()[0]) - 0.1) < 1e-3
     for figure in ("ensemble_curves.png", "ensemble_entries.png"):
         assert (tmp_path / figure).stat().st_size > 0 and f"({figure})" in text
     sliding = next(line for line in text.splitlines() if line.startswith("| sliding_contacts, extension p_a>0 |"))
