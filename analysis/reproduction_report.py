@@ -154,15 +154,12 @@ def size_rows(models, baseline, sizes, columns, gaps, table_amplitude):
                 row.append(cell(change, change_error, size_trend(reference[i] - mean[i], change, change_error)))
             rows.append(row)
     for mode, implied in gaps.items():
-        mean, error, values = sign_gap_at(models[baseline], f"{mode} static", table_amplitude)
+        at_sizes = {n: sign_gap_at(models[n], f"{mode} static", table_amplitude) for n in (baseline, *sizes)}
+        mean, _, values = at_sizes[baseline]
         row = [f"static sign gap, {mode}", f"{implied:+.3f} (implied)"]
-        row += [
-            mean_error_text(*sign_gap_at(models[n], f"{mode} static", table_amplitude)[:2]) for n in (baseline, *sizes)
-        ]
+        row += [mean_error_text(m, e) for m, e, _ in at_sizes.values()]
         for n in sizes:
-            change, change_error = independent_difference(
-                sign_gap_at(models[n], f"{mode} static", table_amplitude)[2], values
-            )
+            change, change_error = independent_difference(at_sizes[n][2], values)
             row.append(cell(change, change_error, size_trend(implied - mean, change, change_error)))
         rows.append(row)
     return rows

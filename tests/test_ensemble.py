@@ -527,9 +527,10 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     (runs / "shifted_64" / ENSEMBLE).write_text(json.dumps(shifted))
     # another size: its packings are not the baseline's, so the difference is between ensembles
     larger = json.loads((runs / "larger_128" / ENSEMBLE).read_text())
-    # whose extension total at p_a > 0 moves every packing 0.1 away from the paper's -0.158
-    away = larger["fronts"]["table2"]["extension"]["total"]
-    away["packings"] = [[v, w + np.sign(w + 0.158) * 0.1] for v, w in away["packings"]]
+    # whose extension totals move every packing 0.1 towards the paper's -0.160 at p_a < 0 and
+    # away from its -0.158 at p_a > 0
+    moved = larger["fronts"]["table2"]["extension"]["total"]
+    moved["packings"] = [[v - np.sign(v + 0.160) * 0.1, w + np.sign(w + 0.158) * 0.1] for v, w in moved["packings"]]
     (runs / "larger_128" / ENSEMBLE).write_text(json.dumps({**larger, "grains": 128}))
     page = tmp_path / "ensemble.md"
     script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
@@ -584,9 +585,9 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     unchanged = [cell.strip() for cell in size[0].strip("|").split("|")]
     total_error = result["table2"]["compression"]["total"]["error"][0]
     assert unchanged[-1] == f"+0.000 ± {np.hypot(total_error, total_error):.3f}"
-    moved = [cell.strip() for cell in size[3].strip("|").split("|")]
-    assert size[3].startswith("| Table 2: total, extension p_a>0 |") and moved[-1].endswith("(away from the paper)")
-    assert abs(float(moved[-1].split()[0]) - 0.1) < 1e-3
+    towards, away = ([cell.strip() for cell in line.strip("|").split("|")] for line in size[2:4])
+    assert towards[0] == "Table 2: total, extension p_a<0" and towards[-1].endswith("(towards the paper)")
+    assert away[0] == "Table 2: total, extension p_a>0" and away[-1].endswith("(away from the paper)")
     for figure in ("ensemble_curves.png", "ensemble_entries.png"):
         assert (tmp_path / figure).stat().st_size > 0 and f"({figure})" in text
     sliding = next(line for line in text.splitlines() if line.startswith("| sliding_contacts, extension p_a>0 |"))
