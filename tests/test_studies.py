@@ -90,15 +90,16 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
     taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01")]
     beyond = ["tau_100_1024", "tau_10000_1024"]
-    assert [c[0] for c in calls] == ["paper_1024", *taus, *models, "paper_4096", *beyond]
-    assert calls[-3][1:3] == ("4096", "1-2") and all(c[2] == "1-3" for c in calls[1 : len(taus) + 1])
+    assert [c[0] for c in calls] == ["paper_1024", *taus, *models, "paper_4096", "paper_2304", *beyond]
+    assert calls[-4][1:3] == ("4096", "1-2") and calls[-3][1:3] == ("2304", "1-2")
+    assert all(c[2] == "1-3" for c in calls[1 : len(taus) + 1])
     # each model's results beside the checkout's studies, by study and model
     kept = root / "studies" / "results"
     assert calls[0][3] == str(kept / "reproduction" / "paper_1024")
     assert calls[1][3] == str(kept / "slip_activation" / "tau_10_1024")
     # each scene whole, whatever the checkout's path
     assert calls[0][4] == str(root / "scenes" / "paper.toml")
-    assert calls[-7][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
+    assert calls[-8][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
     assert calls[1][4] == str(root / "studies" / "slip_activation" / "scenes" / "tau_10.toml")
 
 
@@ -112,7 +113,7 @@ def test_one_model_is_run_by_name_and_an_unknown_one_is_refused_naming_the_choic
     assert calls_of(log) == [("paper_4096", "4096", "1-2", kept, str(root / "scenes" / "paper.toml"))]
     done = subprocess.run(["bash", script, tmp_path / "runs", "paper_2048"], capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and done.stderr.count("\n") == 1
-    assert "WHICH = paper_2048: must be 1024, 4096, all or one of paper_1024 defaults_1024" in done.stderr
+    assert "WHICH = paper_2048: must be 1024, 4096, 2304, all or one of paper_1024 defaults_1024" in done.stderr
     assert len(calls_of(log)) == 1  # nothing ran
 
 
