@@ -123,6 +123,19 @@ def test_plans_are_checked_before_anything_runs(tmp_path):
     (tmp_path / "plan.toml").write_text("grains = 64\nstrains = [0.01]\n")
     with pytest.raises(ParameterError, match="plan key 'strains': unknown"):
         load_plan(tmp_path / "plan.toml")
+    # a lone value where a list belongs, and Fig. 6's walk, drawn after every run, checked first
+    for line, message in (
+        ("gammas = 0.001", r"^gammas = 0.001: must be a list$"),
+        ("amplitudes = ['x']", r"^amplitudes = 'x': must be a number$"),
+        ("fence_walk = 3", r"^fence_walk = 3: must be a table"),
+        ("fence_walk = {walker = 3}", r"^fence_walk.walker: unknown; the options are drift, fence, pulse,"),
+        ("fence_walk = {walkers = 0}", r"^fence_walk.walkers = 0: must be an integer >= 1$"),
+        ("fence_walk = {pulse = 5}", r"^fence_walk.pulse = 5: must be a list$"),
+    ):
+        (tmp_path / "plan.toml").write_text(line + "\n")
+        with pytest.raises(ParameterError, match=message):
+            load_plan(tmp_path / "plan.toml")
+    assert load_plan(fence_walk={"walkers": 10, "pulse": [5, 8]}).fence_walk["walkers"] == 10
 
 
 def test_the_paper_command_resumes_a_directory(paper, tmp_path):

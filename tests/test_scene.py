@@ -42,6 +42,9 @@ def test_toml_round_trip(tmp_path):
         ({"grains": {"n_grains": -4}}, "grains.n_grains = -4: must be an integer >= 1"),
         ({"biaxial": {"mode": "shear"}}, "biaxial.mode = 'shear'"),
         ({"walls": {"absorbing": ["right"]}}, "walls.absorbing"),
+        # a lone value where the list of sides belongs (found by tests/test_fuzz.py)
+        ({"walls": {"absorbing": 0}}, "^walls.absorbing = 0: must be a list$"),
+        ({"walls": {"absorbing": "left"}}, "^walls.absorbing = 'left': must be a list$"),
         ({"contact": {"timestep_fraction": 0.9}}, r"timestep_fraction = 0.9: must be in \(0, 0\.\d+\]"),
         ({"rolling": {"enabled": "yes"}}, "rolling.enabled = 'yes': must be true or false"),
     ],

@@ -10,7 +10,7 @@ vibrations the contact feels.
 import numpy as np
 
 from ..errors import ParameterError
-from ..model.params import check_count, check_number
+from ..model.params import check_count, check_list, check_number
 
 
 def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=(50, 60), pulse_factor=10.0, seed=1):
@@ -30,6 +30,7 @@ def fence_walk(walkers=1000, steps=150, drift=0.1, spread=0.2, fence=1.0, pulse=
     fence = check_number("fence", fence, low=0.0)
     pulse_factor = check_number("pulse_factor", pulse_factor, low=0.0, low_open=True)
     seed = check_count("seed", seed, low=0)
+    pulse = check_list("pulse", pulse)
     if len(pulse) != 2:
         raise ParameterError(f"pulse = {pulse!r}: must be (start, end)")
     start = check_count("pulse[0]", pulse[0], low=0)

@@ -35,6 +35,14 @@ def check_count(name, value, low=1):
     return value
 
 
+def check_list(name, values):
+    """Return `values` as a tuple if it is a list or a tuple, else raise ParameterError (a
+    lone number or string where a list belongs, e.g. `gammas = 0.001` in a TOML file)."""
+    if not isinstance(values, (list, tuple)):
+        raise ParameterError(f"{name} = {values!r}: must be a list")
+    return tuple(values)
+
+
 SLIP_RULES = ("lammps", "paper", "activation")
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..errors import ParameterError
 from .memory import check_grain_memory
-from .params import ContactParameters, GrainParameters, check_number
+from .params import ContactParameters, GrainParameters, check_list, check_number
 from .units import PaperUnits, acoustic_speed, acoustic_time, contact_law, disk_masses, grain_diameters
 from .walls import ABSORBING_RULES, SIDES, absorbing_wall
 
@@ -43,7 +43,7 @@ class WallParameters:
 
     def __post_init__(self):
         check_number("walls.mass_fraction", self.mass_fraction, low=0.0, low_open=True)
-        object.__setattr__(self, "absorbing", tuple(self.absorbing))
+        object.__setattr__(self, "absorbing", check_list("walls.absorbing", self.absorbing))
         for side in self.absorbing:
             if side not in SIDES or side == "right":
                 raise ParameterError(f"walls.absorbing = {list(self.absorbing)!r}: sides among left, bottom, top")

@@ -13,6 +13,7 @@ pipeline that stops resumes where it stopped. The layout of DIR:
     summary.json                  the headline numbers
 """
 
+import inspect
 import json
 import math
 import time
@@ -24,8 +25,9 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
+from ..measure.random_walk import fence_walk
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
-from ..model.params import check_count, check_number
+from ..model.params import check_count, check_list, check_number
 from ..model.scene import SCENE_FILE, load_scene
 from ..runs.biaxial import biaxial, strain_sign
 from ..runs.options import ReplayOptions, StateOptions
@@ -66,14 +68,16 @@ class Plan:
     fence_walk: dict = field(default_factory=dict)  # arguments of random_walk.fence_walk (Fig. 6)
 
     def __post_init__(self):
+        for name in ("amplitudes", "gammas", "stop_times", "load_strains", "sliding_amplitudes"):
+            object.__setattr__(self, name, check_list(name, getattr(self, name)))
         check_count("grains", self.grains, low=16)
         check_number("strain", self.strain, low=0.0, low_open=True, high=0.1)
-        check_number("table_amplitude", self.table_amplitude, low=0.0, low_open=True, high=0.1)
-        if self.table_amplitude not in self.amplitudes:
-            raise ParameterError(f"table_amplitude = {self.table_amplitude!r}: must be one of amplitudes")
         for name in ("amplitudes", "sliding_amplitudes"):
             for value in getattr(self, name):
                 check_number(name, value, low=0.0, low_open=True, high=0.1)
+        check_number("table_amplitude", self.table_amplitude, low=0.0, low_open=True, high=0.1)
+        if self.table_amplitude not in self.amplitudes:
+            raise ParameterError(f"table_amplitude = {self.table_amplitude!r}: must be one of amplitudes")
         for value in self.gammas:
             check_number("gammas", value, low=0.0, low_open=True, high=1.0)
         if not self.gammas or not self.stop_times:
@@ -88,6 +92,21 @@ class Plan:
         if self.stiffness:
             check_number("stiffness", self.stiffness, low=100.0, high=1e7)
         check_count("workers", self.workers, low=1)
+        self._check_fence_walk()
+
+    def _check_fence_walk(self):
+        """Fig. 6's walk is drawn last, after every run: its options are tried here, at once."""
+        if not isinstance(self.fence_walk, dict):
+            raise ParameterError(f"fence_walk = {self.fence_walk!r}: must be a table of the walk's options")
+        known = set(inspect.signature(fence_walk).parameters)
+        unknown = sorted(set(self.fence_walk) - known)
+        if unknown:
+            raise ParameterError(f"fence_walk.{unknown[0]}: unknown; the options are {', '.join(sorted(known))}")
+        if self.fence_walk:
+            try:
+                fence_walk(**self.fence_walk)
+            except ParameterError as error:
+                raise ParameterError(f"fence_walk.{error}") from None
 
     @property
     def pulse_amplitudes(self):
