@@ -23,6 +23,8 @@ def places(tmp_path_factory, compression_run):
     (here / "bad.toml").write_text("[grains\nn_grains = 64\n")
     (here / "scene.toml").write_text("# a user's own scene\n")
     (here / "unknown.toml").write_text("[grains]\ngrain_count = 64\n")
+    (here / "binary.toml").write_bytes(b"\xff\xfe")
+    (here / "lone.toml").write_text("gammas = 0.001\n")
     (here / "a_file").write_text("not a directory")
     (here / "into_proc.h5").symlink_to("/proc/granacoustics_test.h5")
     (here / "damaged").mkdir()
@@ -34,6 +36,20 @@ def places(tmp_path_factory, compression_run):
 CASES = {
     "scene not TOML": (["scene", "--print", "--scene", "{here}/bad.toml"], "not valid TOML"),
     "scene missing": (["scene", "--print", "--scene", "{here}/none.toml"], "no such file"),
+    "scene a directory": (["scene", "--print", "--scene", "{here}"], "cannot be read (Is a directory)"),
+    "plan not TOML": (["paper", "--plan", "{here}/bad.toml", "--out", "{here}/p"], "plan = {here}/bad.toml: not valid"),
+    "plan missing": (
+        ["paper", "--plan", "{here}/none.toml", "--out", "{here}/p"],
+        "plan = {here}/none.toml: no such file",
+    ),
+    "plan not text": (
+        ["paper", "--plan", "{here}/binary.toml", "--out", "{here}/p"],
+        "plan = {here}/binary.toml: not valid",
+    ),
+    "a lone value for a plan's list": (
+        ["paper", "--plan", "{here}/lone.toml", "--out", "{here}/p"],
+        "gammas = 0.001: must be a list",
+    ),
     "unknown scene key": (["scene", "--print", "--scene", "{here}/unknown.toml"], "grains.grain_count"),
     "out under a file": (["prepare", "--grains", "16", "--out", "{here}/a_file/packing"], "a_file"),
     "not a packing": (["biaxial", "--packing", "{here}"], "not a packing directory"),
@@ -86,6 +102,7 @@ def test_a_mistake_gets_one_line_naming_it(places, case):
     # the run's packing, as the run names it (relative to itself)
     packing = (run / read_attributes(run / "series.h5")["packing"]).parent
     command = [CLI, *(w.format(here=here, run=run, packing=packing) for w in words)]
+    expected = expected.format(here=here)
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     last = done.stderr.strip().splitlines()[-1]
     assert done.returncode == 2, done.stderr

@@ -245,17 +245,23 @@ def scene_from_dict(data):
     return Scene(**sections)
 
 
+def read_toml(key, path):
+    """The table of a TOML file; ParameterError naming `key` (scene, plan) and the path if
+    it cannot be read or is not TOML."""
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ParameterError(f"{key} = {path}: no such file") from None
+    except OSError as err:
+        raise ParameterError(f"{key} = {path}: cannot be read ({err.strerror})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise ParameterError(f"{key} = {path}: not valid TOML: {err}") from None
+
+
 def load_scene(path=None, overrides=None):
     """The scene of a TOML file (defaults without one), with {section: {key: value}} overrides."""
-    data = {}
-    if path is not None:
-        try:
-            with open(path, "rb") as f:
-                data = tomllib.load(f)
-        except FileNotFoundError:
-            raise ParameterError(f"scene = {path}: no such file") from None
-        except tomllib.TOMLDecodeError as err:
-            raise ParameterError(f"scene = {path}: not valid TOML: {err}") from None
+    data = {} if path is None else read_toml("scene", path)
     for section, values in (overrides or {}).items():
         table = data.setdefault(section, {})
         if isinstance(table, dict):  # anything else is refused below, by its name

@@ -28,7 +28,7 @@ from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
 from ..measure.random_walk import fence_walk
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..model.params import check_count, check_list, check_number
-from ..model.scene import SCENE_FILE, load_scene
+from ..model.scene import SCENE_FILE, load_scene, read_toml
 from ..runs.biaxial import biaxial, strain_sign
 from ..runs.options import ReplayOptions, StateOptions
 from ..runs.pool import parallel
@@ -124,9 +124,7 @@ class Plan:
 
 def load_plan(path=None, **overrides):
     """A Plan from a TOML file of its fields (lists for tuples), then `overrides`."""
-    import tomllib
-
-    data = tomllib.loads(Path(path).read_text()) if path else {}
+    data = read_toml("plan", path) if path else {}
     data.update({k: v for k, v in overrides.items() if v is not None})
     known = {f.name for f in fields(Plan)}
     for key in data:
