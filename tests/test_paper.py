@@ -129,7 +129,8 @@ def test_plans_are_checked_before_anything_runs(tmp_path):
         ("amplitudes = ['x']", r"^amplitudes = 'x': must be a number$"),
         ("fence_walk = 3", r"^fence_walk = 3: must be a table"),
         ("fence_walk = {walker = 3}", r"^fence_walk.walker: unknown; the options are drift, fence, pulse,"),
-        ("fence_walk = {walkers = 0}", r"^fence_walk.walkers = 0: must be an integer >= 1$"),
+        ("fence_walk = {walkers = 0}", r"^fence_walk.walkers = 0: must be an integer in \[1, 1000000\]$"),
+        ("fence_walk = {steps = 1e12}", r"^fence_walk.steps = 1000000000000.0: must be an integer in \[1, 10000\]$"),
         ("fence_walk = {pulse = 5}", r"^fence_walk.pulse = 5: must be a list$"),
     ):
         (tmp_path / "plan.toml").write_text(line + "\n")

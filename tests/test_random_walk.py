@@ -101,6 +101,8 @@ def test_the_walk_is_seeded():
         ("spread", 0.0),
         ("spread", -0.2),
         ("walkers", 0),
+        ("walkers", 10**6 + 1),  # a walk's cost goes as walkers x steps
+        ("steps", 10**4 + 1),
         ("steps", 1.5),
         ("fence", -1.0),
         ("pulse_factor", 0.0),

@@ -28,10 +28,11 @@ def check_number(name, value, low=None, high=None, low_open=False, high_open=Fal
     return value
 
 
-def check_count(name, value, low=1):
-    """Return `value` if it is an integer >= low, else raise ParameterError."""
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise ParameterError(f"{name} = {value!r}: must be an integer >= {low}")
+def check_count(name, value, low=1, high=None):
+    """Return `value` if it is an integer >= low (and <= high), else raise ParameterError."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < low or (high is not None and value > high):
+        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ParameterError(f"{name} = {value!r}: must be an integer {bounds}")
     return value
 
 

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..measure.arrivals import centre_arrival_times, pulse_arrival_times
-from ..measure.random_walk import fence_walk
+from ..measure.random_walk import fence_walk_options
 from ..measure.speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strips_across
 from ..model.params import check_count, check_list, check_number
 from ..model.scene import SCENE_FILE, load_scene, read_toml
@@ -95,18 +95,17 @@ class Plan:
         self._check_fence_walk()
 
     def _check_fence_walk(self):
-        """Fig. 6's walk is drawn last, after every run: its options are tried here, at once."""
+        """Fig. 6's walk is drawn last, after every run: its options are checked here, at once."""
         if not isinstance(self.fence_walk, dict):
             raise ParameterError(f"fence_walk = {self.fence_walk!r}: must be a table of the walk's options")
-        known = set(inspect.signature(fence_walk).parameters)
+        known = set(inspect.signature(fence_walk_options).parameters)
         unknown = sorted(set(self.fence_walk) - known)
         if unknown:
             raise ParameterError(f"fence_walk.{unknown[0]}: unknown; the options are {', '.join(sorted(known))}")
-        if self.fence_walk:
-            try:
-                fence_walk(**self.fence_walk)
-            except ParameterError as error:
-                raise ParameterError(f"fence_walk.{error}") from None
+        try:
+            fence_walk_options(**self.fence_walk)
+        except ParameterError as error:
+            raise ParameterError(f"fence_walk.{error}") from None
 
     @property
     def pulse_amplitudes(self):
