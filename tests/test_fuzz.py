@@ -3,13 +3,15 @@
 range, text LAMMPS would expand or cut; paths to nothing, to files, to directories that
 are not what was asked), each command run as a user runs it. Whatever it is given, a
 command ends within a time limit in success or in one error line naming what is wrong,
-with no traceback, and changes no file outside its output.
+with no traceback, and changes no file outside its output. The pipeline's plan files, drawn
+the same way, make a plan or one ParameterError.
 
 The default suite draws the same examples every time (derandomised, bounded in count);
 the `slow` test draws new ones, more of them.
 """
 
 import dataclasses
+import inspect
 import json
 import math
 import os
@@ -22,7 +24,10 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from granacoustics.errors import ParameterError
+from granacoustics.measure.random_walk import fence_walk_options
 from granacoustics.model.scene import SECTIONS, load_scene
+from granacoustics.paper.pipeline import Plan, load_plan
 from granacoustics.runs.biaxial import biaxial
 from granacoustics.runs.prepare import prepare
 
@@ -56,6 +61,8 @@ def toml_value(value):
         return repr(value)
     if isinstance(value, str):
         return json.dumps(value)  # a TOML basic string
+    if isinstance(value, dict):  # an inline table
+        return "{" + ", ".join(f"{k} = {toml_value(v)}" for k, v in value.items()) + "}"
     return "[" + ", ".join(toml_value(v) for v in value) + "]"
 
 
@@ -83,6 +90,33 @@ def scene_texts(draw):
         for key in draw(st.lists(keys, max_size=3, unique=True)):
             lines.append(f"{key} = {toml_value(draw(values))}")
     return "\n".join(lines) + "\n"
+
+
+# the pipeline's plan file: its own keys (and others), values of any type, Fig. 6's walk as a table
+PLAN_KEYS = [f.name for f in dataclasses.fields(Plan)]
+plan_values = st.one_of(
+    values,
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=3),
+    st.dictionaries(st.sampled_from([*inspect.signature(fence_walk_options).parameters, "x"]), values, max_size=3),
+)
+
+
+@st.composite
+def plan_texts(draw):
+    """TOML of a plan (or, now and then, text that is not TOML)."""
+    if draw(st.integers(0, 9)) == 0:
+        return draw(st.sampled_from(["gammas = ", "[gammas", "\x00", "[[grains]]", "gammas = [1,"]))
+    keys = draw(st.lists(st.sampled_from([*PLAN_KEYS, "unknown"]), max_size=4, unique=True))
+    return "".join(f"{key} = {toml_value(draw(plan_values))}\n" for key in keys)
+
+
+def check_plan(path, text):
+    """A plan file is a Plan or a ParameterError (one line at the command line), nothing else."""
+    path.write_text(text)
+    try:
+        load_plan(path)
+    except ParameterError as error:
+        assert "\n" not in str(error), text
 
 
 def number(valid):
@@ -254,5 +288,24 @@ def test_many_more_command_lines_end_in_success_or_one_error_line(made, tmp_path
     @given(scene_text=scene_texts(), line=command_lines(command))
     def fuzz(scene_text, line):
         check_command(made, tmp_path / "work", scene_text, line)
+
+    fuzz()
+
+
+def test_every_plan_file_is_a_plan_or_one_error(tmp_path):
+    @settings(max_examples=300, derandomize=True, **FUZZ)
+    @given(text=plan_texts())
+    def fuzz(text):
+        check_plan(tmp_path / "plan.toml", text)
+
+    fuzz()
+
+
+@pytest.mark.slow
+def test_many_more_plan_files_are_a_plan_or_one_error(tmp_path):
+    @settings(max_examples=5000, **FUZZ)
+    @given(text=plan_texts())
+    def fuzz(text):
+        check_plan(tmp_path / "plan.toml", text)
 
     fuzz()
