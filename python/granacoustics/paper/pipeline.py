@@ -122,14 +122,14 @@ class Plan:
 
 
 def load_plan(path=None, **overrides):
-    """A Plan from a TOML file of its fields (lists for tuples), then `overrides`."""
+    """A Plan from a TOML file of its fields (lists for its tuples), then `overrides`."""
     data = read_toml("plan", path) if path else {}
     data.update({k: v for k, v in overrides.items() if v is not None})
     known = {f.name for f in fields(Plan)}
     for key in data:
         if key not in known:
             raise ParameterError(f"plan key {key!r}: unknown; the keys are {', '.join(sorted(known))}")
-    return Plan(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+    return Plan(**data)
 
 
 def packing_plan(directory):
