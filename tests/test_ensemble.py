@@ -910,11 +910,38 @@ def test_the_static_sliding_response_starts_from_the_static_packings_sliding_con
             assert rows[(f"{out.name}: {mode}", pulse)][0].strip().startswith("+0.000")
 
 
-def test_the_static_sliding_response_refuses_a_model_without_its_runs(ensemble, tmp_path):
+def test_the_sliding_orientations_count_the_static_and_deforming_packings_sliding_contacts(ensemble, tmp_path):
+    out, result = ensemble
+    page = tmp_path / "orientations.md"
+    script = Path(__file__).parent.parent / "analysis" / "sliding_orientations.py"
+    done = subprocess.run(
+        [sys.executable, script, "--model", out, "--out", page], capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+    rows = {
+        line.strip("|").split("|")[0].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
+        for line in page.read_text().splitlines()
+        if line.startswith(f"| {out.name}: ")
+    }
+    assert len(rows) == 4
+    for key, cells in rows.items():
+        state = key.split(": ")[1]
+        assert int(cells[0]) == len(SEEDS)
+        means = [float(c.split()[0]) for c in cells[1:]]
+        contacts, sliding, asymmetry, per_grain = means[:4], means[4:8], means[8], means[9]
+        # the density's M_s per grain is the one fabric.json counted from the same state
+        assert per_grain == pytest.approx(result["sliding"][state]["sliding_per_grain"]["mean"], abs=5e-4)
+        assert all(0.0 <= s <= c for s, c in zip(sliding, contacts)) and max(contacts) > 0.0
+        # the asymmetry's mean is the difference of the two columns' means (the page's three decimals)
+        assert asymmetry == pytest.approx(sliding[2] - sliding[1], abs=2e-3)
+
+
+@pytest.mark.parametrize("script", ["static_sliding_response.py", "sliding_orientations.py"])
+def test_the_analyses_of_runs_refuse_a_model_without_its_runs(ensemble, tmp_path, script):
     results = tmp_path / "results"
     for seed in finished_seeds(ensemble[0]).values():  # the packings' results alone, as studies/results keeps them
         shutil.copytree(seed, results / seed.name, ignore=shutil.ignore_patterns("compression", "extension", "sweeps"))
-    script = Path(__file__).parent.parent / "analysis" / "static_sliding_response.py"
+    script = Path(__file__).parent.parent / "analysis" / script
     command = [sys.executable, script, "--model", results, "--out", tmp_path / "page.md"]
     done = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "Traceback" not in done.stderr

@@ -8,6 +8,7 @@ import pytest
 from granacoustics.errors import ParameterError
 from granacoustics.measure.fabric import (
     contact_angles,
+    orientation_density_near,
     orientation_histogram,
     sliding_fraction,
     sliding_fraction_near,
@@ -118,3 +119,23 @@ def test_the_network_counts_sliding_contacts_as_the_run_does(compression_run):
     # read where they are counted, the forces say the same: each sliding contact at its cap
     assert np.array_equal(sliding_mask(network["normal_force"], network["tangential_force"], 0.2), network["sliding"])
     assert len(network["dx"]) > network["n_grains"]  # a packing: more contacts than grains
+
+
+def test_the_density_near_an_orientation_is_flat_for_isotropic_contacts_and_counts_by_hand():
+    rng = np.random.default_rng(2)
+    n_contacts, n_grains = 400_000, 100_000
+    angles = contact_angles(*rng.normal(size=(2, n_contacts)))
+    centres = np.array([0.0, 0.25, -0.25, 0.5]) * math.pi
+    # 50,000 contacts in each window of pi/8: Poisson scatter of 0.5 %
+    flat = n_contacts / (math.pi * n_grains)
+    assert orientation_density_near(angles, n_grains, centres) == pytest.approx(np.full(4, flat), rel=0.02)
+    # by hand: two contacts within 10 degrees of pi/2 (one each side of the fold), one of 0
+    angles = np.radians([-89.0, 85.0, 3.0, 40.0])
+    density = orientation_density_near(angles, 2, np.radians([90.0, 0.0, -45.0]), half_width=math.radians(10.0))
+    assert density == pytest.approx(np.array([2, 1, 0]) / (2 * math.radians(10.0) * 2))
+    # the density over windows that tile the half turn adds up to the contacts per grain
+    tiles = np.radians(np.arange(-80.0, 100.0, 20.0))
+    total = np.sum(orientation_density_near(angles, 2, tiles, half_width=math.radians(10.0) - 1e-12))
+    assert total * 2 * math.radians(10.0) == pytest.approx(len(angles) / 2)
+    with pytest.raises(ParameterError, match="n_grains"):
+        orientation_density_near(angles, 0, [0.0])

@@ -6,7 +6,14 @@ walk (random_walk, Sec. 3.3) and checkpoints without events (events, Sec. 3)."""
 
 from .arrivals import centre_arrival_times, grey_levels, peak_arrival_times, pulse_arrival_times
 from .events import PlateauBand, on_plateau, quiet_nearest, running_median
-from .fabric import contact_angles, orientation_histogram, sliding_fraction, sliding_fraction_near, sliding_mask
+from .fabric import (
+    contact_angles,
+    orientation_density_near,
+    orientation_histogram,
+    sliding_fraction,
+    sliding_fraction_near,
+    sliding_mask,
+)
 from .random_walk import fence_walk
 from .signals import front_speed, peak_times
 from .speeds import anisotropy, centre_front_speeds, pulse_speed, speed_losses, strip_arrivals, strips_across
@@ -22,6 +29,7 @@ __all__ = [
     "peak_arrival_times",
     "pulse_arrival_times",
     "contact_angles",
+    "orientation_density_near",
     "orientation_histogram",
     "sliding_fraction",
     "sliding_fraction_near",

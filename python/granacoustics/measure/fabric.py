@@ -69,6 +69,14 @@ def sliding_fraction(angles, sliding, bins=18):
     return 0.5 * (edges[:-1] + edges[1:]), fraction
 
 
+def _near(angles, centres, half_width):
+    """(m, n) booleans: angle j within `half_width` of centre i, on the circle of period pi
+    (a contact has no direction, so pi/2 and -pi/2 are one)."""
+    half_width = check_number("half_width", half_width, low=0.0, low_open=True, high=0.5 * math.pi)
+    offset = np.abs((angles[None, :] - np.ravel(centres)[:, None] + 0.5 * math.pi) % math.pi - 0.5 * math.pi)
+    return offset <= half_width
+
+
 def sliding_fraction_near(angles, sliding, centres, half_width=math.pi / 16):
     """Fraction of the contacts within `half_width` of each orientation of `centres`
     that slide (the paper's statements of Sec. 4.5 are of this kind: about half near
@@ -81,12 +89,22 @@ def sliding_fraction_near(angles, sliding, centres, half_width=math.pi / 16):
     sliding = np.asarray(sliding, dtype=bool)
     if sliding.shape != angles.shape:
         raise ParameterError(f"sliding {sliding.shape} and angles {angles.shape}: must have the same shape")
-    half_width = check_number("half_width", half_width, low=0.0, low_open=True, high=0.5 * math.pi)
     centres = np.asarray(centres, dtype=float)
-    # the distance of each angle to each centre on the circle of period pi: (m, n)
-    offset = np.abs((angles[None, :] - centres.ravel()[:, None] + 0.5 * math.pi) % math.pi - 0.5 * math.pi)
-    near = offset <= half_width
+    near = _near(angles, centres, half_width)
     counts = near.sum(axis=1)
     slides = (near & sliding[None, :]).sum(axis=1)
     fraction = np.divide(slides, counts, out=np.full(len(counts), np.nan), where=counts > 0)
     return fraction.reshape(centres.shape)
+
+
+def orientation_density_near(angles, n_grains, centres, half_width=math.pi / 16):
+    """Contacts per radian and per grain within `half_width` of each orientation of
+    `centres` (Fig. 12's density, averaged over the window; orientations modulo pi): an
+    array like `centres`. Give the angles of the sliding contacts alone for Fig. 12's
+    diamonds. angles: (n,) from contact_angles, wall contacts excluded; centres: (m,) radians.
+    """
+    n_grains = check_count("n_grains", n_grains, low=1)
+    angles, _ = _bins(angles, 1)
+    centres = np.asarray(centres, dtype=float)
+    counts = _near(angles, centres, half_width).sum(axis=1)
+    return (counts / (2.0 * half_width * n_grains)).reshape(centres.shape)
