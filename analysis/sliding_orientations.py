@@ -20,13 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from _runs import refuse_unwritable
+from _runs import packings_with_states, refuse_unwritable
 from granacoustics.errors import ParameterError
 from granacoustics.measure.fabric import contact_angles, orientation_density_near
-from granacoustics.paper.ensemble import ORIENTATIONS, finished_seeds, mean_and_error, mean_error_text
-from granacoustics.paper.pipeline import MODES, deformed_checkpoint, markdown_table, packing_plan
+from granacoustics.paper.ensemble import ORIENTATIONS, mean_and_error, mean_error_text
+from granacoustics.paper.pipeline import deformed_checkpoint, markdown_table
 from granacoustics.runs.network import contact_network
-from granacoustics.storage.catalog import STATES, Catalog
 
 LABELS = ("0", "pi/4", "-pi/4", "pi/2")
 
@@ -46,18 +45,9 @@ def densities(network):
 def model_densities(model):
     """{(mode, state): (contacts (K, 4), sliding (K, 4), sliding per grain (K,))} over a
     model's K finished packings."""
-    seeds = finished_seeds(model)
-    if not seeds:
-        raise ParameterError(f"--model {model}: no finished packing (granacoustics paper --seeds makes them)")
     found = {}
-    for seed, directory in seeds.items():
-        plan = packing_plan(directory)
-        for mode in MODES:
-            run = directory / mode
-            if plan.static not in {entry["name"] for entry in Catalog(run, STATES, writer=False).entries}:
-                raise ParameterError(
-                    f"--model {model}: seed {seed} has no {plan.static} state in {run} (its results alone are kept?)"
-                )
+    for _, plan, runs in packings_with_states(model):
+        for mode, run in runs.items():
             starts = {"deforming": dict(checkpoint=deformed_checkpoint(plan, run)), "static": dict(state=plan.static)}
             for state, start in starts.items():
                 found.setdefault((mode, state), []).append(densities(contact_network(run, **start)))

@@ -23,14 +23,13 @@ from pathlib import Path
 
 import numpy as np
 
-from _runs import refuse_unwritable
+from _runs import packings_with_states, refuse_unwritable
 from granacoustics.errors import ParameterError
-from granacoustics.paper.ensemble import finished_seeds, mean_and_error, mean_error_text
-from granacoustics.paper.pipeline import MODES, markdown_table, packing_plan
+from granacoustics.paper.ensemble import mean_and_error, mean_error_text
+from granacoustics.paper.pipeline import MODES, markdown_table
 from granacoustics.runs.options import ReplayOptions
 from granacoustics.runs.probes import Signal
 from granacoustics.runs.replay import replay
-from granacoustics.storage.catalog import STATES, Catalog
 from granacoustics.storage.recording import read_recording
 
 PULSES = ("none", "p_a>0", "p_a<0")
@@ -54,19 +53,10 @@ def model_response(model, amplitude, options, scratch):
     """(times (m,), M_s per grain (K, modes, 3, m)) of sliding_response over a model's K
     finished packings, each from its plan's static state (`options` with that state);
     amplitude None: each plan's table_amplitude."""
-    seeds = finished_seeds(model)
-    if not seeds:
-        raise ParameterError(f"--model {model}: no finished packing (granacoustics paper --seeds makes them)")
     packings, times = [], None
-    for seed, directory in seeds.items():
-        plan = packing_plan(directory)
+    for seed, plan, runs in packings_with_states(model):
         modes = []
-        for mode in MODES:
-            run = directory / mode
-            if plan.static not in {entry["name"] for entry in Catalog(run, STATES, writer=False).entries}:
-                raise ParameterError(
-                    f"--model {model}: seed {seed} has no {plan.static} state in {run} (its results alone are kept?)"
-                )
+        for mode, run in runs.items():
             scratch_dir = Path(scratch) / model.name / f"seed_{seed}" / mode
             start = replace(options, state=plan.static)
             times, counts = sliding_response(run, amplitude or plan.table_amplitude, start, scratch_dir)
