@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from _runs import refuse_unwritable
+from granacoustics.errors import ParameterError
 from granacoustics.model.scene import load_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
@@ -40,6 +41,7 @@ from granacoustics.paper.ensemble import (
     measured_counts,
     noisy_fit_lines,
     paired_difference,
+    read_ensemble,
     verdicts,
 )
 from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
@@ -281,9 +283,11 @@ def main():
     if not args.runs.is_dir():
         parser.error(f"--runs {args.runs}: no such directory")
     refuse_unwritable(parser, "--out", args.out)
-    models = {
-        d.name: json.loads((d / ENSEMBLE).read_text()) for d in sorted(args.runs.iterdir()) if (d / ENSEMBLE).exists()
-    }
+    try:
+        models = {d.name: read_ensemble(d) for d in sorted(args.runs.iterdir()) if d.is_dir()}
+    except ParameterError as error:
+        parser.error(str(error))
+    models = {name: ensemble for name, ensemble in models.items() if ensemble is not None}
     if args.baseline not in models:
         parser.error(f"--baseline {args.baseline}: no {ENSEMBLE} in {args.runs / args.baseline}")
     earlier = [n for n, ensemble in models.items() if "fronts" not in ensemble]

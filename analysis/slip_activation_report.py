@@ -21,7 +21,6 @@ every fit kept, for the taus that have such fits.
 """
 
 import argparse
-import json
 import re
 from pathlib import Path
 
@@ -32,6 +31,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from _runs import refuse_unwritable  # noqa: E402
+from granacoustics.errors import ParameterError  # noqa: E402
 from granacoustics.model.scene import load_scene  # noqa: E402
 from granacoustics.paper.ensemble import (  # noqa: E402
     ENSEMBLE,
@@ -39,6 +39,7 @@ from granacoustics.paper.ensemble import (  # noqa: E402
     mean_error_text,
     noisy_fit_lines,
     paired_difference,
+    read_ensemble,
 )
 from granacoustics.paper.figures import amplitude_key  # noqa: E402
 from granacoustics.paper.pipeline import markdown_table  # noqa: E402
@@ -47,12 +48,12 @@ from granacoustics.paper.pipeline import markdown_table  # noqa: E402
 def load(runs, tau0):
     """{tau: ensemble} with tau = 0 from tau0, the rest from RUNS/tau_T_N, N the grains of
     tau0's (a sweep at another size is another study)."""
-    found = {0.0: json.loads((tau0 / ENSEMBLE).read_text())}
+    found = {0.0: read_ensemble(tau0)}
     grains = found[0.0]["grains"]
     for directory in runs.iterdir():
         match = re.fullmatch(rf"tau_([0-9.e+-]+)_{grains}", directory.name)
-        if match and (directory / ENSEMBLE).exists():
-            found[float(match[1])] = json.loads((directory / ENSEMBLE).read_text())
+        if match and (ensemble := read_ensemble(directory)) is not None:
+            found[float(match[1])] = ensemble
     return dict(sorted(found.items()))
 
 
@@ -207,7 +208,10 @@ def main():
     if not scenes:
         parser.error(f"--tau0 {args.tau0}: no seed_*/scene.toml, whose times tau eps' needs")
     refuse_unwritable(parser, "--out", args.out, directory=True)
-    ensembles = load(args.runs, args.tau0)
+    try:
+        ensembles = load(args.runs, args.tau0)
+    except ParameterError as error:
+        parser.error(str(error))
     if len(ensembles) < 2:
         parser.error(f"--runs {args.runs}: no tau_T_{ensembles[0.0]['grains']}/{ENSEMBLE} yet to set beside tau = 0")
     earlier = [f"{tau:g}" for tau, ensemble in ensembles.items() if "fronts" not in ensemble]

@@ -822,6 +822,23 @@ def test_a_report_refuses_an_out_it_cannot_write_in_one_line(ensemble, tmp_path,
     assert "is not a directory" in done.stderr or "Not a directory" in done.stderr
 
 
+@pytest.mark.parametrize("script", ["reproduction_report.py", "slip_activation_report.py"])
+@pytest.mark.parametrize("damage", ['{"grains": 64, "packings"', "[1, 2]", "\udcff"])
+def test_a_report_of_a_damaged_ensemble_is_one_line_naming_its_file(ensemble, tmp_path, script, damage):
+    out, _ = ensemble
+    damaged = tmp_path / "runs" / "tau_10_64"
+    shutil.copytree(out, damaged)
+    (damaged / ENSEMBLE).write_bytes(damage.encode("utf-8", "surrogateescape"))  # cut short, not a dict, not UTF-8
+    path = Path(__file__).parent.parent / "analysis" / script
+    command = [sys.executable, path, "--runs", tmp_path / "runs", "--tau0", out, "--out", tmp_path / "page"]
+    if script == "reproduction_report.py":
+        command = command[:4] + command[6:] + ["--baseline", "tau_10_64"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and f"{damaged / ENSEMBLE}: not an aggregate of packings" in done.stderr, done.stderr
+    assert "Traceback" not in done.stderr
+    assert not (tmp_path / "page").exists() or not list((tmp_path / "page").glob("*"))
+
+
 def test_a_slip_report_of_an_ensemble_without_the_fronts_is_one_line(ensemble, tmp_path):
     out, _ = ensemble
     earlier = json.loads((out / ENSEMBLE).read_text())

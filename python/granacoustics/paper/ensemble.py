@@ -524,6 +524,22 @@ def finished_seeds(out):
     return dict(sorted(found.items()))
 
 
+def read_ensemble(directory):
+    """The aggregate of `directory` (its ensemble.json, as `aggregate` wrote it), None where
+    it has none; ParameterError naming the file where it is not one (damaged, or not JSON)."""
+    path = Path(directory) / ENSEMBLE
+    if not path.is_file():
+        return None
+    try:
+        ensemble = json.loads(path.read_text())
+    except (OSError, ValueError) as error:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        again = "`granacoustics paper` on its packings writes it again"
+        raise ParameterError(f"{path}: not an aggregate of packings ({error}); {again}") from None
+    if not isinstance(ensemble, dict) or not {"grains", "packings", "amplitudes"} <= ensemble.keys():
+        raise ParameterError(f"{path}: not an aggregate of packings (no grains, packings or amplitudes)")
+    return ensemble
+
+
 def aggregate(out):
     """Mean and standard error over the finished packings of `out` of every pulse speed
     (each mode, state and p_a), Tables 2 and 5, each state's sign gap at every amplitude
