@@ -3,9 +3,12 @@
 import os
 import shutil
 import subprocess
+from dataclasses import fields
 from pathlib import Path
 
 import pytest
+
+from granacoustics.model.scene import load_scene
 
 STUDIES = Path(__file__).parent.parent / "studies"
 
@@ -13,6 +16,35 @@ STUDIES = Path(__file__).parent.parent / "studies"
 @pytest.mark.parametrize("script", sorted(p.relative_to(STUDIES) for p in STUDIES.rglob("*.sh")), ids=str)
 def test_each_script_parses(script):
     assert subprocess.run(["bash", "-n", STUDIES / script], capture_output=True, timeout=30).returncode == 0
+
+
+# each variant of the reproduction: the paper's scene but for the one choice it is named after
+VARIANTS = {
+    "defaults": {"contact.slip_rule": "lammps", "walls.absorbing": ("left", "bottom")},
+    "paper_rolling_0.01": {"rolling.enabled": True},  # mu = 0.01 is the law's default
+    "paper_rolling_0.05": {"rolling.enabled": True, "rolling.mu": 0.05},
+    "paper_dt_tc23": {"contact.timestep_fraction": 0.0435},
+    "paper_walls_impedance": {"walls.absorbing_rule": "chain_impedance"},
+}
+
+
+def flat(scene):
+    return {
+        f"{part.name}.{key.name}": getattr(getattr(scene, part.name), key.name)
+        for part in fields(scene)
+        for key in fields(getattr(scene, part.name))
+    }
+
+
+def test_each_variant_is_the_papers_scene_but_for_its_own_choice():
+    scenes = STUDIES / "reproduction" / "scenes"
+    assert sorted(p.stem for p in scenes.glob("*.toml")) == sorted(VARIANTS)
+    paper = flat(load_scene(STUDIES.parent / "scenes" / "paper.toml"))
+    for name, change in VARIANTS.items():
+        variant = flat(load_scene(scenes / f"{name}.toml"))
+        changed = {key: value for key, value in variant.items() if paper[key] != value}
+        changed.pop("grains.n_grains", None)  # the study gives each model its size
+        assert changed == change, name
 
 
 def packing(root, *, finished, fabric):
@@ -87,7 +119,8 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     restore = [str(root / "studies" / "carry.py"), "restore", str(root / "studies" / "carry"), str(tmp_path / "runs")]
     assert (tmp_path / "python_calls").read_text() == "\n" + "\n".join(restore) + "\n"
     calls = calls_of(log)
-    models = ["paper_1024", "defaults_1024", "paper_rolling_0.01_1024", "paper_rolling_0.05_1024", "paper_dt_tc23_1024"]
+    variants = ["defaults", "paper_rolling_0.01", "paper_rolling_0.05", "paper_dt_tc23", "paper_walls_impedance"]
+    models = ["paper_1024", *(f"{name}_1024" for name in variants)]
     taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01")]
     beyond = ["tau_100_1024", "tau_10000_1024"]
     assert [c[0] for c in calls] == ["paper_1024", *taus, *models, "paper_4096", "paper_2304", *beyond]
@@ -99,7 +132,7 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     assert calls[1][3] == str(kept / "slip_activation" / "tau_10_1024")
     # each scene whole, whatever the checkout's path
     assert calls[0][4] == str(root / "scenes" / "paper.toml")
-    assert calls[-8][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
+    assert calls[-9][4] == str(root / "studies" / "reproduction" / "scenes" / "defaults.toml")
     assert calls[1][4] == str(root / "studies" / "slip_activation" / "scenes" / "tau_10.toml")
 
 

@@ -8,7 +8,7 @@
 #
 #   studies/reproduction/run.sh [RUNS] [WHICH]  RUNS: where the runs go (../runs/reproduction
 #                                               beside the checkout by default); WHICH: 1024
-#                                               (the five models), 4096 (the paper's at
+#                                               (the six models), 4096 (the paper's at
 #                                               64 x 64), 2304 (the paper's at 48 x 48), all
 #                                               (the default, in that order) or
 #                                               one model, NAME_GRAINS (e.g. paper_1024)
@@ -24,6 +24,7 @@ defaults studies/reproduction/scenes/defaults.toml 1024 1-4
 paper_rolling_0.01 studies/reproduction/scenes/paper_rolling_0.01.toml 1024 1-4
 paper_rolling_0.05 studies/reproduction/scenes/paper_rolling_0.05.toml 1024 1-4
 paper_dt_tc23 studies/reproduction/scenes/paper_dt_tc23.toml 1024 1-4
+paper_walls_impedance studies/reproduction/scenes/paper_walls_impedance.toml 1024 1-4
 paper scenes/paper.toml 4096 1-2
 paper scenes/paper.toml 2304 1-2"
 chosen=$(echo "$models" | while read -r name scene grains seeds; do
