@@ -70,7 +70,7 @@ def choices(directory):
     return (
         f"slip {scene.contact.slip_rule}"
         + (f" (tau = {scene.contact.slip_time:g} t_a)" if scene.contact.slip_time else ""),
-        "absorbing " + ", ".join(scene.walls.absorbing),
+        "absorbing " + ", ".join(scene.walls.absorbing) + f" ({scene.walls.absorbing_rule.replace('_', ' ')})",
         f"rolling {rolling}",
         f"dt = t_c / {1.0 / scene.contact.timestep_fraction:.3g}",
     )

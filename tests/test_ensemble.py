@@ -6,13 +6,14 @@ import logging
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from granacoustics.errors import ParameterError
-from granacoustics.model.scene import load_scene
+from granacoustics.model.scene import SCENE_FILE, load_scene, save_scene
 from granacoustics.paper.ensemble import (
     ENSEMBLE,
     FABRIC,
@@ -513,7 +514,7 @@ def test_the_paper_command_takes_seeds(ensemble, tmp_path):
 def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     out, result = ensemble
     runs = tmp_path / "runs"
-    for model in ("paper_64", "variant_64", "shifted_64", "larger_128"):
+    for model in ("paper_64", "variant_64", "shifted_64", "larger_128", "walls_128"):
         shutil.copytree(out, runs / model)
     # a model that moves every packing's compression total at p_a < 0 halfway to the paper's -0.527
     shifted = json.loads((runs / "shifted_64" / ENSEMBLE).read_text())
@@ -532,6 +533,11 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     moved = larger["fronts"]["table2"]["extension"]["total"]
     moved["packings"] = [[v - np.sign(v + 0.160) * 0.1, w + np.sign(w + 0.158) * 0.1] for v, w in moved["packings"]]
     (runs / "larger_128" / ENSEMBLE).write_text(json.dumps({**larger, "grains": 128}))
+    # and at that size a model of another choice (its walls' law), which is not the baseline's size trend
+    (runs / "walls_128" / ENSEMBLE).write_text(json.dumps({**larger, "grains": 128}))
+    for seed in finished_seeds(runs / "walls_128").values():
+        scene = load_scene(seed / SCENE_FILE)
+        save_scene(replace(scene, walls=replace(scene.walls, absorbing_rule="chain_impedance")), seed / SCENE_FILE)
     page = tmp_path / "ensemble.md"
     script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
     done = subprocess.run(
@@ -550,9 +556,13 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     # flagged), a model that moved one entry, another size (the error of two independent ensembles)
     header = next(line for line in text.splitlines() if line.startswith("| entry | larger_128 (independent, 2 and 2"))
     models = [cell.strip() for cell in header.strip("|").split("|")][1:]
-    assert models[1:] == ["shifted_64 (paired, 2 packings)", "variant_64 (paired, 2 packings)"]
+    assert models[1:] == [
+        "shifted_64 (paired, 2 packings)",
+        "variant_64 (paired, 2 packings)",
+        "walls_128 (independent, 2 and 2 packings)",
+    ]
     sensitivity = next(line for line in text.splitlines() if line.startswith("| total, compression p_a<0 | +0.000 ±"))
-    larger, shifted, variant = [cell.strip() for cell in sensitivity.strip("|").split("|")][1:]
+    larger, shifted, variant, _ = [cell.strip() for cell in sensitivity.strip("|").split("|")][1:]
     assert larger == f"+0.000 ± {np.hypot(error, error):.3f}" and variant == "+0.000 ± 0.000"
     assert shifted.endswith("(moves)")
     # the verdict names the model that moves a differing entry towards the paper, and how far
@@ -581,6 +591,7 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     header = next(line for line in text.splitlines() if line.startswith("| entry | paper | paper_64 (64 grains"))
     assert header.endswith("| larger_128 (128 grains, 2 packings) | larger_128 - paper_64 |")
     size_section = text.split("## Size")[1].split("\n## ")[0]
+    assert "walls_128" not in size_section and "(chain impedance)" in text
     size = [line for line in size_section.splitlines() if line.startswith("| Table 2: total")]
     unchanged = [cell.strip() for cell in size[0].strip("|").split("|")]
     total_error = result["table2"]["compression"]["total"]["error"][0]
