@@ -184,10 +184,16 @@ def agreeing(columns, name):
 
 
 def cost_hours(directory):
-    """Median wall hours of a packing's whole pipeline (timings.json, stages added up)."""
-    hours = [
-        sum(json.loads((d / "timings.json").read_text()).values()) / 3600 for d in finished_seeds(directory).values()
-    ]
+    """Median wall hours of a packing's whole pipeline: its stages added up (timings.json),
+    the biaxial runs at least as long as the longer mode's timed checkpoints (the two run side
+    by side), whose CPU seconds add up over every resumption, where timings.json's stage
+    counts only from the last one."""
+    hours = []
+    for seed in finished_seeds(directory).values():
+        stages = json.loads((seed / "timings.json").read_text())
+        runs = biaxial_of(seed)
+        stages["deform"] = max(stages.get("deform", 0.0), *(runs[mode]["timed_cpu_seconds"] for mode in MODES))
+        hours.append(sum(stages.values()) / 3600)
     return float(np.median(hours))
 
 
@@ -316,7 +322,7 @@ def main():
                 "grains",
                 "packings (seeds)",
                 "choices",
-                "wall-clock hours per packing (both cores; a resumed stage from its resumption; pauses included)",
+                "wall-clock hours per packing (both cores; pauses included)",
                 "biaxial: CPU ns per grain-step",
                 "entries of Tables 2 and 5 that agree",
             ],

@@ -15,6 +15,7 @@ import pytest
 from granacoustics.errors import ParameterError
 from granacoustics.model.scene import SCENE_FILE, load_scene, save_scene
 from granacoustics.paper.ensemble import (
+    BIAXIAL,
     ENSEMBLE,
     FABRIC,
     RESULTS,
@@ -39,7 +40,7 @@ from granacoustics.paper.ensemble import (
     without_noisy_fits,
 )
 from granacoustics.paper.figures import PAPER_SUMMARY
-from granacoustics.paper.pipeline import Plan
+from granacoustics.paper.pipeline import MODES, TIMINGS, Plan
 from granacoustics.runs.states import quiet_checkpoint
 from granacoustics.storage.catalog import Catalog
 from test_paper import FAST, TINY
@@ -538,6 +539,17 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     for seed in finished_seeds(runs / "walls_128").values():
         scene = load_scene(seed / SCENE_FILE)
         save_scene(replace(scene, walls=replace(scene.walls, absorbing_rule="chain_impedance")), seed / SCENE_FILE)
+    # a model whose biaxial runs (two hours and one, side by side) were resumed: the stage's
+    # time counts from the last resumption alone, the checkpoints' times from the start
+    resumed_hours = []
+    for seed in finished_seeds(runs / "variant_64").values():
+        stages = json.loads((seed / TIMINGS).read_text())
+        (seed / TIMINGS).write_text(json.dumps({**stages, "deform": 60.0}))
+        biaxial = json.loads((seed / BIAXIAL).read_text())
+        for mode, seconds in zip(MODES, (7200.0, 3600.0)):
+            biaxial[mode]["timed_cpu_seconds"] = seconds
+        (seed / BIAXIAL).write_text(json.dumps(biaxial))
+        resumed_hours.append((sum(stages.values()) - stages["deform"] + 7200.0) / 3600)
     page = tmp_path / "ensemble.md"
     script = Path(__file__).parent.parent / "analysis" / "reproduction_report.py"
     done = subprocess.run(
@@ -583,6 +595,9 @@ def test_the_report_judges_every_entry_against_the_paper(ensemble, tmp_path):
     assert len(judged) == 24 and counted >= 16
     assert next(line for line in text.splitlines() if line.startswith("| paper_64 |")).endswith(
         f"| {agree} of {counted} |"
+    )
+    assert next(line for line in text.splitlines() if line.startswith("| variant_64 |")).split("|")[5].strip() == (
+        f"{np.median(resumed_hours):.2f}"
     )
     row = next(line for line in text.splitlines() if line.startswith("| Table 2: total, compression p_a<0 |"))
     assert "| differs | shifted_64 " in row and "(50 % of the gap)" in row and "variant_64" not in row
