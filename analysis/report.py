@@ -16,7 +16,7 @@ import shutil
 from pathlib import Path
 
 from granacoustics.model.scene import load_scene
-from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES, TIMINGS, markdown_table
 
 # the paper's Table 2 (p_a < 0, p_a > 0 for compression, then extension) and Table 5
 PAPER_TABLE2 = {
@@ -49,7 +49,7 @@ def machine():
 def numbers(directory):
     summary = json.loads((directory / "summary.json").read_text())
     plan = json.loads((directory / "plan.json").read_text())
-    timings = json.loads((directory / "timings.json").read_text())
+    timings = json.loads((directory / TIMINGS).read_text())
     scene = load_scene(directory / "packing" / "scene.toml")
     packing = json.loads((directory / "packing" / "packing.json").read_text())
     derived = scene.derived()

@@ -44,7 +44,7 @@ from granacoustics.paper.ensemble import (
     read_ensemble,
     verdicts,
 )
-from granacoustics.paper.pipeline import EXPERIMENTS, MODES, markdown_table
+from granacoustics.paper.pipeline import EXPERIMENTS, MODES, TIMINGS, markdown_table
 from report import PAPER_TABLE2, PAPER_TABLE5
 
 SIGNS = ("p_a<0", "p_a>0")
@@ -190,7 +190,7 @@ def cost_hours(directory):
     counts only from the last one."""
     hours = []
     for seed in finished_seeds(directory).values():
-        stages = json.loads((seed / "timings.json").read_text())
+        stages = json.loads((seed / TIMINGS).read_text())
         runs = biaxial_of(seed)
         stages["deform"] = max(stages.get("deform", 0.0), *(runs[mode]["timed_cpu_seconds"] for mode in MODES))
         hours.append(sum(stages.values()) / 3600)

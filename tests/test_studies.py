@@ -18,7 +18,8 @@ def test_each_script_parses(script):
     assert subprocess.run(["bash", "-n", STUDIES / script], capture_output=True, timeout=30).returncode == 0
 
 
-# each variant of the reproduction: the paper's scene but for the one choice it is named after
+# each variant of the reproduction, in studies/reproduction/run.sh's order: the paper's scene
+# but for the one choice it is named after
 VARIANTS = {
     "defaults": {"contact.slip_rule": "lammps", "walls.absorbing": ("left", "bottom")},
     "paper_rolling_0.01": {"rolling.enabled": True},  # mu = 0.01 is the law's default
@@ -119,8 +120,7 @@ def test_the_queue_runs_the_studies_in_order_and_keeps_each_models_results(fake_
     restore = [str(root / "studies" / "carry.py"), "restore", str(root / "studies" / "carry"), str(tmp_path / "runs")]
     assert (tmp_path / "python_calls").read_text() == "\n" + "\n".join(restore) + "\n"
     calls = calls_of(log)
-    variants = ["defaults", "paper_rolling_0.01", "paper_rolling_0.05", "paper_dt_tc23", "paper_walls_impedance"]
-    models = ["paper_1024", *(f"{name}_1024" for name in variants)]
+    models = ["paper_1024", *(f"{name}_1024" for name in VARIANTS)]
     taus = [f"tau_{tau}_1024" for tau in ("10", "1000", "0.1", "1", "0.01")]
     beyond = ["tau_100_1024", "tau_10000_1024"]
     assert [c[0] for c in calls] == ["paper_1024", *taus, *models, "paper_4096", "paper_2304", *beyond]

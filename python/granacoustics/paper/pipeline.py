@@ -333,9 +333,9 @@ STAGES = ("prepare", "deform", "states", "sweeps", "measure", "draw")
 
 class _Stages:
     """Progress over the stages, and each one's wall time added up over the runs that went
-    through it to its end, in DIR/timings.json (the reproduction report quotes them; a stage named there
-    is done). A run cut off inside a stage (killed, or its machine lost) leaves no time for it:
-    the biaxial runs' checkpoints keep their own CPU times over every resumption."""
+    through it to its end, in DIR/timings.json (the reproduction report quotes them; a stage
+    named there is done). A run cut off inside a stage (killed, or its machine lost) leaves no
+    time for it: the biaxial runs' checkpoints keep their own CPU times over every resumption."""
 
     def __init__(self, out, quiet):
         self.path = out / TIMINGS
